@@ -1,0 +1,1 @@
+//! Control allocation for vectored thrusters.
