@@ -1,1 +1,30 @@
 //! Plant model of the multi-vectored-propeller aerostat (Chen et al., 2022, sections 2-3).
+//!
+//! - [`Params`]: Table 1 and the terms the paper leaves out (DESIGN.md), validated.
+//! - [`propeller_forces`] (eq 3), [`allocation_matrix`] `T` (eq 4), [`actuate`]: actuator
+//!   limits and the four fault types applied exactly (eq 9, 10, 12).
+//! - [`linearised`]: the paper's fault-force formulas (eq 5-8, 11, 13, 16) for comparison.
+//! - [`derivatives`] (eq 1-2 with [`dynamics`] force terms), [`rk4_step`], and [`Aerostat`],
+//!   the stepped plant with its actuators.
+//!
+//! Units are SI; angles in rad; the inertial z axis points down, so `mu = 0` pushes up.
+
+pub mod aerostat;
+pub mod dynamics;
+pub mod error;
+pub mod fault;
+pub mod linearised;
+pub mod params;
+pub mod propeller;
+
+pub use aerostat::Aerostat;
+pub use dynamics::{derivatives, rk4_step, State};
+pub use error::PlantError;
+pub use fault::{Faults, PropellerFault};
+pub use params::Params;
+pub use propeller::{
+    actuate, allocation_matrix, direct_forces, propeller_forces, wrap_angle, Actuation, Command,
+};
+
+/// Number of vectored propellers.
+pub const N_PROPELLERS: usize = 4;

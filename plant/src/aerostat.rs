@@ -1,0 +1,105 @@
+//! The plant with its actuators: state, faults, zero-order hold and RK4 sub-steps.
+
+use crate::dynamics::{derivatives, rk4_step, State};
+use crate::error::PlantError;
+use crate::fault::{validate_faults, Faults};
+use crate::params::Params;
+use crate::propeller::{actuate, check_finite, Actuation, Command};
+
+/// Relative tolerance under which `dt / h_int` counts as a whole number of sub-steps, so
+/// that `dt = 0.01` with `h_int = 1e-3` makes ten equal steps instead of ten and a sliver.
+const WHOLE_STEPS_TOL: f64 = 1e-9;
+
+/// The plant with actuators: holds the state and integrates with RK4 at `params.h_int`.
+#[derive(Clone, Debug)]
+pub struct Aerostat {
+    params: Params,
+    state: State,
+}
+
+impl Aerostat {
+    /// A plant with validated parameters and a finite initial state.
+    pub fn new(params: Params, initial: State) -> Result<Self, PlantError> {
+        params.validate()?;
+        initial.validate()?;
+        Ok(Aerostat {
+            params,
+            state: initial,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Replaces the state (for resets; a non-finite state makes the next step produce NaN,
+    /// use [`Aerostat::try_set_state`] to refuse it).
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+    }
+
+    /// Replaces the state after checking that it is finite.
+    pub fn try_set_state(&mut self, state: State) -> Result<(), PlantError> {
+        state.validate()?;
+        self.state = state;
+        Ok(())
+    }
+
+    /// Advance by `dt` (> 0, s) with the command, faults and wind held (zero-order hold);
+    /// internal RK4 steps of `h_int`, the last one shortened so the step ends exactly at `dt`
+    /// (when `dt` is a whole multiple of `h_int` to a relative 1e-9, it is split into equal
+    /// steps instead). Returns the actuation that acted during the step.
+    ///
+    /// Refuses a non-finite or non-positive `dt`, invalid faults
+    /// ([`crate::PropellerFault::validate`]) and non-finite commands or wind, leaving the
+    /// state unchanged.
+    pub fn step(
+        &mut self,
+        cmd: &Command,
+        faults: &Faults,
+        wind: &[f64; 3],
+        dt: f64,
+    ) -> Result<Actuation, PlantError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PlantError::InvalidStep { dt });
+        }
+        validate_faults(faults)?;
+        cmd.validate()?;
+        check_finite("wind", wind)?;
+
+        let act = actuate(cmd, faults, &self.params);
+        let h = self.params.h_int;
+        let ratio = dt / h;
+        let whole = ratio.round();
+        let mut state = self.state;
+        if whole >= 1.0 && (ratio - whole).abs() <= WHOLE_STEPS_TOL * whole {
+            let hs = dt / whole;
+            for _ in 0..whole as u64 {
+                state = rk4_step(&self.params, &state, &act.forces, wind, hs);
+            }
+        } else {
+            let full = ratio.floor();
+            for _ in 0..full as u64 {
+                state = rk4_step(&self.params, &state, &act.forces, wind, h);
+            }
+            let rest = dt - full * h;
+            if rest > 0.0 {
+                state = rk4_step(&self.params, &state, &act.forces, wind, rest);
+            }
+        }
+        self.state = state;
+        Ok(act)
+    }
+
+    /// Body accelerations `X_dot = [u_dot v_dot w_dot r_dot]` at the current state under the
+    /// given actuation (its `forces`) and wind: eq (2) solved for `X_dot`.
+    pub fn acceleration(&self, actuation: &Actuation, wind: &[f64; 3]) -> [f64; 4] {
+        derivatives(&self.params, &self.state, &actuation.forces, wind).nu
+    }
+}

@@ -1,0 +1,160 @@
+//! The default parameters are the paper's Table 1 (and the derived DESIGN.md values), and every
+//! invalid value (non-positive mass, negative area, NaN, ...) is refused with an error that
+//! names the field.
+
+use std::f64::consts::PI;
+
+use plant::{Params, PlantError};
+
+#[test]
+fn defaults_are_table_1_and_design_values() {
+    let p = Params::default();
+    assert_eq!(
+        (p.m, p.iz, p.m11, p.m22, p.m33, p.m66, p.rp),
+        (72.0, 34.5941, 10.8147, 10.8147, 38.9521, 0.0, 2.81)
+    );
+    assert_eq!(
+        (p.f_max, p.g, p.rho, p.cd_h, p.cd_v, p.h_int),
+        (20.0, 9.81, 1.225, 0.3, 0.3, 1e-3)
+    );
+    // Neutral buoyancy: B = m g = 72 * 9.81 = 706.32 N.
+    assert!((p.buoyancy - 706.32).abs() < 1e-9);
+    // D = 2 Rp = 5.62 m: A_h = pi/4 * 5.62 * 3.372 = 14.8834 m^2, A_v = pi/4 * 5.62^2 = 24.8059.
+    assert!((p.area_h - PI / 4.0 * 5.62 * 3.372).abs() < 1e-9);
+    assert!((p.area_v - PI / 4.0 * 5.62 * 5.62).abs() < 1e-9);
+    assert!((p.area_h - 14.8834).abs() < 1e-3 && (p.area_v - 24.8059).abs() < 1e-3);
+    // c_r2 = pi rho Cf R^4 (H + 0.4 R) with R = 2.81, H = 3.372, Cf = 0.005:
+    // 2.81^4 = 62.3487, H + 0.4 R = 4.496, pi * 1.225 * 0.005 = 0.0192423 -> 5.3940.
+    assert!((p.c_r2 - 5.3940).abs() < 1e-3, "c_r2 = {}", p.c_r2);
+    assert!((p.c_r1 - 0.1 * p.c_r2).abs() < 1e-12);
+    assert_eq!(p.validate(), Ok(()));
+    // M = diag(72 + 10.8147, 72 + 10.8147, 72 + 38.9521, 34.5941 + 0), eq (2).
+    assert_eq!(p.mass_diag(), [82.8147, 82.8147, 110.9521, 34.5941]);
+}
+
+fn refused_field(p: &Params) -> &'static str {
+    match p.validate() {
+        Err(PlantError::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+#[test]
+fn invalid_values_are_refused_naming_the_field() {
+    let base = Params::default();
+    let cases: Vec<(&str, Params)> = vec![
+        (
+            "m",
+            Params {
+                m: 0.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "m",
+            Params {
+                m: -72.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "iz",
+            Params {
+                iz: 0.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "m33",
+            Params {
+                m33: -1.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "m66",
+            Params {
+                m66: f64::NAN,
+                ..base.clone()
+            },
+        ),
+        (
+            "area_h",
+            Params {
+                area_h: -0.1,
+                ..base.clone()
+            },
+        ),
+        (
+            "area_v",
+            Params {
+                area_v: f64::INFINITY,
+                ..base.clone()
+            },
+        ),
+        (
+            "rp",
+            Params {
+                rp: 0.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "f_max",
+            Params {
+                f_max: -20.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "rho",
+            Params {
+                rho: f64::NAN,
+                ..base.clone()
+            },
+        ),
+        (
+            "c_r2",
+            Params {
+                c_r2: -5.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "h_int",
+            Params {
+                h_int: 0.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "buoyancy",
+            Params {
+                buoyancy: f64::NEG_INFINITY,
+                ..base.clone()
+            },
+        ),
+    ];
+    for (want, p) in cases {
+        assert_eq!(refused_field(&p), want);
+    }
+    // Zero added masses and zero drag are physical (m66 = 0 in Table 1; drag off in tests).
+    let ok = Params {
+        m11: 0.0,
+        rho: 0.0,
+        c_r1: 0.0,
+        c_r2: 0.0,
+        ..base
+    };
+    assert_eq!(ok.validate(), Ok(()));
+}
+
+#[test]
+fn error_message_names_field_and_value() {
+    let p = Params {
+        area_h: -2.5,
+        ..Params::default()
+    };
+    let msg = p.validate().unwrap_err().to_string();
+    assert!(msg.contains("`area_h`") && msg.contains("-2.5"), "{msg}");
+}
