@@ -19,10 +19,10 @@ fn defaults_are_table_1_and_design_values() {
     );
     // Neutral buoyancy: B = m g = 72 * 9.81 = 706.32 N.
     assert!((p.buoyancy - 706.32).abs() < 1e-9);
-    // D = 2 Rp = 5.62 m: A_h = pi/4 * 5.62 * 3.372 = 14.8834 m^2, A_v = pi/4 * 5.62^2 = 24.8059.
+    // D = 2 Rp = 5.62 m: A_h = pi/4 * 5.62 * 3.372 = 14.8838 m^2, A_v = pi/4 * 5.62^2 = 24.8063.
     assert!((p.area_h - PI / 4.0 * 5.62 * 3.372).abs() < 1e-9);
     assert!((p.area_v - PI / 4.0 * 5.62 * 5.62).abs() < 1e-9);
-    assert!((p.area_h - 14.8834).abs() < 1e-3 && (p.area_v - 24.8059).abs() < 1e-3);
+    assert!((p.area_h - 14.8838).abs() < 1e-4 && (p.area_v - 24.8063).abs() < 1e-4);
     // c_r2 = pi rho Cf R^4 (H + 0.4 R) with R = 2.81, H = 3.372, Cf = 0.005:
     // 2.81^4 = 62.3487, H + 0.4 R = 4.496, pi * 1.225 * 0.005 = 0.0192423 -> 5.3940.
     assert!((p.c_r2 - 5.3940).abs() < 1e-3, "c_r2 = {}", p.c_r2);
