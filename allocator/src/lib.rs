@@ -1,1 +1,63 @@
-//! Control allocation for vectored thrusters.
+//! Control allocation for vectored thrusters (Chen et al., 2022, Section 4.2.2 and DESIGN.md,
+//! Allocation).
+//!
+//! Two modes, chosen per call:
+//! - [`Mode::Pinv`]: the paper's eq (25) `f_HV = pinv(T) F`, eq (26) `f_i = |y_i|`,
+//!   `mu_i = atan2(f_iH, -f_iV)`, corrected for the known faults and clipped to [0, f_max] the
+//!   way a motor driver would;
+//! - [`Mode::Qp`]: the convex problem
+//!   `min 1/2 (T y - F)' W (T y - F) + 1/2 eps |y|^2 + 1/2 lambda |y - y_prev|^2`
+//!   subject to `|y_i| <= (1 - e_i)(f_max_i + df_i)^+` (a second-order cone per propeller) and,
+//!   for a stuck propeller, `y_i` on the half-line of its angle, solved by Clarabel.
+//!
+//! The allocator knows no plant: T, the limits and the health are data, for any number of
+//! propellers. Maths names follow the paper and Clarabel (`T`, `P`, `q`, `A`, `b`).
+#![allow(non_snake_case)]
+
+mod allocator;
+mod command;
+mod error;
+mod qp;
+mod settings;
+
+use serde::{Deserialize, Serialize};
+
+pub use allocator::{Allocation, Allocator, Status};
+pub use command::{wrap_angle, Health};
+pub use error::AllocError;
+pub use qp::QpProblem;
+pub use settings::{
+    Settings, SettingsBuilder, DEFAULT_EFFORT, DEFAULT_F_MAX, DEFAULT_MAX_ITER, DEFAULT_TOLERANCE,
+};
+
+/// Allocation mode, chosen at run time for each call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Pseudo-inverse, eq (25)-(26), then clipping.
+    Pinv,
+    /// Clarabel second-order-cone programme with thrust limits, faults and axis weights.
+    Qp,
+}
+
+impl std::str::FromStr for Mode {
+    type Err = String;
+    /// `"pinv"` or `"qp"` (the FMU enumeration names; case-insensitive).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "pinv" => Ok(Mode::Pinv),
+            "qp" => Ok(Mode::Qp),
+            other => Err(format!(
+                "unknown allocation mode {other:?}: expected \"pinv\" or \"qp\""
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Mode::Pinv => "pinv",
+            Mode::Qp => "qp",
+        })
+    }
+}

@@ -1,0 +1,503 @@
+//! The allocator: one object, two modes chosen per call.
+
+use clarabel::solver::{IPSolver, SolverStatus};
+use nalgebra::{DMatrix, DVector};
+
+use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::qp::{
+    constraint_matrix, constraint_rhs, constraint_values, hessian_csc, hessian_pattern, stuck_mask,
+    tuned_settings, QpProblem, QpSolver, SolverSlot,
+};
+use crate::settings::check_weights;
+use crate::{AllocError, Health, Mode, Settings};
+
+/// How an allocation was obtained.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// `Qp`: the unconstrained minimiser is feasible, hence optimal (proven, no solver call).
+    Exact,
+    /// `Qp`: Clarabel reached `Solved`.
+    Solved,
+    /// `Qp`: Clarabel did not reach `Solved`; the result is the pinv solution (dead propellers
+    /// zeroed, stuck ones projected on their half-lines) scaled down uniformly until every
+    /// propeller is within its thrust limit. The string says why.
+    Fallback(String),
+    /// `Pinv`: eq (25)-(26), clipped.
+    Pinv,
+}
+
+/// The outcome of one allocation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Allocation {
+    /// How it was obtained.
+    pub status: Status,
+    /// Actual force `(f_iH, f_iV)` of each propeller, N, after clipping, through the health
+    /// model (eq 3 with the faults of eq 10 and 12).
+    pub y: Vec<[f64; 2]>,
+    /// Thrust commands, N, in [0, f_max].
+    pub f_cmd: Vec<f64>,
+    /// Angle commands, rad, in (-pi, pi].
+    pub mu_cmd: Vec<f64>,
+    /// Force actually achieved, `T y`, per axis (eq 4).
+    pub achieved: Vec<f64>,
+    /// Weighted error `sqrt((T y - F)' W (T y - F))`.
+    pub error: f64,
+    /// A thrust limit binds: a command was clipped, or (`Qp`) a thrust cone is active.
+    pub saturated: bool,
+    /// Clarabel iterations (0 for `Exact`, `Pinv`).
+    pub iterations: u32,
+}
+
+/// Quantities that depend only on the weights and on which propellers are dead.
+#[derive(Clone, Debug)]
+struct Cache {
+    dead: Vec<bool>,
+    /// `T_a' W`, T with dead columns zeroed (2n x m).
+    taw: DMatrix<f64>,
+    /// `P_u^-1 T_a' W`: the unconstrained minimiser is `gain_f F + gain_prev y_prev`.
+    gain_f: DMatrix<f64>,
+    /// `lambda P_u^-1`.
+    gain_prev: DMatrix<f64>,
+    /// Objective scale c.
+    c: f64,
+    /// Scaled Hessian values in pattern order.
+    p_vals: Vec<f64>,
+    version: u64,
+}
+
+/// Control allocator for `n` vectored propellers: pseudo-inverse (eq 25-26) or the Clarabel
+/// second-order-cone programme of DESIGN.md (Allocation).
+#[derive(Clone)]
+pub struct Allocator {
+    settings: Settings,
+    t: DMatrix<f64>,
+    t_pinv: DMatrix<f64>,
+    pattern: Vec<(usize, usize)>,
+    scale: f64,
+    y_prev: Vec<f64>,
+    mu_prev: Vec<f64>,
+    cache: Option<Cache>,
+    next_version: u64,
+    solver: SolverSlot,
+    a_vals: Vec<f64>,
+    b: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl std::fmt::Debug for Allocator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Allocator")
+            .field("settings", &self.settings)
+            .field("effectiveness", &self.t)
+            .field("solver_built", &self.solver.0.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Allocator {
+    /// Set up an allocator.
+    ///
+    /// `effectiveness` is T (eq 4): `n_axes` rows of `2 n_propellers` entries, columns in the
+    /// order `[H_1..H_n, V_1..V_n]`, so that the direct force is `T f_HV`.
+    pub fn new(effectiveness: &[Vec<f64>], settings: Settings) -> Result<Self, AllocError> {
+        let (m, n) = (settings.n_axes, settings.n_propellers);
+        if effectiveness.len() != m {
+            return Err(AllocError::Length {
+                field: "effectiveness",
+                expected: m,
+                got: effectiveness.len(),
+            });
+        }
+        for (row, r) in effectiveness.iter().enumerate() {
+            if r.len() != 2 * n {
+                return Err(AllocError::EffectivenessRow {
+                    row,
+                    expected: 2 * n,
+                    got: r.len(),
+                });
+            }
+            if let Some((col, &value)) = r.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(AllocError::EffectivenessEntry { row, col, value });
+            }
+        }
+        let t = DMatrix::from_fn(m, 2 * n, |r, c| effectiveness[r][c]);
+        // SVD pseudo-inverse: defined for any T, also rank-deficient ones (eq 25).
+        let t_pinv = t
+            .clone()
+            .pseudo_inverse(1e-12)
+            .map_err(|e| AllocError::Solver(format!("pseudo-inverse: {e}")))?;
+        let pattern = hessian_pattern(&t);
+        let scale = settings.f_max.iter().cloned().fold(0.0, f64::max);
+        Ok(Self {
+            settings,
+            t,
+            t_pinv,
+            pattern,
+            scale,
+            y_prev: vec![0.0; 2 * n],
+            mu_prev: vec![0.0; n],
+            cache: None,
+            next_version: 0,
+            solver: SolverSlot::default(),
+            a_vals: Vec::new(),
+            b: Vec::new(),
+            q: vec![0.0; 2 * n],
+        })
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Change the axis weights W between calls (same rules as [`crate::SettingsBuilder::weights`]).
+    pub fn set_weights(&mut self, w: &[f64]) -> Result<(), AllocError> {
+        check_weights(w, self.settings.n_axes)?;
+        self.settings.weights = w.to_vec();
+        self.cache = None;
+        Ok(())
+    }
+
+    /// Forget the previous forces (the smoothness term pulls towards zero force again) and the
+    /// previous angle commands (a propeller without force is commanded to angle 0 again).
+    pub fn reset(&mut self) {
+        self.y_prev.iter_mut().for_each(|v| *v = 0.0);
+        self.mu_prev.iter_mut().for_each(|v| *v = 0.0);
+    }
+
+    /// Allocate the demanded force `demand` (one entry per axis, the controller's F_des of
+    /// eq 24) over the propellers whose known health is `health`.
+    pub fn allocate(
+        &mut self,
+        mode: Mode,
+        demand: &[f64],
+        health: &[Health],
+    ) -> Result<Allocation, AllocError> {
+        self.check_input(demand, health)?;
+        let (target, status, iterations, active) = match mode {
+            Mode::Pinv => (self.pinv_forces(demand), Status::Pinv, 0, false),
+            Mode::Qp => self.qp_forces(demand, health)?,
+        };
+        let r = realise(&target, health, &self.settings.f_max, &self.mu_prev);
+        self.finish(r, demand, status, iterations, active)
+    }
+
+    /// The `Qp` problem for this demand and health in Clarabel's data format, exactly as the
+    /// allocator hands it to its solver; for benchmarks (a fresh solve with default settings)
+    /// and for independent checks.
+    pub fn qp_problem(
+        &mut self,
+        demand: &[f64],
+        health: &[Health],
+    ) -> Result<QpProblem, AllocError> {
+        self.check_input(demand, health)?;
+        let dead = self.dead_mask(health);
+        self.ensure_cache(&dead)?;
+        self.fill_qp_data(demand, health);
+        Ok(self.problem(health))
+    }
+
+    fn check_input(&self, demand: &[f64], health: &[Health]) -> Result<(), AllocError> {
+        let (m, n) = (self.settings.n_axes, self.settings.n_propellers);
+        if demand.len() != m {
+            return Err(AllocError::Length {
+                field: "demand",
+                expected: m,
+                got: demand.len(),
+            });
+        }
+        if let Some((axis, &value)) = demand.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(AllocError::Demand { axis, value });
+        }
+        if health.len() != n {
+            return Err(AllocError::Length {
+                field: "health",
+                expected: n,
+                got: health.len(),
+            });
+        }
+        health.iter().enumerate().try_for_each(|(i, h)| h.check(i))
+    }
+
+    /// Eq (25): `f_HV = pinv(T) F`, on the whole T (health is ignored here, as in the paper).
+    fn pinv_forces(&self, demand: &[f64]) -> Vec<f64> {
+        let f = DVector::from_column_slice(demand);
+        (&self.t_pinv * f).as_slice().to_vec()
+    }
+
+    fn dead_mask(&self, health: &[Health]) -> Vec<bool> {
+        health
+            .iter()
+            .zip(&self.settings.f_max)
+            .map(|(h, &fm)| h.capacity(fm) <= DEAD_CAPACITY * fm)
+            .collect()
+    }
+
+    /// Recompute the weight- and dead-set-dependent quantities when they changed.
+    fn ensure_cache(&mut self, dead: &[bool]) -> Result<(), AllocError> {
+        if self.cache.as_ref().is_some_and(|c| c.dead == dead) {
+            return Ok(());
+        }
+        let n = self.settings.n_propellers;
+        let nv = 2 * n;
+        let mut ta = self.t.clone();
+        for (i, &d) in dead.iter().enumerate() {
+            if d {
+                ta.column_mut(i).fill(0.0);
+                ta.column_mut(n + i).fill(0.0);
+            }
+        }
+        let w = DMatrix::from_diagonal(&DVector::from_column_slice(&self.settings.weights));
+        let taw = ta.transpose() * w;
+        let mut p = &taw * &ta;
+        let reg = self.settings.effort + self.settings.smoothness;
+        for j in 0..nv {
+            p[(j, j)] += reg;
+        }
+        let chol = p
+            .clone()
+            .cholesky()
+            .ok_or_else(|| AllocError::Solver("Hessian not positive definite".into()))?;
+        let gain_f = chol.solve(&taw);
+        let gain_prev = chol.inverse() * self.settings.smoothness;
+        let pmax = (0..nv).map(|j| p[(j, j)]).fold(0.0, f64::max);
+        let c = 1.0 / (self.scale * self.scale * pmax);
+        let cs2 = c * self.scale * self.scale;
+        let p_vals = self.pattern.iter().map(|&(j, k)| cs2 * p[(j, k)]).collect();
+        self.cache = Some(Cache {
+            dead: dead.to_vec(),
+            taw,
+            gain_f,
+            gain_prev,
+            c,
+            p_vals,
+            version: self.next_version,
+        });
+        self.next_version += 1;
+        Ok(())
+    }
+
+    /// `y_prev` with dead propellers zeroed (they are decoupled from the objective).
+    fn masked_prev(&self, dead: &[bool]) -> DVector<f64> {
+        let n = self.settings.n_propellers;
+        DVector::from_fn(2 * n, |j, _| if dead[j % n] { 0.0 } else { self.y_prev[j] })
+    }
+
+    /// Fill q, A values and b for this call (cache must be current).
+    fn fill_qp_data(&mut self, demand: &[f64], health: &[Health]) {
+        let Some(cache) = &self.cache else { return };
+        let f = DVector::from_column_slice(demand);
+        let mut lin = &cache.taw * f;
+        if self.settings.smoothness > 0.0 {
+            lin += self.masked_prev(&cache.dead) * self.settings.smoothness;
+        }
+        let cs = cache.c * self.scale;
+        self.q.clear();
+        self.q.extend(lin.iter().map(|v| -cs * v));
+        constraint_values(health, &mut self.a_vals);
+        constraint_rhs(
+            health,
+            &self.settings.f_max,
+            &cache.dead,
+            self.scale,
+            &mut self.b,
+        );
+    }
+
+    /// The problem assembled from the data filled by `fill_qp_data`.
+    fn problem(&self, health: &[Health]) -> QpProblem {
+        let nv = 2 * self.settings.n_propellers;
+        let p_vals = self.cache.as_ref().map_or(&[][..], |c| &c.p_vals[..]);
+        let (a, cones) = constraint_matrix(health);
+        QpProblem {
+            P: hessian_csc(nv, &self.pattern, p_vals),
+            q: self.q.clone(),
+            A: a,
+            b: self.b.clone(),
+            cones,
+            force_scale: self.scale,
+        }
+    }
+
+    /// The `Qp` forces (column order of T), how they were found, the iteration count, and
+    /// whether a thrust cone is active.
+    fn qp_forces(
+        &mut self,
+        demand: &[f64],
+        health: &[Health],
+    ) -> Result<(Vec<f64>, Status, u32, bool), AllocError> {
+        let n = self.settings.n_propellers;
+        let dead = self.dead_mask(health);
+        self.ensure_cache(&dead)?;
+        let Some(cache) = &self.cache else {
+            return Err(AllocError::Solver("internal: cache missing".into()));
+        };
+        let capacity: Vec<f64> = health
+            .iter()
+            .zip(&self.settings.f_max)
+            .map(|(h, &fm)| h.capacity(fm))
+            .collect();
+        let mask = stuck_mask(health);
+        let alive_stuck = mask.iter().zip(&dead).any(|(s, d)| *s && !*d);
+
+        if self.settings.shortcut && !alive_stuck {
+            // Convex problem: a feasible unconstrained minimiser is the constrained optimum.
+            let mut y = &cache.gain_f * DVector::from_column_slice(demand);
+            if self.settings.smoothness > 0.0 {
+                y += &cache.gain_prev * self.masked_prev(&dead);
+            }
+            let feasible = (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]);
+            if feasible {
+                let mut y = y.as_slice().to_vec();
+                zero_dead(&mut y, &dead);
+                return Ok((y, Status::Exact, 0, false));
+            }
+        }
+
+        let version = cache.version;
+        self.fill_qp_data(demand, health);
+        let rebuild = self.solver.0.as_ref().is_none_or(|s| s.stuck != mask);
+        if rebuild {
+            self.solver.0 = None;
+            let problem = self.problem(health);
+            match QpSolver::new(&problem, mask, version, tuned_settings(&self.settings)) {
+                Ok(s) => self.solver.0 = Some(s),
+                Err(e) => {
+                    return Ok(self.fallback(demand, health, &dead, &capacity, &e.to_string()))
+                }
+            }
+        }
+        let Some(qs) = self.solver.0.as_mut() else {
+            return Err(AllocError::Solver("internal: solver missing".into()));
+        };
+        if !rebuild {
+            let p_vals = self.cache.as_ref().map_or(&[][..], |c| &c.p_vals[..]);
+            let updated = (if qs.p_version != version {
+                qs.solver.update_P(&p_vals.to_vec())
+            } else {
+                Ok(())
+            })
+            .and_then(|_| qs.solver.update_q(&self.q))
+            .and_then(|_| qs.solver.update_A(&self.a_vals))
+            .and_then(|_| qs.solver.update_b(&self.b));
+            if let Err(e) = updated {
+                self.solver.0 = None;
+                let why = format!("clarabel data update refused: {e}");
+                return Ok(self.fallback(demand, health, &dead, &capacity, &why));
+            }
+            qs.p_version = version;
+        }
+        qs.solver.solve();
+        let sol = &qs.solver.solution;
+        let iterations = sol.iterations;
+        if sol.status != SolverStatus::Solved {
+            let why = format!(
+                "clarabel status {:?} after {iterations} iterations",
+                sol.status
+            );
+            let mut out = self.fallback(demand, health, &dead, &capacity, &why);
+            out.2 = iterations;
+            return Ok(out);
+        }
+        let mut y: Vec<f64> = sol.x.iter().map(|x| x * self.scale).collect();
+        zero_dead(&mut y, &dead);
+        let active = (0..n)
+            .any(|i| !dead[i] && y[i].hypot(y[n + i]) >= (1.0 - SATURATION_TOL) * capacity[i]);
+        Ok((y, Status::Solved, iterations, active))
+    }
+
+    /// Feasible, direction-preserving fallback: pinv forces, dead propellers zeroed, stuck ones
+    /// projected on their half-lines, then all scaled by the largest alpha in (0, 1] that puts
+    /// every propeller within its capacity. Without dead or stuck propellers the achieved force
+    /// is alpha F (for F in the range of T): the direction of the demand is kept.
+    fn fallback(
+        &self,
+        demand: &[f64],
+        health: &[Health],
+        dead: &[bool],
+        capacity: &[f64],
+        why: &str,
+    ) -> (Vec<f64>, Status, u32, bool) {
+        let n = self.settings.n_propellers;
+        let mut y = self.pinv_forces(demand);
+        zero_dead(&mut y, dead);
+        let mut alpha: f64 = 1.0;
+        for i in 0..n {
+            if let Some(mu) = health[i].stuck {
+                let (sin, cos) = mu.sin_cos();
+                let t = (y[i] * sin - y[n + i] * cos).max(0.0);
+                y[i] = t * sin;
+                y[n + i] = -t * cos;
+            }
+            let norm = y[i].hypot(y[n + i]);
+            if !dead[i] && norm > capacity[i] {
+                alpha = alpha.min(capacity[i] / norm);
+            }
+        }
+        y.iter_mut().for_each(|v| *v *= alpha);
+        let status = Status::Fallback(format!("{why}; pinv scaled by {alpha:.6}"));
+        (y, status, 0, alpha < 1.0)
+    }
+
+    /// Achieved force, error, finiteness check, memory for the next call.
+    fn finish(
+        &mut self,
+        r: Realised,
+        demand: &[f64],
+        status: Status,
+        iterations: u32,
+        active: bool,
+    ) -> Result<Allocation, AllocError> {
+        let n = self.settings.n_propellers;
+        let achieved: Vec<f64> = (0..self.settings.n_axes)
+            .map(|a| {
+                (0..n)
+                    .map(|i| self.t[(a, i)] * r.y[i][0] + self.t[(a, n + i)] * r.y[i][1])
+                    .sum()
+            })
+            .collect();
+        let error = achieved
+            .iter()
+            .zip(demand)
+            .zip(&self.settings.weights)
+            .map(|((a, f), w)| w * (a - f) * (a - f))
+            .sum::<f64>()
+            .sqrt();
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !r.y.iter().all(|p| finite(p)) {
+            return Err(AllocError::NonFinite("propeller force"));
+        }
+        if !finite(&r.f_cmd) || !finite(&r.mu_cmd) {
+            return Err(AllocError::NonFinite("command"));
+        }
+        if !finite(&achieved) || !error.is_finite() {
+            return Err(AllocError::NonFinite("achieved force"));
+        }
+        for (i, p) in r.y.iter().enumerate() {
+            self.y_prev[i] = p[0];
+            self.y_prev[n + i] = p[1];
+        }
+        self.mu_prev.copy_from_slice(&r.mu_cmd);
+        Ok(Allocation {
+            status,
+            saturated: r.clipped || active,
+            y: r.y,
+            f_cmd: r.f_cmd,
+            mu_cmd: r.mu_cmd,
+            achieved,
+            error,
+            iterations,
+        })
+    }
+}
+
+/// Set the forces of dead propellers to exactly 0.
+fn zero_dead(y: &mut [f64], dead: &[bool]) {
+    let n = dead.len();
+    for (i, &d) in dead.iter().enumerate() {
+        if d {
+            y[i] = 0.0;
+            y[n + i] = 0.0;
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! From per-propeller forces to commands (eq 26, corrected for the known faults) and back to
+//! the force the propellers actually produce.
+//!
+//! Health model of propeller i (DESIGN.md, plant model; eq 10 and 12 exactly):
+//! actual thrust `(1 - e)(f_cmd + df)`, never below 0 (a propeller does not reverse), actual
+//! angle `mu_cmd + dmu`, or `mu_stuck` when stuck.
+
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+
+use crate::AllocError;
+
+/// Known health of one propeller (from the fault observer or a fault schedule).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Health {
+    /// Efficiency loss e in [0, 1] (eq 12): thrust is scaled by 1 - e; e = 1 is a dead propeller.
+    pub e: f64,
+    /// Thrust offset df, N (eq 5, 10): actual thrust is (1 - e)(f_cmd + df).
+    pub df: f64,
+    /// Angle offset dmu, rad (eq 6): actual angle is mu_cmd + dmu.
+    pub dmu: f64,
+    /// `Some(mu_stuck)`, rad, when the vectoring servo is stuck (eq 7): actual angle is mu_stuck.
+    pub stuck: Option<f64>,
+}
+
+impl Health {
+    /// Check one record: e in [0, 1], every field finite.
+    pub(crate) fn check(&self, propeller: usize) -> Result<(), AllocError> {
+        let bad = |field, value, reason| {
+            Err(AllocError::Health {
+                propeller,
+                field,
+                value,
+                reason,
+            })
+        };
+        if !self.e.is_finite() || !(0.0..=1.0).contains(&self.e) {
+            return bad("e", self.e, "efficiency loss must be in [0, 1]");
+        }
+        if !self.df.is_finite() {
+            return bad("df", self.df, "thrust offset must be finite");
+        }
+        if !self.dmu.is_finite() {
+            return bad("dmu", self.dmu, "angle offset must be finite");
+        }
+        if let Some(mu) = self.stuck {
+            if !mu.is_finite() {
+                return bad("stuck", mu, "stuck angle must be finite");
+            }
+        }
+        Ok(())
+    }
+
+    /// Largest actual thrust this propeller can produce, N: `(1 - e)(f_max + df)^+`.
+    pub(crate) fn capacity(&self, f_max: f64) -> f64 {
+        ((1.0 - self.e) * (f_max + self.df)).max(0.0)
+    }
+}
+
+/// Below this fraction of f_max a propeller's capacity counts as zero (dead): its force is set to
+/// exactly 0 instead of asking the solver for a cone of radius ~1e-9 f_max, which has no interior.
+pub(crate) const DEAD_CAPACITY: f64 = 1e-9;
+
+/// Below this magnitude (fraction of f_max) a force has no meaningful direction: the angle
+/// command keeps its previous value instead of following atan2 of rounding noise.
+pub(crate) const ZERO_FORCE: f64 = 1e-9;
+
+/// Tolerance (fraction of f_max) above which a clipped thrust command counts as saturated;
+/// it absorbs the solver's feasibility tolerance so a solution on the cone is not mistaken for
+/// an overshoot, and vice versa.
+pub(crate) const SATURATION_TOL: f64 = 1e-6;
+
+/// Wrap an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let r = a.rem_euclid(2.0 * PI);
+    if r > PI {
+        r - 2.0 * PI
+    } else {
+        r
+    }
+}
+
+/// Commands and the actual forces they produce.
+pub(crate) struct Realised {
+    pub y: Vec<[f64; 2]>,
+    pub f_cmd: Vec<f64>,
+    pub mu_cmd: Vec<f64>,
+    /// Some thrust command was clipped to 0 or f_max.
+    pub clipped: bool,
+}
+
+/// Eq (26) with the fault correction, then clipping, then the actual force.
+///
+/// `target` is in the column order of T, `[H_1..H_n, V_1..V_n]`. For each propeller:
+/// - dead (`capacity <= DEAD_CAPACITY f_max`): `f_cmd = 0`, angle unchanged from `prev_mu`
+///   (or `mu_stuck`), actual force 0;
+/// - stuck at mu_s: the target is projected on the half-line `t (sin mu_s, -cos mu_s)`, t >= 0;
+///   `mu_cmd = mu_s` (the servo does not move; commanding where it is keeps the command
+///   consistent with the measurement and causes no jump if it frees);
+/// - otherwise: `mu_cmd = wrap(atan2(f_H, -f_V) - dmu)` (eq 26 minus the known offset) and the
+///   wanted actual thrust is `t = |y|`; for `|y| <= ZERO_FORCE f_max` the angle keeps `prev_mu`.
+///
+/// Then `f_cmd = clamp(t / (1 - e) - df, 0, f_max)` and the actual force is
+/// `max(0, (1 - e)(f_cmd + df))` along the actual angle.
+pub(crate) fn realise(
+    target: &[f64],
+    health: &[Health],
+    f_max: &[f64],
+    prev_mu: &[f64],
+) -> Realised {
+    let n = health.len();
+    let mut out = Realised {
+        y: Vec::with_capacity(n),
+        f_cmd: Vec::with_capacity(n),
+        mu_cmd: Vec::with_capacity(n),
+        clipped: false,
+    };
+    for i in 0..n {
+        let h = &health[i];
+        let fmax = f_max[i];
+        let (yh, yv) = (target[i], target[n + i]);
+        if h.capacity(fmax) <= DEAD_CAPACITY * fmax {
+            out.y.push([0.0, 0.0]);
+            out.f_cmd.push(0.0);
+            out.mu_cmd.push(h.stuck.map_or(prev_mu[i], wrap_angle));
+            continue;
+        }
+        let (thrust, mu_cmd, mu_act) = match h.stuck {
+            Some(ms) => {
+                let t = (yh * ms.sin() - yv * ms.cos()).max(0.0);
+                (t, wrap_angle(ms), ms)
+            }
+            None => {
+                let t = yh.hypot(yv);
+                let mu = if t > ZERO_FORCE * fmax {
+                    wrap_angle(yh.atan2(-yv) - h.dmu)
+                } else {
+                    prev_mu[i]
+                };
+                (t, mu, mu + h.dmu)
+            }
+        };
+        let g = 1.0 - h.e;
+        let raw = thrust / g - h.df;
+        let f = raw.clamp(0.0, fmax);
+        if raw > fmax * (1.0 + SATURATION_TOL) || raw < -SATURATION_TOL * fmax {
+            out.clipped = true;
+        }
+        let actual = (g * (f + h.df)).max(0.0);
+        out.y.push([actual * mu_act.sin(), -actual * mu_act.cos()]);
+        out.f_cmd.push(f);
+        out.mu_cmd.push(mu_cmd);
+    }
+    out
+}

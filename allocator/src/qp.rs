@@ -1,0 +1,210 @@
+//! The second-order-cone allocation problem in Clarabel's form, and the reusable solver.
+//!
+//! Variables `z = y / s` (forces in units of `s = max f_max`, column order of T), objective
+//! scaled by `c` so the largest diagonal of the Hessian is 1: equilibration is off (it would
+//! forbid nothing but costs time every call), so this fixed scaling keeps the problem well
+//! conditioned instead.
+//!
+//! Rows of `A z + s_slack = b` (in Clarabel's cone order):
+//! - zero cone, one row per stuck propeller k at angle mu: `cos(mu) H_k + sin(mu) V_k = 0`
+//!   (the force is parallel to `d = (sin mu, -cos mu)`);
+//! - nonnegative cone, one row per stuck propeller: `d . y_k >= 0` (on the half-line, not the
+//!   opposite one);
+//! - one 3-row second-order cone per propeller: `(r_k, H_k, V_k)`, i.e. `|y_k| <= r_k` with
+//!   `r_k = (1 - e_k)(f_max_k + df_k)^+` (the convex upper bound of the actual thrust).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, SupportedConeT};
+
+use crate::{AllocError, Health, Settings};
+
+/// One instance of the allocation SOCP in Clarabel's data format (scaled as described in the
+/// module docs); see [`crate::Allocator::qp_problem`].
+#[derive(Clone, Debug)]
+pub struct QpProblem {
+    /// Upper triangle of the scaled Hessian `c s^2 (T_a' W T_a + (eps + lambda) I)`.
+    pub P: CscMatrix<f64>,
+    /// Scaled linear term `-c s (T_a' W F + lambda y_prev)`.
+    pub q: Vec<f64>,
+    /// Constraint matrix (stuck rows, then one 3-row block per propeller).
+    pub A: CscMatrix<f64>,
+    /// Constraint right-hand side.
+    pub b: Vec<f64>,
+    /// Cones, in row order.
+    pub cones: Vec<SupportedConeT<f64>>,
+    /// Force unit s, N: the forces are `y = s x` for Clarabel's solution `x`.
+    pub force_scale: f64,
+}
+
+/// Tuned Clarabel settings for the small, repeatedly updated allocation problem: no presolve
+/// and no zero dropping (both would forbid in-place updates), no equilibration and no iterative
+/// refinement (the problem is pre-scaled; both cost time on every call), quiet.
+pub(crate) fn tuned_settings(s: &Settings) -> DefaultSettings<f64> {
+    let mut b = DefaultSettingsBuilder::default();
+    b.verbose(false)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .equilibrate_enable(false)
+        .iterative_refinement_enable(false)
+        .max_iter(s.max_iter)
+        .tol_gap_abs(s.tolerance)
+        .tol_gap_rel(s.tolerance)
+        .tol_feas(s.tolerance)
+        .direct_solve_method("qdldl".to_string());
+    // The builder only fails on missing fields, and every field has a default.
+    b.build().unwrap_or_default()
+}
+
+/// Upper-triangular sparsity pattern of `T' W T + d I`: entry (j, k), j <= k, is structurally
+/// nonzero when j = k or columns j and k of T share a nonzero row. Fixed for the life of the
+/// allocator (T is fixed and W only rescales rows), listed in CSC order.
+pub(crate) fn hessian_pattern(t: &nalgebra::DMatrix<f64>) -> Vec<(usize, usize)> {
+    let nv = t.ncols();
+    let mut pattern = Vec::new();
+    for k in 0..nv {
+        for j in 0..=k {
+            let shared = (0..t.nrows()).any(|r| t[(r, j)] != 0.0 && t[(r, k)] != 0.0);
+            if j == k || shared {
+                pattern.push((j, k));
+            }
+        }
+    }
+    pattern
+}
+
+/// CSC matrix of the upper triangle with the given pattern and values.
+pub(crate) fn hessian_csc(nv: usize, pattern: &[(usize, usize)], vals: &[f64]) -> CscMatrix<f64> {
+    let mut colptr = vec![0usize; nv + 1];
+    for &(_, k) in pattern {
+        colptr[k + 1] += 1;
+    }
+    for k in 0..nv {
+        colptr[k + 1] += colptr[k];
+    }
+    let rowval = pattern.iter().map(|&(j, _)| j).collect();
+    CscMatrix::new(nv, nv, colptr, rowval, vals.to_vec())
+}
+
+/// Which propellers are stuck: the one thing that changes the constraint structure.
+pub(crate) fn stuck_mask(health: &[Health]) -> Vec<bool> {
+    health.iter().map(|h| h.stuck.is_some()).collect()
+}
+
+/// Constraint matrix values in CSC order for the structure of `stuck`, with the current angles.
+/// Column H_k: [zero row, nonneg row if stuck], SOC row 3k+1; column V_k likewise, SOC row 3k+2.
+pub(crate) fn constraint_values(health: &[Health], out: &mut Vec<f64>) {
+    out.clear();
+    for part in 0..2 {
+        for h in health {
+            if let Some(mu) = h.stuck {
+                let (sin, cos) = mu.sin_cos();
+                if part == 0 {
+                    out.extend_from_slice(&[cos, -sin]);
+                } else {
+                    out.extend_from_slice(&[sin, cos]);
+                }
+            }
+            out.push(-1.0);
+        }
+    }
+}
+
+/// Constraint matrix (structure from `health`'s stuck set) and its cones.
+pub(crate) fn constraint_matrix(health: &[Health]) -> (CscMatrix<f64>, Vec<SupportedConeT<f64>>) {
+    let n = health.len();
+    let mask = stuck_mask(health);
+    let n_s = mask.iter().filter(|s| **s).count();
+    let m = 2 * n_s + 3 * n;
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    for part in 0..2 {
+        let mut k = 0;
+        for (i, &stuck) in mask.iter().enumerate() {
+            if stuck {
+                rowval.extend_from_slice(&[k, n_s + k]);
+                k += 1;
+            }
+            rowval.push(2 * n_s + 3 * i + 1 + part);
+            colptr.push(rowval.len());
+        }
+    }
+    let mut vals = Vec::new();
+    constraint_values(health, &mut vals);
+    let a = CscMatrix::new(m, 2 * n, colptr, rowval, vals);
+    let mut cones = Vec::with_capacity(n + 2);
+    if n_s > 0 {
+        cones.push(SupportedConeT::ZeroConeT(n_s));
+        cones.push(SupportedConeT::NonnegativeConeT(n_s));
+    }
+    cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
+    (a, cones)
+}
+
+/// Right-hand side: zeros for the stuck rows, `(r_k / s, 0, 0)` per propeller. A dead
+/// propeller gets radius `f_max / s` instead of 0 (a zero-radius cone has no interior, which
+/// interior-point methods handle badly); its columns are decoupled from the objective, so its
+/// optimum is 0 anyway and the allocator sets it to exactly 0 afterwards.
+pub(crate) fn constraint_rhs(
+    health: &[Health],
+    f_max: &[f64],
+    dead: &[bool],
+    scale: f64,
+    out: &mut Vec<f64>,
+) {
+    let n_s = health.iter().filter(|h| h.stuck.is_some()).count();
+    out.clear();
+    out.resize(2 * n_s, 0.0);
+    for (i, h) in health.iter().enumerate() {
+        let r = if dead[i] {
+            f_max[i]
+        } else {
+            h.capacity(f_max[i])
+        };
+        out.extend_from_slice(&[r / scale, 0.0, 0.0]);
+    }
+}
+
+/// A Clarabel solver kept across calls, with the structure it was built for.
+pub(crate) struct QpSolver {
+    pub solver: DefaultSolver<f64>,
+    pub stuck: Vec<bool>,
+    /// Version of the Hessian values loaded in the solver.
+    pub p_version: u64,
+}
+
+impl QpSolver {
+    /// Build a solver for `problem` (its structure is `stuck`).
+    pub fn new(
+        problem: &QpProblem,
+        stuck: Vec<bool>,
+        p_version: u64,
+        settings: DefaultSettings<f64>,
+    ) -> Result<Self, AllocError> {
+        let solver = DefaultSolver::new(
+            &problem.P,
+            &problem.q,
+            &problem.A,
+            &problem.b,
+            &problem.cones,
+            settings,
+        )
+        .map_err(|e| AllocError::Solver(e.to_string()))?;
+        Ok(Self {
+            solver,
+            stuck,
+            p_version,
+        })
+    }
+}
+
+/// Holds the reusable solver; cloning drops it, and the clone rebuilds it on its first `Qp`
+/// call (Clarabel's solver is not `Clone`; it keeps no warm-start state, so a rebuilt solver
+/// returns the same solution).
+#[derive(Default)]
+pub(crate) struct SolverSlot(pub Option<QpSolver>);
+
+impl Clone for SolverSlot {
+    fn clone(&self) -> Self {
+        Self(None)
+    }
+}
