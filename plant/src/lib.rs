@@ -8,6 +8,23 @@
 //!   the stepped plant with its actuators.
 //!
 //! Units are SI; angles in rad; the inertial z axis points down, so `mu = 0` pushes up.
+//!
+//! ```
+//! use std::f64::consts::FRAC_PI_2;
+//! use plant::{Aerostat, Command, Faults, Params, PropellerFault, State};
+//!
+//! let mut plant = Aerostat::new(Params::default(), State::default())?;
+//! // Fig. 3: all propellers at 20 N pointing along +-x; propeller 1 gives 10 N too much.
+//! let cmd = Command { f: [20.0; 4], mu: [FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2] };
+//! let mut faults = Faults::default();
+//! faults[0] = PropellerFault::thrust_offset(10.0);
+//! let act = plant.step(&cmd, &faults, &[0.0; 3], 0.01)?;
+//! // Eq (5) through T: dFx = sqrt2/2 * 10, dMpsi = -Rp * 10.
+//! assert!((act.fault_forces[0] - 7.0710678).abs() < 1e-6);
+//! assert!((act.fault_forces[3] + 28.1).abs() < 1e-9);
+//! assert!(plant.state().nu[0] > 0.0);
+//! # Ok::<(), plant::PlantError>(())
+//! ```
 
 pub mod aerostat;
 pub mod dynamics;

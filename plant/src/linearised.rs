@@ -105,3 +105,14 @@ pub fn offset_forces(
         [out[4], out[5], out[6], out[7]],
     )
 }
+
+/// The paper's fault indirect forces for a general fault of one propeller: eq (13) when
+/// `fault.stuck`, eq (11) otherwise. Both reduce to the single-fault forms (eq 5-8) when only
+/// one fault is present.
+pub fn fault(f: f64, mu: f64, fault: &crate::PropellerFault) -> (f64, f64) {
+    if fault.stuck {
+        combined_stuck(f, mu, fault.df, fault.e, fault.mu_stuck)
+    } else {
+        combined_not_stuck(f, mu, fault.df, fault.dmu, fault.e)
+    }
+}

@@ -209,3 +209,33 @@ fn faults_on_all_propellers_act_independently() {
         TOL,
     );
 }
+
+#[test]
+fn general_linearised_form_reduces_to_the_single_ones() {
+    // Eq 11 with only df, only dmu or only e is eq 5, 6 or 8; eq 13 with df = e = 0 is eq 7;
+    // a healthy propeller has no fault force.
+    let (f, mu) = (12.0, 0.7);
+    let pairs = [
+        (
+            PropellerFault::thrust_offset(3.0),
+            linearised::thrust_offset(f, mu, 3.0),
+        ),
+        (
+            PropellerFault::angle_offset(0.2),
+            linearised::angle_offset(f, mu, 0.2),
+        ),
+        (
+            PropellerFault::angle_stuck(-1.0),
+            linearised::angle_stuck(f, mu, -1.0),
+        ),
+        (
+            PropellerFault::efficiency_loss(0.3),
+            linearised::efficiency_loss(f, mu, 0.3),
+        ),
+        (PropellerFault::default(), (0.0, 0.0)),
+    ];
+    for (fault, (h, v)) in pairs {
+        let (gh, gv) = linearised::fault(f, mu, &fault);
+        assert!((gh - h).abs() < TOL && (gv - v).abs() < TOL, "{fault:?}");
+    }
+}
