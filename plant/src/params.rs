@@ -42,8 +42,11 @@ pub const DEFAULT_CF_SKIN: f64 = 0.005;
 /// Yaw rate, rad/s, at which the linear and quadratic yaw damping torques are equal (the
 /// choice behind `c_r1`, see [`Params::default`]).
 pub const DEFAULT_YAW_CROSSOVER_RATE: f64 = 0.1;
-/// Internal RK4 step, s (DESIGN.md: 1 ms, well below the fastest time constant of the model:
-/// the yaw axis with `Iz` = 34.6 kg m^2 under the largest torque `4 Rp f_max` = 225 N m).
+/// Internal RK4 step, s (DESIGN.md: 1 ms). The fastest time constants of the model are those
+/// of the drag: `(m + m11) / (rho Cd_h A_h |V|)` = 1.5 s at 10 m/s and
+/// `(Iz + m66) / (2 c_r2 |r|)` = 1.1 s at 3 rad/s, so 1 ms is a thousandth of them and the RK4
+/// error (of order `(h / tau)^4`) is far below the rounding of the inputs; it also divides the
+/// 10 ms communication step of the default experiment into ten whole sub-steps.
 pub const DEFAULT_H_INT: f64 = 1e-3;
 
 /// Hull diameter, m, estimated from the propeller arm: the four propellers sit on the rim of

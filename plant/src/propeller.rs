@@ -92,7 +92,7 @@ pub(crate) fn check_finite(field: &'static str, values: &[f64]) -> Result<(), Pl
 }
 
 /// What the four (possibly faulty) propellers actually do for one command.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Actuation {
     /// Actual thrust `(1 - e)(f + df)` (with `f + df` clamped at 0), N.
     pub f: [f64; 4],

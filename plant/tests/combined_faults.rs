@@ -239,3 +239,37 @@ fn general_linearised_form_reduces_to_the_single_ones() {
         assert!((gh - h).abs() < TOL && (gv - v).abs() < TOL, "{fault:?}");
     }
 }
+
+#[test]
+fn t_s_offsets_match_the_actuator_to_second_order() {
+    // Eq (16): F_T^f ~ T (S_f df + S_mu dmu). Per propeller the exact minus linear indirect
+    // force is df (sin(mu + d) - sin mu) + f (sin(mu + d) - sin mu - cos mu d) (and likewise
+    // for V), bounded by |df| |d| + f d^2 / 2; every entry of T is at most Rp = 2.81 in size,
+    // so each direct component errs by at most Rp * sum_i (|df_i| |d_i| + f_i d_i^2 / 2).
+    let f = [10.0, 12.0, 14.0, 16.0];
+    let mu = [0.3, 1.0, -2.0, 2.8];
+    let df = [0.5, -0.4, 0.3, -0.2];
+    let dmu = [0.01, -0.02, 0.015, 0.005];
+    let mut faults = Faults::default();
+    for i in 0..4 {
+        faults[i] = PropellerFault {
+            df: df[i],
+            dmu: dmu[i],
+            ..Default::default()
+        };
+    }
+    let p = Params::default();
+    let a = actuate(&Command { f, mu }, &faults, &p);
+    let (h, v) = linearised::offset_forces(&f, &mu, &df, &dmu);
+    let lin = plant::direct_forces(p.rp, &h, &v);
+    let bound: f64 = 2.81
+        * (0..4)
+            .map(|i| df[i].abs() * dmu[i].abs() + f[i] * dmu[i] * dmu[i] / 2.0)
+            .sum::<f64>();
+    for (j, (exact, linear)) in a.fault_forces.iter().zip(&lin).enumerate() {
+        let err = (exact - linear).abs();
+        assert!(err <= bound, "component {j}: {err} > {bound}");
+    }
+    // And the linear part is not negligible, so the comparison is meaningful.
+    assert!(lin.iter().map(|x| x.abs()).fold(0.0, f64::max) > 20.0 * bound);
+}
