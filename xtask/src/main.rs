@@ -1,8 +1,14 @@
 //! Project automation (`cargo xtask <task>`), one subcommand per task so that the README,
 //! CI and developers run the very same steps.
 //!
-//! - `cargo xtask test`: every test of the workspace (Rust tests, then the Python harness
-//!   when there is one).
+//! - `cargo xtask test`: every test of the workspace: Rust tests and doc tests, then the FMUs
+//!   are built, the Rust importer test runs against them, and the Python harness (`pytest
+//!   tests/` in `.venv`, created if missing).
+//! - `cargo xtask fmu`: builds the release library and writes `<target>/fmu/<Model>.fmu` for
+//!   every model, with the modelDescription generated from the model's Rust table (also
+//!   written to `modelDescription/<Model>.xml`, the committed copy).
+//! - `cargo xtask bench-fmu`: doStep throughput and real-time factor through the Rust importer
+//!   and fmpy (not a test).
 //! - `cargo xtask demo`: the main job: builds what it needs and writes its results to `out/`.
 
 use std::env;
@@ -17,6 +23,8 @@ fn main() -> ExitCode {
     let task = args.first().map(String::as_str).unwrap_or("help");
     let result = match task {
         "test" => test(),
+        "fmu" => fmu().map(|_| ()),
+        "bench-fmu" => bench_fmu(),
         "demo" => demo(),
         "help" | "--help" | "-h" => {
             print_help();
@@ -37,8 +45,10 @@ fn print_help() {
     println!(
         "cargo xtask <task>\n\n\
          tasks:\n  \
-         test   run every test of the workspace\n  \
-         demo   run the main job, writing results to out/\n"
+         test       run every test of the workspace\n  \
+         fmu        build target/fmu/<Model>.fmu for every model\n  \
+         bench-fmu  doStep throughput through the Rust importer and fmpy\n  \
+         demo       run the main job, writing results to out/\n"
     );
 }
 
@@ -73,6 +83,178 @@ fn run(cmd: &mut Command) -> Result<(), String> {
 fn test() -> Result<(), String> {
     run(cargo().args(["test", "--workspace", "--all-targets"]))?;
     run(cargo().args(["test", "--workspace", "--doc"]))?;
+    let built = fmu()?;
+    // The Rust importer test (`fmi` crate) needs the built FMU, so it is ignored in the
+    // workspace run above and run here, where FMU_DIR is set (it fails without it).
+    run(cargo()
+        .args([
+            "test",
+            "-p",
+            "fmu",
+            "--test",
+            "import_fmi",
+            "--",
+            "--ignored",
+        ])
+        .env("FMU_DIR", &built.fmu_dir))?;
+    let python = venv_python()?;
+    run(Command::new(python)
+        .args(["-m", "pytest", "-q", "tests/"])
+        .current_dir(root())
+        .env("FMU_DIR", &built.fmu_dir)
+        .env("PLANT_TRAJECTORY", &built.plant_trajectory))?;
+    Ok(())
+}
+
+/// What `cargo xtask fmu` built.
+struct Built {
+    /// Folder holding `<Model>.fmu`.
+    fmu_dir: PathBuf,
+    /// The `plant_trajectory` example (the plant's reference trajectory for the harness).
+    plant_trajectory: PathBuf,
+}
+
+/// The cargo target directory (CARGO_TARGET_DIR if set, else what cargo metadata says).
+fn target_dir() -> Result<PathBuf, String> {
+    let out = cargo()
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .output()
+        .map_err(|e| format!("cannot run cargo metadata: {e}"))?;
+    if !out.status.success() {
+        return Err("cargo metadata failed".into());
+    }
+    let meta: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(|e| format!("cargo metadata: {e}"))?;
+    meta["target_directory"]
+        .as_str()
+        .map(PathBuf::from)
+        .ok_or_else(|| "cargo metadata has no target_directory".into())
+}
+
+/// Builds release artifacts of the fmu package, returning the paths of the given kinds
+/// (`cdylib`, `example`) as cargo reports them.
+fn build_release(args: &[&str], kind: &str) -> Result<PathBuf, String> {
+    let mut cmd = cargo();
+    cmd.args([
+        "build",
+        "--release",
+        "-p",
+        "fmu",
+        "--message-format=json-render-diagnostics",
+    ])
+    .args(args)
+    .stderr(std::process::Stdio::inherit());
+    eprintln!("xtask: running {cmd:?}");
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot run cargo build: {e}"))?;
+    if !out.status.success() {
+        return Err("cargo build of the fmu package failed".into());
+    }
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Ok(msg) = serde_json::from_str::<serde_json::Value>(line) else {
+            continue;
+        };
+        if msg["reason"] != "compiler-artifact" {
+            continue;
+        }
+        let kinds = msg["target"]["kind"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
+        if !kinds.iter().any(|k| k == kind) {
+            continue;
+        }
+        let path = if kind == "example" {
+            msg["executable"].as_str()
+        } else {
+            msg["filenames"].as_array().and_then(|f| {
+                f.iter()
+                    .filter_map(|x| x.as_str())
+                    .find(|p| p.ends_with(std::env::consts::DLL_SUFFIX))
+            })
+        };
+        if let Some(p) = path {
+            return Ok(PathBuf::from(p));
+        }
+    }
+    Err(format!("cargo build reported no {kind} artifact"))
+}
+
+/// The FMI 2.0 platform folder of this machine.
+fn platform_folder() -> Result<&'static str, String> {
+    match (env::consts::OS, env::consts::ARCH) {
+        ("linux", "x86_64" | "aarch64") => Ok("linux64"),
+        ("linux", "x86") => Ok("linux32"),
+        ("macos", _) => Ok("darwin64"),
+        ("windows", "x86_64") => Ok("win64"),
+        (os, arch) => Err(format!("no FMI 2.0 platform folder for {os}/{arch}")),
+    }
+}
+
+fn fmu() -> Result<Built, String> {
+    use std::io::Write as _;
+
+    let library = build_release(&["--lib"], "cdylib")?;
+    let plant_trajectory = build_release(&["--example", "plant_trajectory"], "example")?;
+    let binary =
+        std::fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let fmu_dir = target_dir()?.join("fmu");
+    std::fs::create_dir_all(&fmu_dir)
+        .map_err(|e| format!("cannot create {}: {e}", fmu_dir.display()))?;
+    let platform = platform_folder()?;
+    for entry in fmu::MODELS {
+        let desc = (entry.description)();
+        let id = desc.model_identifier;
+        let xml = desc.to_xml();
+        let committed = root().join("modelDescription").join(format!("{id}.xml"));
+        if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
+            std::fs::write(&committed, &xml)
+                .map_err(|e| format!("cannot write {}: {e}", committed.display()))?;
+            eprintln!("xtask: updated {} (commit it)", committed.display());
+        }
+        let path = fmu_dir.join(format!("{id}.fmu"));
+        let file = std::fs::File::create(&path)
+            .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        let lib_name = format!("binaries/{platform}/{id}{}", env::consts::DLL_SUFFIX);
+        for (name, bytes) in [
+            ("modelDescription.xml".to_owned(), xml.as_bytes()),
+            (lib_name, binary.as_slice()),
+        ] {
+            zip.start_file(name.as_str(), options)
+                .and_then(|()| zip.write_all(bytes).map_err(Into::into))
+                .map_err(|e| format!("cannot write {name} into {}: {e}", path.display()))?;
+        }
+        zip.finish()
+            .map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
+        eprintln!("xtask: wrote {}", path.display());
+    }
+    Ok(Built {
+        fmu_dir,
+        plant_trajectory,
+    })
+}
+
+fn bench_fmu() -> Result<(), String> {
+    let built = fmu()?;
+    run(cargo()
+        .args([
+            "run",
+            "--release",
+            "-p",
+            "fmu",
+            "--example",
+            "bench_import",
+            "--",
+        ])
+        .arg(built.fmu_dir.join("Aerostat.fmu")))?;
+    let python = venv_python()?;
+    run(Command::new(python)
+        .arg(root().join("tests").join("bench_fmpy.py"))
+        .arg(built.fmu_dir.join("Aerostat.fmu")))?;
     Ok(())
 }
 
@@ -83,7 +265,15 @@ fn demo() -> Result<(), String> {
     let file = std::fs::File::create(&report)
         .map_err(|e| format!("cannot create {}: {e}", report.display()))?;
     run(cargo()
-        .args(["run", "--release", "--quiet", "-p", "plant", "--example", "fault_forces"])
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "plant",
+            "--example",
+            "fault_forces",
+        ])
         .stdout(file))?;
     let text = std::fs::read_to_string(&report).map_err(|e| e.to_string())?;
     print!("{text}");
@@ -92,7 +282,6 @@ fn demo() -> Result<(), String> {
 }
 
 /// The project's Python venv (`.venv/`), created with the test and demo packages if missing.
-#[allow(dead_code)] // used by the Python harness tasks as they land
 fn venv_python() -> Result<PathBuf, String> {
     let venv = root().join(".venv");
     let python = venv.join("bin").join("python");
