@@ -4,6 +4,7 @@ use clarabel::solver::{IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::kkt::{self, Kind};
 use crate::qp::{
     constraint_matrix, constraint_rhs, constraint_values, hessian_csc, hessian_pattern, stuck_mask,
     tuned_settings, QpProblem, QpSolver, SolverSlot,
@@ -58,6 +59,8 @@ struct Cache {
     gain_f: DMatrix<f64>,
     /// `lambda P_u^-1`.
     gain_prev: DMatrix<f64>,
+    /// Unscaled Hessian `P_u = T_a' W T_a + (eps + lambda) I`.
+    p_u: DMatrix<f64>,
     /// Objective scale c.
     c: f64,
     /// Scaled Hessian values in pattern order.
@@ -263,10 +266,11 @@ impl Allocator {
         let pmax = (0..nv).map(|j| p[(j, j)]).fold(0.0, f64::max);
         let c = 1.0 / (self.scale * self.scale * pmax);
         let cs2 = c * self.scale * self.scale;
-        let p_vals = self.pattern.iter().map(|&(j, k)| cs2 * p[(j, k)]).collect();
+        let p_vals: Vec<f64> = self.pattern.iter().map(|&(j, k)| cs2 * p[(j, k)]).collect();
         self.cache = Some(Cache {
             dead: dead.to_vec(),
             taw,
+            p_u: p,
             gain_f,
             gain_prev,
             c,
@@ -340,17 +344,40 @@ impl Allocator {
         let mask = stuck_mask(health);
         let alive_stuck = mask.iter().zip(&dead).any(|(s, d)| *s && !*d);
 
-        if self.settings.shortcut && !alive_stuck {
+        let kinds: Vec<Kind> = (0..n)
+            .map(|i| match (dead[i], health[i].stuck) {
+                (true, _) => Kind::Dead,
+                (false, Some(mu)) => Kind::Ray {
+                    r: capacity[i],
+                    d: [mu.sin(), -mu.cos()],
+                },
+                (false, None) => Kind::Disk { r: capacity[i] },
+            })
+            .collect();
+        // Unscaled linear term q_u = -(T_a' W F + lambda y_prev).
+        let mut lin = &cache.taw * DVector::from_column_slice(demand);
+        if self.settings.smoothness > 0.0 {
+            lin += self.masked_prev(&dead) * self.settings.smoothness;
+        }
+        let q_u: Vec<f64> = lin.iter().map(|v| -v).collect();
+
+        if self.settings.shortcut {
             // Convex problem: a feasible unconstrained minimiser is the constrained optimum.
             let mut y = &cache.gain_f * DVector::from_column_slice(demand);
             if self.settings.smoothness > 0.0 {
                 y += &cache.gain_prev * self.masked_prev(&dead);
             }
-            let feasible = (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]);
-            if feasible {
-                let mut y = y.as_slice().to_vec();
-                zero_dead(&mut y, &dead);
+            let mut y = y.as_slice().to_vec();
+            zero_dead(&mut y, &dead);
+            if !alive_stuck && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]) {
                 return Ok((y, Status::Exact, 0, false));
+            }
+            // Otherwise guess the active set from the constraints the minimiser violates and
+            // prove (or refute) optimality through the KKT conditions.
+            let guess = kkt::guess(&kinds, &y, 0.0);
+            if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
+                let active = upper_active(&kinds, &y, SATURATION_TOL);
+                return Ok((y, Status::Exact, 0, active));
             }
         }
 
@@ -401,8 +428,16 @@ impl Allocator {
         }
         let mut y: Vec<f64> = sol.x.iter().map(|x| x * self.scale).collect();
         zero_dead(&mut y, &dead);
-        let active = (0..n)
-            .any(|i| !dead[i] && y[i].hypot(y[n + i]) >= (1.0 - SATURATION_TOL) * capacity[i]);
+        // Polish: Clarabel's active set, solved exactly and verified through the KKT
+        // conditions; this pins down the directions where the objective is nearly flat
+        // (only eps penalises them), which an interior-point tolerance does not.
+        let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL);
+        if let Some(cache) = &self.cache {
+            if let Some(polished) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
+                y = polished;
+            }
+        }
+        let active = upper_active(&kinds, &y, SATURATION_TOL);
         Ok((y, Status::Solved, iterations, active))
     }
 
@@ -489,6 +524,15 @@ impl Allocator {
             iterations,
         })
     }
+}
+
+/// A Clarabel solution within this fraction of a thrust limit is taken as on it, for the
+/// polishing guess (the guess is verified, so a wrong one only costs the polish).
+const POLISH_ACTIVE_TOL: f64 = 1e-4;
+
+/// Whether some propeller is at (within `tol` of) its upper thrust limit.
+fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {
+    kkt::guess(kinds, y, tol).contains(&kkt::Act::Upper)
 }
 
 /// Set the forces of dead propellers to exactly 0.

@@ -17,6 +17,7 @@
 mod allocator;
 mod command;
 mod error;
+mod kkt;
 mod qp;
 mod settings;
 

@@ -8,11 +8,14 @@ pub const DEFAULT_F_MAX: f64 = 20.0;
 
 /// Default effort weight eps, 1/N^2 relative to the axis weights.
 ///
-/// Why 1e-6: it makes the Hessian `T' W T + eps I` positive definite, so the minimiser is unique
+/// Why 1e-4: it makes the Hessian `T' W T + eps I` positive definite, so the minimiser is unique
 /// even though the paper's T (4 x 8) has a four-dimensional null space, while it moves the
 /// unconstrained solution away from the minimum-norm pinv solution by only about
-/// eps / sigma_min^2 relative (sigma_min^2 = 2 for the paper's T), i.e. 5e-7.
-pub const DEFAULT_EFFORT: f64 = 1e-6;
+/// eps / sigma_min^2 relative (sigma_min^2 = 2 for the paper's T), i.e. 5e-5 (1 mN at 20 N).
+/// Smaller values leave the thrust split along the null space nearly unpenalised: the Hessian's
+/// condition number grows as 1/eps (3e5 here) and an interior-point solution spreads along
+/// that flat valley by up to newtons at 1e-6 (measured), so the split would jitter between calls.
+pub const DEFAULT_EFFORT: f64 = 1e-4;
 
 /// Default solver tolerance (Clarabel gap and feasibility tolerances, on the scaled problem
 /// whose objective Hessian has unit largest diagonal and whose forces are in units of

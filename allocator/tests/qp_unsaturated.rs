@@ -3,8 +3,10 @@
 //! Derivation of the tolerance: with no active constraint the Qp minimiser is
 //! y = (T'T + eps I)^-1 T' F = T'(T T' + eps I)^-1 F, which differs from pinv(T) F = T'(T T')^-1 F
 //! by at most eps / sigma_min^2 relative; for the paper's T sigma_min^2 = 2 (rows of squared
-//! norm 2, 2, 4, 4 Rp^2) and eps = 1e-6, so 5e-7 relative, i.e. < 1e-5 N for |y| <= 20 N.
-//! The solver path adds Clarabel's tolerance 1e-7 on forces scaled by 20 N.
+//! norm 2, 2, 4, 4 Rp^2) and the default eps = 1e-4, so 5e-5 relative. With |F| <= 50 here,
+//! |pinv(T) F| <= 50 / sqrt(2) < 36 N, so the difference is below 5e-5 * 36 = 1.8e-3 N; the
+//! tests use 2e-3 N. The same bound holds for the achieved force (|T(y_qp - y_pinv)| <=
+//! eps/sigma_min^2 |F| = 2.5e-3 N) and the error. The solver path is polished to the same point.
 
 mod common;
 
@@ -29,12 +31,12 @@ fn exact_shortcut_reproduces_pinv() {
         assert_eq!(q.status, Status::Exact, "demand {f:?}");
         assert!(!q.saturated);
         for i in 0..4 {
-            assert_abs_diff_eq!(q.f_cmd[i], p.f_cmd[i], epsilon = 1e-5);
+            assert_abs_diff_eq!(q.f_cmd[i], p.f_cmd[i], epsilon = 2e-3);
             for k in 0..2 {
-                assert_abs_diff_eq!(q.y[i][k], p.y[i][k], epsilon = 1e-5);
+                assert_abs_diff_eq!(q.y[i][k], p.y[i][k], epsilon = 2e-3);
             }
         }
-        assert!(q.error < 1e-4, "demand {f:?}: error {}", q.error);
+        assert!(q.error < 2.5e-3, "demand {f:?}: error {}", q.error);
     }
 }
 
@@ -47,8 +49,13 @@ fn clarabel_path_reproduces_pinv() {
         let q = a.allocate(Mode::Qp, &f, &healthy()).unwrap();
         assert_eq!(q.status, Status::Solved, "demand {f:?}");
         assert!(q.iterations > 0);
+        for i in 0..4 {
+            for k in 0..2 {
+                assert_abs_diff_eq!(q.y[i][k], p.y[i][k], epsilon = 2e-3);
+            }
+        }
         for (x, y) in q.achieved.iter().zip(&p.achieved) {
-            assert_abs_diff_eq!(x, y, epsilon = 1e-4);
+            assert_abs_diff_eq!(x, y, epsilon = 2.5e-3);
         }
     }
 }

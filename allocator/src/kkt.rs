@@ -1,0 +1,336 @@
+//! Exact solution of the allocation problem by an active-set method on its optimality (KKT)
+//! conditions, used before Clarabel (a shortcut) and after it (to polish its solution).
+//!
+//! Problem, per propeller i: a dead one is fixed at y_i = 0; a stuck one is y_i = t_i d_i with
+//! d_i = (sin mu_i, -cos mu_i) and 0 <= t_i <= r_i; any other satisfies |y_i| <= r_i. Objective
+//! `1/2 y' P y + q' y` with P positive definite. The problem is convex and, with every r_i > 0,
+//! strictly feasible (Slater), so a point that satisfies the KKT conditions is the optimum:
+//! - stationarity `P y + q + sum_i nu_i y_i (on block i) +- rho_i d_i = 0` on the free
+//!   coordinates (an active disk contributes `nu_i y_i`, an active bound of t_i `+- rho_i`);
+//! - primal feasibility; multipliers nu_i, rho_i >= 0; complementarity (a multiplier is nonzero
+//!   only on an active constraint).
+//!
+//! For a fixed guess of the active set, the disk multipliers solve the secular equations
+//! `1 / |y_i(nu)| = 1 / r_i` with `y(nu) = -(P + D(nu))^-1 (q + ...)`, by Newton's method (the
+//! reciprocal form is nearly linear in nu, as in trust-region solvers). The guess is then
+//! corrected (add the most violated constraint, or release the most negative multiplier) a
+//! bounded number of times; if that does not settle, the caller uses Clarabel.
+
+use nalgebra::{DMatrix, DVector};
+
+/// What a propeller may do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Kind {
+    /// Fixed at zero force.
+    Dead,
+    /// Any force in the disk of radius r.
+    Disk { r: f64 },
+    /// Force t d with 0 <= t <= r, d = (sin mu, -cos mu).
+    Ray { r: f64, d: [f64; 2] },
+}
+
+/// Activity of one propeller's constraint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Act {
+    Inactive,
+    /// On the circle |y| = r (disk) or at t = r (ray).
+    Upper,
+    /// At t = 0 (ray only).
+    Lower,
+}
+
+/// Relative tolerance of the KKT checks: stationarity residual, feasibility, multiplier sign.
+/// Far above rounding (1e-16 times the condition number of P, about 1e7 here) and far below
+/// anything physical (1e-9 of 20 N is 20 nN).
+const KKT_TOL: f64 = 1e-9;
+
+/// Convergence of the secular equations: |r_i / |y_i| - 1| below this. The reduced Hessian
+/// has a condition number up to about 1e6 (eigenvalues from eps to |T|^2), so y is
+/// computed to about 1e-10 relative; a tighter test would chase rounding noise.
+const NEWTON_TOL: f64 = 1e-10;
+
+/// Newton steps for the multipliers of one active-set guess.
+const NEWTON_STEPS: usize = 60;
+
+/// Solve exactly, starting from the activity guess `guess` (see [`guess`]).
+/// Returns y (2n, column order of T) if the KKT conditions are verified.
+pub(crate) fn solve(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    kinds: &[Kind],
+    guess: &[Act],
+) -> Option<Vec<f64>> {
+    let n = kinds.len();
+    let mut act = guess.to_vec();
+    // A bound on the number of active-set corrections: each propeller can enter and leave.
+    for _ in 0..(3 * n + 3) {
+        let sol = solve_active(p, q, kinds, &act)?;
+        match check(p, q, kinds, &act, &sol) {
+            Verdict::Optimal => return Some(sol.y),
+            Verdict::Fail => return None,
+            Verdict::Add(i, a) | Verdict::Release(i, a) => act[i] = a,
+        }
+    }
+    None
+}
+
+/// Activity guess from a point y: a constraint is taken as active when y is within the
+/// fraction `tol` of its bound or beyond it.
+pub(crate) fn guess(kinds: &[Kind], y: &[f64], tol: f64) -> Vec<Act> {
+    let n = kinds.len();
+    kinds
+        .iter()
+        .enumerate()
+        .map(|(i, k)| match *k {
+            Kind::Dead => Act::Inactive,
+            Kind::Disk { r } if y[i].hypot(y[n + i]) >= (1.0 - tol) * r => Act::Upper,
+            Kind::Disk { .. } => Act::Inactive,
+            Kind::Ray { r, d } => {
+                let t = y[i] * d[0] + y[n + i] * d[1];
+                if t >= (1.0 - tol) * r {
+                    Act::Upper
+                } else if t <= tol * r {
+                    Act::Lower
+                } else {
+                    Act::Inactive
+                }
+            }
+        })
+        .collect()
+}
+
+/// Result of one active-set guess.
+struct Point {
+    y: Vec<f64>,
+    /// Multiplier of each propeller's active disk constraint (0 otherwise).
+    nu: Vec<f64>,
+}
+
+enum Verdict {
+    Optimal,
+    Fail,
+    Add(usize, Act),
+    Release(usize, Act),
+}
+
+/// Coordinates of the reduced problem `y = B x + y0`.
+struct Layout {
+    /// Columns of B, each 2n long.
+    basis: Vec<Vec<f64>>,
+    /// The fixed part of y (rays at their upper bound).
+    y0: Vec<f64>,
+    /// (propeller, index of its first free variable).
+    first: Vec<(usize, usize)>,
+}
+
+/// Per propeller its free variables: disk, two (H, V); inactive ray, one (t); fixed (dead, ray
+/// at a bound), none.
+fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
+    let n = kinds.len();
+    let mut basis = Vec::new();
+    let mut y0 = vec![0.0; 2 * n];
+    let mut first = Vec::new();
+    for (i, k) in kinds.iter().enumerate() {
+        match (*k, act[i]) {
+            (Kind::Dead, _) => {}
+            (Kind::Disk { .. }, _) => {
+                first.push((i, basis.len()));
+                let mut h = vec![0.0; 2 * n];
+                h[i] = 1.0;
+                let mut v = vec![0.0; 2 * n];
+                v[n + i] = 1.0;
+                basis.push(h);
+                basis.push(v);
+            }
+            (Kind::Ray { d, .. }, Act::Inactive) => {
+                first.push((i, basis.len()));
+                let mut b = vec![0.0; 2 * n];
+                b[i] = d[0];
+                b[n + i] = d[1];
+                basis.push(b);
+            }
+            (Kind::Ray { r, d }, Act::Upper) => {
+                y0[i] = r * d[0];
+                y0[n + i] = r * d[1];
+            }
+            (Kind::Ray { .. }, Act::Lower) => {}
+        }
+    }
+    Layout { basis, y0, first }
+}
+
+/// Solve the equality-constrained problem of one active-set guess.
+fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Option<Point> {
+    let n = kinds.len();
+    let Layout { basis, y0, first } = layout(kinds, act);
+    let k = basis.len();
+    let b = DMatrix::from_fn(2 * n, k, |r, c| basis[c][r]);
+    let y0 = DVector::from_column_slice(&y0);
+    let qv = DVector::from_column_slice(q);
+    let h = b.transpose() * p * &b;
+    let g = b.transpose() * (p * &y0 + qv);
+    // Active disks: (propeller, reduced column of its H coordinate, radius).
+    let disks: Vec<(usize, usize, f64)> = first
+        .iter()
+        .filter_map(|&(i, c)| match (kinds[i], act[i]) {
+            (Kind::Disk { r }, Act::Upper) => Some((i, c, r)),
+            _ => None,
+        })
+        .collect();
+    let mut nu = vec![0.0; disks.len()];
+    let mut clamped = vec![false; disks.len()];
+    let mut x = DVector::zeros(k);
+    for step in 0..=NEWTON_STEPS {
+        let mut m = h.clone();
+        for (j, &(_, c, _)) in disks.iter().enumerate() {
+            m[(c, c)] += nu[j];
+            m[(c + 1, c + 1)] += nu[j];
+        }
+        let chol = m.cholesky()?;
+        x = chol.solve(&(-&g));
+        if disks.is_empty() {
+            break;
+        }
+        let norms: Vec<f64> = disks
+            .iter()
+            .map(|&(_, c, _)| x[c].hypot(x[c + 1]))
+            .collect();
+        if norms.contains(&0.0) {
+            return None;
+        }
+        let phi: Vec<f64> = disks
+            .iter()
+            .zip(&norms)
+            .map(|(&(_, _, r), &nrm)| 1.0 / nrm - 1.0 / r)
+            .collect();
+        let s = disks.len();
+        let converged = disks
+            .iter()
+            .zip(&phi)
+            .all(|(&(_, _, r), &f)| (f * r).abs() <= NEWTON_TOL);
+        if converged {
+            break;
+        }
+        if step == NEWTON_STEPS {
+            return None;
+        }
+        // J_ij = d(1/|x_i|)/d nu_j = (1/|x_i|^3) x_i' (M^-1 E_j x)_i.
+        let mut jac = DMatrix::zeros(s, s);
+        for (j, &(_, cj, _)) in disks.iter().enumerate() {
+            let mut e = DVector::zeros(k);
+            e[cj] = x[cj];
+            e[cj + 1] = x[cj + 1];
+            let v = chol.solve(&e);
+            for (i, &(_, ci, _)) in disks.iter().enumerate() {
+                jac[(i, j)] = (x[ci] * v[ci] + x[ci + 1] * v[ci + 1]) / norms[i].powi(3);
+            }
+        }
+        // A multiplier held at 0 whose propeller stays inside its disk belongs to an
+        // inactive constraint: stop, and let the checks release it.
+        if (0..s).any(|j| clamped[j] && phi[j] > 0.0) {
+            break;
+        }
+        let delta = jac
+            .lu()
+            .solve(&DVector::from_column_slice(&phi).map(|v| -v))?;
+        for (j, dn) in delta.iter().enumerate() {
+            clamped[j] = nu[j] + dn < 0.0;
+            nu[j] = (nu[j] + dn).max(0.0);
+        }
+    }
+    let y = &b * &x + y0;
+    let mut y = y.as_slice().to_vec();
+    let mut nu_full = vec![0.0; n];
+    for (j, &(i, _, r)) in disks.iter().enumerate() {
+        nu_full[i] = nu[j];
+        if nu[j] == 0.0 {
+            continue;
+        }
+        // Put the point on its circle exactly (a relative change below 1e-14).
+        let nrm = y[i].hypot(y[n + i]);
+        if nrm > 0.0 {
+            y[i] *= r / nrm;
+            y[n + i] *= r / nrm;
+        }
+    }
+    Some(Point { y, nu: nu_full })
+}
+
+/// Verify the KKT conditions at `pt`; otherwise say which constraint to add or release.
+fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -> Verdict {
+    let n = kinds.len();
+    let y = DVector::from_column_slice(&pt.y);
+    let grad = p * &y + DVector::from_column_slice(q);
+    // Scale of the gradient terms, for relative tests.
+    let scale = DVector::from_column_slice(q).amax() + (p * y.abs()).amax() + f64::MIN_POSITIVE;
+    let mut worst_violation: Option<(f64, usize, Act)> = None;
+    let mut worst_multiplier: Option<(f64, usize)> = None;
+    let mut stationary = true;
+    for (i, k) in kinds.iter().enumerate() {
+        let gi = [grad[i], grad[n + i]];
+        let yi = [pt.y[i], pt.y[n + i]];
+        match (*k, act[i]) {
+            (Kind::Dead, _) => {}
+            (Kind::Disk { r }, Act::Inactive) => {
+                let nrm = yi[0].hypot(yi[1]);
+                if nrm > r * (1.0 + KKT_TOL) {
+                    note_worst(&mut worst_violation, (nrm - r) / r, i, Act::Upper);
+                }
+                stationary &= gi[0].abs().max(gi[1].abs()) <= KKT_TOL * scale;
+            }
+            (Kind::Disk { .. }, _) => {
+                let nu = pt.nu[i];
+                if nu <= 0.0 {
+                    note_worst_mult(&mut worst_multiplier, 0.0, i);
+                }
+                let res = (gi[0] + nu * yi[0]).abs().max((gi[1] + nu * yi[1]).abs());
+                stationary &= res <= KKT_TOL * scale;
+            }
+            (Kind::Ray { r, d }, a) => {
+                let t = yi[0] * d[0] + yi[1] * d[1];
+                let gt = gi[0] * d[0] + gi[1] * d[1];
+                match a {
+                    Act::Inactive => {
+                        if t > r * (1.0 + KKT_TOL) {
+                            note_worst(&mut worst_violation, (t - r) / r, i, Act::Upper);
+                        } else if t < -KKT_TOL * r {
+                            note_worst(&mut worst_violation, -t / r, i, Act::Lower);
+                        }
+                        stationary &= gt.abs() <= KKT_TOL * scale;
+                    }
+                    // At t = r the multiplier is -gt; at t = 0 it is gt; both must be >= 0.
+                    Act::Upper if gt > KKT_TOL * scale => {
+                        note_worst_mult(&mut worst_multiplier, -gt, i)
+                    }
+                    Act::Lower if gt < -KKT_TOL * scale => {
+                        note_worst_mult(&mut worst_multiplier, gt, i)
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    if let Some((_, i, a)) = worst_violation {
+        return Verdict::Add(i, a);
+    }
+    if let Some((_, i)) = worst_multiplier {
+        return Verdict::Release(i, Act::Inactive);
+    }
+    if !stationary {
+        // Only an ill-conditioned reduced solve gets here: refuse rather than claim optimality.
+        return Verdict::Fail;
+    }
+    Verdict::Optimal
+}
+
+fn note_worst(slot: &mut Option<(f64, usize, Act)>, amount: f64, i: usize, a: Act) {
+    if slot.is_none_or(|(w, _, _)| amount > w) {
+        *slot = Some((amount, i, a));
+    }
+}
+
+fn note_worst_mult(slot: &mut Option<(f64, usize)>, value: f64, i: usize) {
+    if slot.is_none_or(|(w, _)| value < w) {
+        *slot = Some((value, i));
+    }
+}
