@@ -82,6 +82,7 @@ pub struct Allocator {
     cache: Option<Cache>,
     next_version: u64,
     solver: SolverSlot,
+    builds: u64,
     a_vals: Vec<f64>,
     b: Vec<f64>,
     q: Vec<f64>,
@@ -142,10 +143,17 @@ impl Allocator {
             cache: None,
             next_version: 0,
             solver: SolverSlot::default(),
+            builds: 0,
             a_vals: Vec::new(),
             b: Vec::new(),
             q: vec![0.0; 2 * n],
         })
+    }
+
+    /// How many times this allocator has built a Clarabel solver: once at the first solver
+    /// call, then only when the set of stuck propellers changes (or after a clone).
+    pub fn solver_builds(&self) -> u64 {
+        self.builds
     }
 
     /// The settings in force.
@@ -388,7 +396,10 @@ impl Allocator {
             self.solver.0 = None;
             let problem = self.problem(health);
             match QpSolver::new(&problem, mask, version, tuned_settings(&self.settings)) {
-                Ok(s) => self.solver.0 = Some(s),
+                Ok(s) => {
+                    self.solver.0 = Some(s);
+                    self.builds += 1;
+                }
                 Err(e) => {
                     return Ok(self.fallback(demand, health, &dead, &capacity, &e.to_string()))
                 }
