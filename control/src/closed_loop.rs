@@ -1,0 +1,192 @@
+//! The closed loop of Fig. 8: the plant with its faulty actuators and the controller sampled
+//! every `Ts`, and the paper's tracking scenario (section 4.2.3).
+
+use plant::{actuate, Actuation, Aerostat, Command, Faults, Params, PropellerFault, State};
+
+use crate::controller::{ControlOutput, Controller, ControllerSettings, KnownHealth, Measurement};
+use crate::error::ControlError;
+
+/// The paper's target `P_c(-20, -10, 30, 0)` (section 4.2.3): m, m, m (z down), rad.
+pub const PAPER_TARGET: [f64; 4] = [-20.0, -10.0, 30.0, 0.0];
+
+/// Duration of the paper's scenario, s (Fig. 9-13).
+pub const PAPER_DURATION: f64 = 200.0;
+
+/// The three-phase fault schedule of section 4.2.3: thrust offsets `df` (N) and angle offsets
+/// `dmu` (rad) that step at 50 s and 100 s.
+pub fn paper_faults(t: f64) -> Faults {
+    let (df, dmu) = if t < 50.0 {
+        ([3.0, 1.0, -5.0, -4.0], [0.0; 4])
+    } else if t < 100.0 {
+        ([0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2])
+    } else {
+        ([2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1])
+    };
+    std::array::from_fn(|i| PropellerFault {
+        df: df[i],
+        dmu: dmu[i],
+        ..PropellerFault::default()
+    })
+}
+
+/// What the controller is told of a fault set: its efficiency losses and stuck angles (the
+/// thrust offsets it estimates, the angle offsets it measures).
+pub fn known_health(faults: &Faults) -> [KnownHealth; plant::N_PROPELLERS] {
+    std::array::from_fn(|i| KnownHealth {
+        e: faults[i].e,
+        stuck: faults[i].stuck.then_some(faults[i].mu_stuck),
+    })
+}
+
+/// Plant and controller; the controller samples at multiples of `Ts` and its command is held
+/// in between (zero-order hold), whatever the communication step of [`ClosedLoop::advance`].
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    plant: Aerostat,
+    controller: Controller,
+    time: f64,
+    samples: u64,
+    command: Command,
+    actuation: Actuation,
+    wind: [f64; 3],
+    last: Option<ControlOutput>,
+}
+
+impl ClosedLoop {
+    /// A closed loop starting at rest-or-moving `initial`, time 0, zero commands.
+    pub fn new(
+        plant_params: Params,
+        initial: State,
+        settings: ControllerSettings,
+    ) -> Result<Self, ControlError> {
+        let plant = Aerostat::new(plant_params, initial)?;
+        let controller = Controller::new(settings)?;
+        let command = Command::default();
+        let actuation = actuate(&command, &Faults::default(), plant.params());
+        Ok(Self {
+            plant,
+            controller,
+            time: 0.0,
+            samples: 0,
+            command,
+            actuation,
+            wind: [0.0; 3],
+            last: None,
+        })
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &Aerostat {
+        &self.plant
+    }
+
+    /// The controller (to change its mode, compensation or weights between steps).
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// The command being held.
+    pub fn command(&self) -> &Command {
+        &self.command
+    }
+
+    /// The actuation of the last plant step.
+    pub fn actuation(&self) -> &Actuation {
+        &self.actuation
+    }
+
+    /// The last controller output (`None` before the first sample).
+    pub fn last_output(&self) -> Option<&ControlOutput> {
+        self.last.as_ref()
+    }
+
+    /// What the sensors read now: state, body accelerations under the actuation of the last
+    /// step, measured propeller angles.
+    pub fn measurement(&self) -> Measurement {
+        Measurement {
+            state: *self.plant.state(),
+            nu_dot: self.plant.acceleration(&self.actuation, &self.wind),
+            mu: self.actuation.mu,
+        }
+    }
+
+    /// Advance by `dt` (> 0) toward `setpoint` with `faults` and inertial `wind` held, the
+    /// controller sampling at every multiple of `Ts` that the interval reaches (including its
+    /// start). On error nothing has changed.
+    pub fn advance(
+        &mut self,
+        setpoint: &[f64; 4],
+        faults: &Faults,
+        wind: &[f64; 3],
+        dt: f64,
+    ) -> Result<(), ControlError> {
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(ControlError::Setting {
+                field: "dt",
+                value: dt,
+                reason: "a step must be finite and positive",
+            });
+        }
+        for (i, f) in faults.iter().enumerate() {
+            f.validate(i)?;
+        }
+        let mut work = self.clone();
+        work.run(setpoint, faults, wind, dt)?;
+        *self = work;
+        Ok(())
+    }
+
+    fn run(
+        &mut self,
+        setpoint: &[f64; 4],
+        faults: &Faults,
+        wind: &[f64; 3],
+        dt: f64,
+    ) -> Result<(), ControlError> {
+        let ts = self.controller.settings().ts;
+        let end = self.time + dt;
+        // Sample instants closer than this to the current time count as now (round-off of
+        // k * Ts against a sum of steps).
+        let slack = 1e-9 * ts;
+        let known = known_health(faults);
+        loop {
+            // Inputs set at a communication point act from that point on, so a sample due at
+            // the end of this step is taken at the start of the next one.
+            if self.time >= end - slack {
+                break;
+            }
+            let next_sample = self.samples as f64 * ts;
+            if next_sample <= self.time + slack {
+                let m = self.measurement();
+                let out = self.controller.step(setpoint, &m, &known)?;
+                self.command = out.command;
+                self.last = Some(out);
+                self.samples += 1;
+                continue;
+            }
+            // Snap to the sample grid when the step ends on it, so that one long step and many
+            // short ones take identical plant sub-steps.
+            let t_next = if next_sample <= end + slack {
+                next_sample
+            } else {
+                end
+            };
+            self.actuation = self
+                .plant
+                .step(&self.command, faults, wind, t_next - self.time)?;
+            self.wind = *wind;
+            self.time = t_next;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,23 @@
+//! Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al., 2022,
+//! section 4): the thrust-offset observer (eq 18-21), the PID tracking law (eq 22-23), fault
+//! compensation (eq 24) and one [`Controller::step`] that hands the demanded force to the
+//! [`allocator`].
+//!
+//! Maths names follow the paper (`M`, `T`, `S_f`, `P`, `D`, `U`, `F_des`), hence the
+//! `non_snake_case` allowance.
+#![allow(non_snake_case)]
+
+mod closed_loop;
+mod controller;
+mod error;
+mod observer;
+mod pid;
+
+pub use allocator::{Allocation, Mode, Status};
+pub use closed_loop::{known_health, paper_faults, ClosedLoop, PAPER_DURATION, PAPER_TARGET};
+pub use controller::{
+    Compensation, ControlOutput, Controller, ControllerSettings, KnownHealth, Measurement,
+};
+pub use error::ControlError;
+pub use observer::{Observer, ObserverSettings, ObserverUpdate, DEFAULT_P, DEFAULT_THRESHOLD};
+pub use pid::{body_force, Gains, Pid, YawMode, DEFAULT_YAW_RADIUS};
