@@ -352,6 +352,21 @@ impl Allocator {
         let mask = stuck_mask(health);
         let alive_stuck = mask.iter().zip(&dead).any(|(s, d)| *s && !*d);
 
+        let mut unconstrained = None;
+        if self.settings.shortcut {
+            // Convex problem: a feasible unconstrained minimiser is the constrained optimum.
+            let mut y = &cache.gain_f * DVector::from_column_slice(demand);
+            if self.settings.smoothness > 0.0 {
+                y += &cache.gain_prev * self.masked_prev(&dead);
+            }
+            let mut y = y.as_slice().to_vec();
+            zero_dead(&mut y, &dead);
+            if !alive_stuck && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]) {
+                return Ok((y, Status::Exact, 0, false));
+            }
+            unconstrained = Some(y);
+        }
+
         let kinds: Vec<Kind> = (0..n)
             .map(|i| match (dead[i], health[i].stuck) {
                 (true, _) => Kind::Dead,
@@ -369,19 +384,9 @@ impl Allocator {
         }
         let q_u: Vec<f64> = lin.iter().map(|v| -v).collect();
 
-        if self.settings.shortcut {
-            // Convex problem: a feasible unconstrained minimiser is the constrained optimum.
-            let mut y = &cache.gain_f * DVector::from_column_slice(demand);
-            if self.settings.smoothness > 0.0 {
-                y += &cache.gain_prev * self.masked_prev(&dead);
-            }
-            let mut y = y.as_slice().to_vec();
-            zero_dead(&mut y, &dead);
-            if !alive_stuck && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]) {
-                return Ok((y, Status::Exact, 0, false));
-            }
-            // Otherwise guess the active set from the constraints the minimiser violates and
-            // prove (or refute) optimality through the KKT conditions.
+        if let Some(y) = unconstrained {
+            // Guess the active set from the constraints the minimiser violates and prove (or
+            // refute) optimality through the KKT conditions.
             let guess = kkt::guess(&kinds, &y, 0.0);
             if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
                 let active = upper_active(&kinds, &y, SATURATION_TOL);
