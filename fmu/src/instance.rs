@@ -70,6 +70,9 @@ pub struct Refusal {
     pub status: Status,
     /// One sentence, logged prefixed with the function name.
     pub message: String,
+    /// Whether the instance enters the Error state (a failure of the model, not a refused
+    /// argument).
+    pub enters_error: bool,
 }
 
 impl Refusal {
@@ -78,6 +81,17 @@ impl Refusal {
         Self {
             status: Status::Error,
             message: message.into(),
+            enters_error: false,
+        }
+    }
+
+    /// A failure of the model itself (`fmi2Error`, and the instance enters the Error state,
+    /// from which `fmi2Reset` or `fmi2SetFMUstate` recover).
+    pub fn failure(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Error,
+            message: message.into(),
+            enters_error: true,
         }
     }
 
@@ -86,6 +100,7 @@ impl Refusal {
         Self {
             status: Status::Discard,
             message: message.into(),
+            enters_error: false,
         }
     }
 }
@@ -287,19 +302,20 @@ impl Instance {
         }
     }
 
-    /// Turns a call's result into its status, logging a refusal as `"<fn>: <sentence>"` and
-    /// moving to the Error state on `fmi2Error` (the standard's rule: after an error only reset,
-    /// restoring a saved state, reading and freeing remain).
+    /// Turns a call's result into its status, logging a refusal as `"<fn>: <sentence>"`.
+    ///
+    /// A refused call (illegal in this state, bad argument or value) changes nothing, so the
+    /// instance goes on as before, as in the Reference FMUs. A failure of the model
+    /// ([`Refusal::failure`]: invalid parameters at initialisation, a failed step) moves it to
+    /// the Error state, from which only reading, `fmi2Reset`, `fmi2SetFMUstate` and freeing
+    /// lead on.
     pub fn finish(&mut self, function: &str, result: FmiResult<()>) -> Status {
         match result {
             Ok(()) => Status::Ok,
             Err(r) => {
-                self.log(
-                    r.status,
-                    category_of(r.status),
-                    &format!("{function}: {}", r.message),
-                );
-                if r.status == Status::Error && self.state != MachineState::Fatal {
+                let text = format!("{function}: {}", r.message);
+                self.log(r.status, category_of(r.status), &text);
+                if r.enters_error && self.state != MachineState::Fatal {
                     self.state = MachineState::Error;
                 }
                 if r.status == Status::Fatal {
@@ -323,6 +339,7 @@ impl Instance {
             Err(Refusal {
                 status: Status::Fatal,
                 message: "The instance had a fatal error and can only be freed.".into(),
+                enters_error: false,
             })
         } else {
             Err(Refusal::error("Illegal call sequence."))
@@ -386,7 +403,7 @@ impl Instance {
         self.check(Call::ExitInitializationMode)?;
         self.model
             .initialize(&mut self.values)
-            .map_err(|e| Refusal::error(format!("{e}.")))?;
+            .map_err(|e| Refusal::failure(format!("{e}.")))?;
         self.dirty = false;
         self.state = MachineState::StepComplete;
         self.log(
@@ -630,7 +647,7 @@ impl Instance {
         }
         self.model
             .do_step(&mut self.values, current, step)
-            .map_err(|e| Refusal::error(format!("{e}.")))?;
+            .map_err(|e| Refusal::failure(format!("{e}.")))?;
         self.time = end;
         self.dirty = false;
         Ok(())
