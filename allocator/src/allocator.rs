@@ -15,9 +15,12 @@ use crate::{AllocError, Health, Mode, Settings};
 /// How an allocation was obtained.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Status {
-    /// `Qp`: the unconstrained minimiser is feasible, hence optimal (proven, no solver call).
+    /// `Qp`: optimal, proven by the optimality conditions without calling Clarabel: either the
+    /// unconstrained minimiser is feasible, or an active-set solution satisfies every KKT
+    /// condition (stationarity, feasibility, multiplier signs; relative tolerance 1e-9).
     Exact,
-    /// `Qp`: Clarabel reached `Solved`.
+    /// `Qp`: Clarabel reached `Solved` (then polished to the exact KKT point when Clarabel's
+    /// active set verifies, which pins the thrust split down beyond the solver tolerance).
     Solved,
     /// `Qp`: Clarabel did not reach `Solved`; the result is the pinv solution (dead propellers
     /// zeroed, stuck ones projected on their half-lines) scaled down uniformly until every
@@ -387,7 +390,7 @@ impl Allocator {
         if let Some(y) = unconstrained {
             // Guess the active set from the constraints the minimiser violates and prove (or
             // refute) optimality through the KKT conditions.
-            let guess = kkt::guess(&kinds, &y, 0.0);
+            let guess = kkt::guess(&kinds, &y, GUESS_UPPER, 0.0);
             if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
                 let active = upper_active(&kinds, &y, SATURATION_TOL);
                 return Ok((y, Status::Exact, 0, active));
@@ -447,7 +450,7 @@ impl Allocator {
         // Polish: Clarabel's active set, solved exactly and verified through the KKT
         // conditions; this pins down the directions where the objective is nearly flat
         // (only eps penalises them), which an interior-point tolerance does not.
-        let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL);
+        let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
         if let Some(cache) = &self.cache {
             if let Some(polished) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
                 y = polished;
@@ -542,13 +545,20 @@ impl Allocator {
     }
 }
 
+/// The shortcut guesses a thrust limit active when the unconstrained minimiser uses more than
+/// 1 - GUESS_UPPER of it (0.1: measured over 2000 random faulty demands, 0 to 0.5 change the
+/// mean time by under 5%): when some propellers saturate, the others take up their load and
+/// usually saturate too. A wrong guess is corrected by the active-set loop (and every answer is
+/// verified), so this only affects speed.
+const GUESS_UPPER: f64 = 0.1;
+
 /// A Clarabel solution within this fraction of a thrust limit is taken as on it, for the
 /// polishing guess (the guess is verified, so a wrong one only costs the polish).
 const POLISH_ACTIVE_TOL: f64 = 1e-4;
 
 /// Whether some propeller is at (within `tol` of) its upper thrust limit.
 fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {
-    kkt::guess(kinds, y, tol).contains(&kkt::Act::Upper)
+    kkt::guess(kinds, y, tol, 0.0).contains(&kkt::Act::Upper)
 }
 
 /// Set the forces of dead propellers to exactly 0.

@@ -74,22 +74,22 @@ pub(crate) fn solve(
     None
 }
 
-/// Activity guess from a point y: a constraint is taken as active when y is within the
-/// fraction `tol` of its bound or beyond it.
-pub(crate) fn guess(kinds: &[Kind], y: &[f64], tol: f64) -> Vec<Act> {
+/// Activity guess from a point y: an upper bound is taken as active when y is within the
+/// fraction `upper` of it or beyond; a ray's lower bound when t <= `lower` r.
+pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Vec<Act> {
     let n = kinds.len();
     kinds
         .iter()
         .enumerate()
         .map(|(i, k)| match *k {
             Kind::Dead => Act::Inactive,
-            Kind::Disk { r } if y[i].hypot(y[n + i]) >= (1.0 - tol) * r => Act::Upper,
+            Kind::Disk { r } if y[i].hypot(y[n + i]) >= (1.0 - upper) * r => Act::Upper,
             Kind::Disk { .. } => Act::Inactive,
             Kind::Ray { r, d } => {
                 let t = y[i] * d[0] + y[n + i] * d[1];
-                if t >= (1.0 - tol) * r {
+                if t >= (1.0 - upper) * r {
                     Act::Upper
-                } else if t <= tol * r {
+                } else if t <= lower * r {
                     Act::Lower
                 } else {
                     Act::Inactive
@@ -115,8 +115,8 @@ enum Verdict {
 
 /// Coordinates of the reduced problem `y = B x + y0`.
 struct Layout {
-    /// Columns of B, each 2n long.
-    basis: Vec<Vec<f64>>,
+    /// Columns of B, sparse: (row, value) pairs, at most two per column.
+    basis: Vec<Vec<(usize, f64)>>,
     /// The fixed part of y (rays at their upper bound).
     y0: Vec<f64>,
     /// (propeller, index of its first free variable).
@@ -135,19 +135,12 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
             (Kind::Dead, _) => {}
             (Kind::Disk { .. }, _) => {
                 first.push((i, basis.len()));
-                let mut h = vec![0.0; 2 * n];
-                h[i] = 1.0;
-                let mut v = vec![0.0; 2 * n];
-                v[n + i] = 1.0;
-                basis.push(h);
-                basis.push(v);
+                basis.push(vec![(i, 1.0)]);
+                basis.push(vec![(n + i, 1.0)]);
             }
             (Kind::Ray { d, .. }, Act::Inactive) => {
                 first.push((i, basis.len()));
-                let mut b = vec![0.0; 2 * n];
-                b[i] = d[0];
-                b[n + i] = d[1];
-                basis.push(b);
+                basis.push(vec![(i, d[0]), (n + i, d[1])]);
             }
             (Kind::Ray { r, d }, Act::Upper) => {
                 y0[i] = r * d[0];
@@ -159,16 +152,106 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
     Layout { basis, y0, first }
 }
 
+/// In-place Cholesky factorisation of the symmetric k x k row-major matrix `a` (the lower
+/// triangle is read and overwritten by L); false unless positive definite.
+fn cholesky(a: &mut [f64], k: usize) -> bool {
+    for j in 0..k {
+        let mut d = a[j * k + j];
+        for p in 0..j {
+            d -= a[j * k + p] * a[j * k + p];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * k + j] = d;
+        for i in j + 1..k {
+            let mut s = a[i * k + j];
+            for p in 0..j {
+                s -= a[i * k + p] * a[j * k + p];
+            }
+            a[i * k + j] = s / d;
+        }
+    }
+    true
+}
+
+/// Solve `L L' x = b` in place, with L from [`cholesky`].
+fn cholesky_solve(l: &[f64], k: usize, b: &mut [f64]) {
+    for i in 0..k {
+        let mut s = b[i];
+        for p in 0..i {
+            s -= l[i * k + p] * b[p];
+        }
+        b[i] = s / l[i * k + i];
+    }
+    for i in (0..k).rev() {
+        let mut s = b[i];
+        for p in i + 1..k {
+            s -= l[p * k + i] * b[p];
+        }
+        b[i] = s / l[i * k + i];
+    }
+}
+
+/// Solve the small dense system `a x = b` (row-major s x s) by Gaussian elimination with
+/// partial pivoting; None if singular.
+fn dense_solve(mut a: Vec<f64>, mut b: Vec<f64>, s: usize) -> Option<Vec<f64>> {
+    for c in 0..s {
+        let piv = (c..s).max_by(|&i, &j| a[i * s + c].abs().total_cmp(&a[j * s + c].abs()))?;
+        if a[piv * s + c] == 0.0 || !a[piv * s + c].is_finite() {
+            return None;
+        }
+        if piv != c {
+            for j in 0..s {
+                a.swap(c * s + j, piv * s + j);
+            }
+            b.swap(c, piv);
+        }
+        for i in c + 1..s {
+            let f = a[i * s + c] / a[c * s + c];
+            for j in c..s {
+                a[i * s + j] -= f * a[c * s + j];
+            }
+            b[i] -= f * b[c];
+        }
+    }
+    for c in (0..s).rev() {
+        let mut v = b[c];
+        for j in c + 1..s {
+            v -= a[c * s + j] * b[j];
+        }
+        b[c] = v / a[c * s + c];
+    }
+    Some(b)
+}
+
 /// Solve the equality-constrained problem of one active-set guess.
 fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Option<Point> {
     let n = kinds.len();
     let Layout { basis, y0, first } = layout(kinds, act);
     let k = basis.len();
-    let b = DMatrix::from_fn(2 * n, k, |r, c| basis[c][r]);
-    let y0 = DVector::from_column_slice(&y0);
-    let qv = DVector::from_column_slice(q);
-    let h = b.transpose() * p * &b;
-    let g = b.transpose() * (p * &y0 + qv);
+    // Reduced Hessian h = B' P B and gradient g = B' (P y0 + q).
+    let py0: Vec<f64> = (0..2 * n)
+        .map(|r| q[r] + (0..2 * n).map(|c| p[(r, c)] * y0[c]).sum::<f64>())
+        .collect();
+    let mut h = vec![0.0; k * k];
+    for (a, ca) in basis.iter().enumerate() {
+        for (b, cb) in basis.iter().enumerate() {
+            h[a * k + b] = ca
+                .iter()
+                .map(|&(ia, va)| {
+                    cb.iter()
+                        .map(|&(ib, vb)| va * vb * p[(ia, ib)])
+                        .sum::<f64>()
+                })
+                .sum();
+        }
+    }
+    let g: Vec<f64> = basis
+        .iter()
+        .map(|c| c.iter().map(|&(i, v)| v * py0[i]).sum())
+        .collect();
     // Active disks: (propeller, reduced column of its H coordinate, radius).
     let disks: Vec<(usize, usize, f64)> = first
         .iter()
@@ -177,18 +260,26 @@ fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Opt
             _ => None,
         })
         .collect();
-    let mut nu = vec![0.0; disks.len()];
-    let mut clamped = vec![false; disks.len()];
-    let mut x = DVector::zeros(k);
+    let s = disks.len();
+    let mut nu = vec![0.0; s];
+    let mut clamped = vec![false; s];
+    let mut x = vec![0.0; k];
+    let mut l = vec![0.0; k * k];
+    let mut e = vec![0.0; k];
     for step in 0..=NEWTON_STEPS {
-        let mut m = h.clone();
+        l.copy_from_slice(&h);
         for (j, &(_, c, _)) in disks.iter().enumerate() {
-            m[(c, c)] += nu[j];
-            m[(c + 1, c + 1)] += nu[j];
+            l[c * k + c] += nu[j];
+            l[(c + 1) * k + c + 1] += nu[j];
         }
-        let chol = m.cholesky()?;
-        x = chol.solve(&(-&g));
-        if disks.is_empty() {
+        if !cholesky(&mut l, k) {
+            return None;
+        }
+        for (xi, gi) in x.iter_mut().zip(&g) {
+            *xi = -gi;
+        }
+        cholesky_solve(&l, k, &mut x);
+        if s == 0 {
             break;
         }
         let norms: Vec<f64> = disks
@@ -203,7 +294,6 @@ fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Opt
             .zip(&norms)
             .map(|(&(_, _, r), &nrm)| 1.0 / nrm - 1.0 / r)
             .collect();
-        let s = disks.len();
         let converged = disks
             .iter()
             .zip(&phi)
@@ -214,39 +304,41 @@ fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Opt
         if step == NEWTON_STEPS {
             return None;
         }
-        // J_ij = d(1/|x_i|)/d nu_j = (1/|x_i|^3) x_i' (M^-1 E_j x)_i.
-        let mut jac = DMatrix::zeros(s, s);
-        for (j, &(_, cj, _)) in disks.iter().enumerate() {
-            let mut e = DVector::zeros(k);
-            e[cj] = x[cj];
-            e[cj + 1] = x[cj + 1];
-            let v = chol.solve(&e);
-            for (i, &(_, ci, _)) in disks.iter().enumerate() {
-                jac[(i, j)] = (x[ci] * v[ci] + x[ci + 1] * v[ci + 1]) / norms[i].powi(3);
-            }
-        }
         // A multiplier held at 0 whose propeller stays inside its disk belongs to an
         // inactive constraint: stop, and let the checks release it.
         if (0..s).any(|j| clamped[j] && phi[j] > 0.0) {
             break;
         }
-        let delta = jac
-            .lu()
-            .solve(&DVector::from_column_slice(&phi).map(|v| -v))?;
+        // J_ij = d(1/|x_i|)/d nu_j = (1/|x_i|^3) x_i' (M^-1 E_j x)_i.
+        let mut jac = vec![0.0; s * s];
+        for (j, &(_, cj, _)) in disks.iter().enumerate() {
+            e.iter_mut().for_each(|v| *v = 0.0);
+            e[cj] = x[cj];
+            e[cj + 1] = x[cj + 1];
+            cholesky_solve(&l, k, &mut e);
+            for (i, &(_, ci, _)) in disks.iter().enumerate() {
+                jac[i * s + j] = (x[ci] * e[ci] + x[ci + 1] * e[ci + 1]) / norms[i].powi(3);
+            }
+        }
+        let delta = dense_solve(jac, phi.iter().map(|v| -v).collect(), s)?;
         for (j, dn) in delta.iter().enumerate() {
             clamped[j] = nu[j] + dn < 0.0;
             nu[j] = (nu[j] + dn).max(0.0);
         }
     }
-    let y = &b * &x + y0;
-    let mut y = y.as_slice().to_vec();
+    let mut y = y0;
+    for (c, col) in basis.iter().enumerate() {
+        for &(i, v) in col {
+            y[i] += v * x[c];
+        }
+    }
     let mut nu_full = vec![0.0; n];
     for (j, &(i, _, r)) in disks.iter().enumerate() {
         nu_full[i] = nu[j];
         if nu[j] == 0.0 {
             continue;
         }
-        // Put the point on its circle exactly (a relative change below 1e-14).
+        // Put the point on its circle exactly (a relative change below 1e-10).
         let nrm = y[i].hypot(y[n + i]);
         if nrm > 0.0 {
             y[i] *= r / nrm;
