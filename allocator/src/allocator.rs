@@ -7,7 +7,7 @@ use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
 use crate::kkt::{self, Kind};
 use crate::qp::{
     constraint_matrix, constraint_rhs, constraint_values, hessian_csc, hessian_pattern, stuck_mask,
-    tuned_settings, QpProblem, QpSolver, SolverSlot,
+    QpProblem, QpSolver, SolverSlot,
 };
 use crate::settings::check_weights;
 use crate::{AllocError, Health, Mode, Settings};
@@ -403,7 +403,7 @@ impl Allocator {
         if rebuild {
             self.solver.0 = None;
             let problem = self.problem(health);
-            match QpSolver::new(&problem, mask, version, tuned_settings(&self.settings)) {
+            match QpSolver::new(&problem, mask, version, &self.settings) {
                 Ok(s) => {
                     self.solver.0 = Some(s);
                     self.builds += 1;
@@ -433,29 +433,48 @@ impl Allocator {
             }
             qs.p_version = version;
         }
+        // Stage 1, screening: a loose tolerance is enough to identify the active set, and the
+        // polish then makes the answer exact. Stage 2 (rare): if that does not verify, solve
+        // again at the configured tolerance.
+        let scale = self.scale;
+        let cache = self.cache.as_ref();
+        let polish = |x: &[f64]| -> (Vec<f64>, bool) {
+            let mut y: Vec<f64> = x.iter().map(|v| v * scale).collect();
+            zero_dead(&mut y, &dead);
+            // Clarabel's active set, solved exactly and verified through the KKT conditions;
+            // this pins down the directions where the objective is nearly flat (only eps
+            // penalises them), which an interior-point tolerance does not.
+            let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
+            match cache.and_then(|c| kkt::solve(&c.p_u, &q_u, &kinds, &guess)) {
+                Some(p) => (p, true),
+                None => (y, false),
+            }
+        };
+        let two_stage = qs.screening.tol_gap_abs > qs.accurate.tol_gap_abs;
         qs.solver.solve();
-        let sol = &qs.solver.solution;
-        let iterations = sol.iterations;
-        if sol.status != SolverStatus::Solved {
-            let why = format!(
-                "clarabel status {:?} after {iterations} iterations",
-                sol.status
-            );
+        let mut iterations = qs.solver.solution.iterations;
+        let mut status = qs.solver.solution.status;
+        let mut result = (status == SolverStatus::Solved).then(|| polish(&qs.solver.solution.x));
+        if two_stage && !result.as_ref().is_some_and(|r| r.1) {
+            let switched = qs.solver.update_settings(qs.accurate.clone()).is_ok();
+            if switched {
+                qs.solver.solve();
+                iterations += qs.solver.solution.iterations;
+                status = qs.solver.solution.status;
+                if status == SolverStatus::Solved {
+                    result = Some(polish(&qs.solver.solution.x));
+                }
+                // Back to screening for the next call; the same settings were accepted at
+                // setup, so this cannot be refused.
+                let _ = qs.solver.update_settings(qs.screening.clone());
+            }
+        }
+        let Some((y, _)) = result else {
+            let why = format!("clarabel status {status:?} after {iterations} iterations");
             let mut out = self.fallback(demand, health, &dead, &capacity, &why);
             out.2 = iterations;
             return Ok(out);
-        }
-        let mut y: Vec<f64> = sol.x.iter().map(|x| x * self.scale).collect();
-        zero_dead(&mut y, &dead);
-        // Polish: Clarabel's active set, solved exactly and verified through the KKT
-        // conditions; this pins down the directions where the objective is nearly flat
-        // (only eps penalises them), which an interior-point tolerance does not.
-        let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
-        if let Some(cache) = &self.cache {
-            if let Some(polished) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
-                y = polished;
-            }
-        }
+        };
         let active = upper_active(&kinds, &y, SATURATION_TOL);
         Ok((y, Status::Solved, iterations, active))
     }

@@ -238,8 +238,9 @@ fn raising_an_axis_weight_lowers_its_error() {
 
 #[test]
 fn fallback_is_feasible_scaled_pinv() {
-    // One Clarabel iteration cannot reach Solved: the fallback scales pinv's (0, -25) per
-    // propeller by alpha = 20/25 = 0.8, so achieved Fz = -80 N, direction kept.
+    // One Clarabel iteration cannot reach Solved, neither in the screening solve nor in the
+    // accurate one (two iterations in all): the fallback scales pinv's (0, -25) per propeller
+    // by alpha = 20/25 = 0.8, so achieved Fz = -80 N, direction kept.
     let s = Settings::builder(4, 4)
         .shortcut(false)
         .max_iter(1)
@@ -253,7 +254,7 @@ fn fallback_is_feasible_scaled_pinv() {
         Status::Fallback(why) => assert!(why.contains("MaxIterations"), "{why}"),
         other => panic!("expected a fallback, got {other:?}"),
     }
-    assert_eq!(r.iterations, 1);
+    assert_eq!(r.iterations, 2);
     assert!(r.saturated);
     assert_abs_diff_eq!(r.achieved[2], -80.0, epsilon = 1e-9);
     for c in &r.f_cmd {
