@@ -135,10 +135,12 @@ fn dead_propeller_receives_no_thrust() {
 
 #[test]
 fn optimum_matches_independent_projected_gradient() {
-    // FISTA on the same objective and feasible set (tests/common): after 20000 iterations its
-    // objective gap is below L |y*|^2 / k^2 ~ 40 * 1600 / 4e8 = 1.6e-4 (FISTA's bound), so the
-    // Qp objective must not exceed the reference by more than that, and a Qp value far below
-    // it would mean an infeasible Qp point (feasibility is checked separately).
+    // FISTA on the same objective and feasible set (tests/common). Its objective gap after k
+    // iterations is at most 2 L |y*|^2 / (k + 1)^2 from the start 0, with the step constant
+    // L = |T'T + eps I|_F: the H block of T'T has entries Rp^2 +- s^2 +- s^2 (Rp^2 = 7.9, diagonal
+    // 8.9) and the V block is all ones, so L is about 36; |y*|^2 <= 4 * 20^2 = 1600. For
+    // k = 20000: 2 * 36 * 1600 / 4e8 = 2.9e-4. The Qp objective must lie within that of the
+    // reference (above: not optimal; below: not feasible, which is also checked directly).
     let t = paper_t();
     let w = [1.0, 1.0, 1.0, 1.0];
     let mut stuck_h = healthy();
@@ -166,9 +168,9 @@ fn optimum_matches_independent_projected_gradient() {
                 assert!(p[0].hypot(p[1]) <= radius[i] * (1.0 + 1e-12));
             }
             let j = objective(&t, &w, DEFAULT_EFFORT, &f, &r.y);
-            assert!(j <= j_ref + 1.6e-4, "{f:?}: qp {j} > reference {j_ref}");
+            assert!(j <= j_ref + 2.9e-4, "{f:?}: qp {j} > reference {j_ref}");
             assert!(
-                j >= j_ref - 1.6e-4 - 1e-9 * j_ref,
+                j >= j_ref - 2.9e-4 - 1e-9 * j_ref,
                 "{f:?}: qp {j} << reference {j_ref}"
             );
         }
