@@ -1,0 +1,190 @@
+//! The generic layer with a model of its own, a first-order lag `tau y' = u - y`: tunable
+//! parameters and enumerations pass the layer's checks while running, fixed ones do not, inputs
+//! are held over a step (exact solution `y(h) = u + (y0 - u) exp(-h / tau)`), and the XML
+//! declares the enumeration type.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use fmu::description::{
+    DefaultExperiment, EnumerationType, ModelDescription, Value, VarType, Variable,
+};
+use fmu::instance::{Instance, LogSink, MachineState, Status};
+use fmu::model::{Model, ModelEntry, ModelError, Values};
+
+const U: u32 = 0;
+const TAU: u32 = 1;
+const METHOD: u32 = 2;
+const Y0: u32 = 3;
+const Y: u32 = 4;
+
+fn description() -> ModelDescription {
+    ModelDescription {
+        model_name: "Lag",
+        model_identifier: "Lag",
+        description: "First-order lag",
+        units: vec![],
+        enumerations: vec![EnumerationType {
+            name: "Method",
+            description: "Integration method",
+            items: vec![
+                ("exact", "Exact discretisation"),
+                ("euler", "One explicit Euler step"),
+            ],
+        }],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+        variables: vec![
+            Variable::input("u", 0.0, "Input"),
+            Variable::tunable("tau", VarType::Real, Value::Real(1.0), "Time constant")
+                .range(Some(1e-6), None),
+            Variable::tunable(
+                "method",
+                VarType::Enumeration("Method"),
+                Value::Integer(1),
+                "Method",
+            ),
+            Variable::parameter("y0", 0.0, "Initial output"),
+            Variable::output("y", "Output").depends_on(vec![]),
+        ],
+    }
+}
+
+#[derive(Default)]
+struct Lag {
+    y: f64,
+}
+
+impl Model for Lag {
+    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        self.y = values.real(Y0);
+        values.set_real(Y, self.y);
+        Ok(())
+    }
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        values.set_real(Y, self.y);
+        Ok(())
+    }
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), ModelError> {
+        let (u, tau) = (values.real(U), values.real(TAU));
+        self.y = match values.integer(METHOD) {
+            1 => u + (self.y - u) * (-h / tau).exp(),
+            _ => self.y + h * (u - self.y) / tau,
+        };
+        values.set_real(Y, self.y);
+        Ok(())
+    }
+    fn save_internal(&self) -> Vec<u8> {
+        self.y.to_le_bytes().to_vec()
+    }
+    fn restore_internal(&mut self, _values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
+        let b: [u8; 8] = bytes
+            .try_into()
+            .map_err(|_| ModelError::InvalidState("not 8 bytes".into()))?;
+        self.y = f64::from_le_bytes(b);
+        Ok(())
+    }
+}
+
+const ENTRY: ModelEntry = ModelEntry {
+    description,
+    create: || Box::new(Lag::default()),
+};
+
+#[derive(Clone, Default)]
+struct Collect(Rc<RefCell<Vec<String>>>);
+
+impl LogSink for Collect {
+    fn log(&self, _status: Status, _category: &str, message: &str) {
+        self.0.borrow_mut().push(message.to_owned());
+    }
+}
+
+fn running() -> (Instance, Collect) {
+    let log = Collect::default();
+    let mut i = Instance::new("lag", ENTRY, false, Box::new(log.clone()));
+    i.set_real(&[Y0], &[2.0]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    (i, log)
+}
+
+#[test]
+fn the_table_is_consistent_and_declares_the_enumeration() {
+    let d = description();
+    assert_eq!(d.validate(), Ok(()));
+    let xml = d.to_xml();
+    assert!(xml.contains(r#"<Item name="euler" value="2""#));
+    assert!(xml.contains(r#"<Enumeration declaredType="Method" start="1"/>"#));
+    assert!(xml.contains(r#"variability="tunable""#));
+}
+
+#[test]
+fn inputs_are_held_over_a_step_with_the_exact_lag_solution() {
+    let (mut i, _) = running();
+    i.set_real(&[U], &[1.0]).unwrap();
+    i.do_step(0.0, 0.5).unwrap();
+    let mut y = [0.0];
+    i.get_real(&[Y], &mut y).unwrap();
+    // y(0.5) = 1 + (2 - 1) exp(-0.5 / 1)
+    assert!((y[0] - (1.0 + (-0.5f64).exp())).abs() < 1e-15);
+}
+
+#[test]
+fn tunable_parameters_and_enumerations_change_while_running_fixed_ones_do_not() {
+    let (mut i, log) = running();
+    i.set_real(&[TAU], &[0.5]).unwrap();
+    i.set_integer(&[METHOD], &[2]).unwrap();
+    let mut m = [0];
+    i.get_integer(&[METHOD], &mut m).unwrap();
+    assert_eq!(m, [2]);
+    let r = i.set_integer(&[METHOD], &[3]).unwrap_err();
+    assert!(
+        r.message
+            .contains("not an item of enumeration `Method` (1..2)"),
+        "{}",
+        r.message
+    );
+    let r = i.set_real(&[Y0], &[1.0]).unwrap_err();
+    assert!(r.message.contains("fixed parameter"), "{}", r.message);
+    let r = i.set_real(&[TAU], &[0.0]).unwrap_err();
+    assert!(r.message.contains("outside its range"), "{}", r.message);
+    assert_eq!(i.state(), MachineState::StepComplete);
+    // Euler with u = 0, tau = 0.5, h = 0.1: y = 2 + 0.1 (0 - 2) / 0.5 = 1.6.
+    i.do_step(0.0, 0.1).unwrap();
+    let mut y = [0.0];
+    i.get_real(&[Y], &mut y).unwrap();
+    assert!((y[0] - 1.6).abs() < 1e-15);
+    assert!(
+        log.0.borrow().is_empty(),
+        "refusals are logged by `finish`, not here"
+    );
+}
+
+#[test]
+fn a_saved_state_restores_the_models_internal_bytes() {
+    let (mut i, _) = running();
+    i.set_real(&[U], &[1.0]).unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    let saved = i.save_state().unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    let mut y1 = [0.0];
+    i.get_real(&[Y], &mut y1).unwrap();
+    i.restore_state(&saved).unwrap();
+    assert_eq!(i.time(), 0.1);
+    i.do_step(0.1, 0.1).unwrap();
+    let mut y2 = [0.0];
+    i.get_real(&[Y], &mut y2).unwrap();
+    assert_eq!(y1[0].to_bits(), y2[0].to_bits());
+    // A blob of another model (the aerostat's) is refused.
+    let other = fmu::blob::encode("{other}", &fmu::blob::decode(&saved, i.guid()).unwrap());
+    let r = i.restore_state(&other).unwrap_err();
+    assert!(
+        r.message.contains("belongs to model {other}"),
+        "{}",
+        r.message
+    );
+}
