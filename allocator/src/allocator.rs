@@ -572,8 +572,10 @@ impl Allocator {
 const GUESS_UPPER: f64 = 0.1;
 
 /// A Clarabel solution within this fraction of a thrust limit is taken as on it, for the
-/// polishing guess (the guess is verified, so a wrong one only costs the polish).
-const POLISH_ACTIVE_TOL: f64 = 1e-4;
+/// polishing guess (the guess is verified, so a wrong one only costs time). The screening
+/// solve stops up to about 1e-3 inside the boundary; 1e-2 (measured: 20% fewer instructions
+/// per call than 1e-4 over 300 random faulty demands, no gain beyond) catches those points.
+const POLISH_ACTIVE_TOL: f64 = 1e-2;
 
 /// Whether some propeller is at (within `tol` of) its upper thrust limit.
 fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {
