@@ -2,6 +2,7 @@
 
 use clarabel::solver::{IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
 use crate::kkt::{self, Kind};
@@ -50,6 +51,18 @@ pub struct Allocation {
     pub saturated: bool,
     /// Clarabel iterations (0 for `Exact`, `Pinv`).
     pub iterations: u32,
+}
+
+/// Everything an [`Allocator`] remembers between calls, to save and restore it (FMU states).
+/// With the same settings and effectiveness, restoring a memory and allocating replays the
+/// same result: the rest of the allocator's state is derived from settings and data, and
+/// Clarabel keeps no warm start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AllocatorMemory {
+    /// Actual force `(f_iH, f_iV)` of each propeller at the last call (smoothness term).
+    pub y_prev: Vec<[f64; 2]>,
+    /// Angle command of each propeller at the last call (kept when a propeller has no force).
+    pub mu_prev: Vec<f64>,
 }
 
 /// Quantities that depend only on the weights and on which propellers are dead.
@@ -169,6 +182,42 @@ impl Allocator {
         check_weights(w, self.settings.n_axes)?;
         self.settings.weights = w.to_vec();
         self.cache = None;
+        Ok(())
+    }
+
+    /// What this allocator remembers between calls.
+    pub fn memory(&self) -> AllocatorMemory {
+        let n = self.settings.n_propellers;
+        AllocatorMemory {
+            y_prev: (0..n)
+                .map(|i| [self.y_prev[i], self.y_prev[n + i]])
+                .collect(),
+            mu_prev: self.mu_prev.clone(),
+        }
+    }
+
+    /// Restore a memory taken from an allocator with the same number of propellers; refuses
+    /// (and changes nothing) if the lengths differ or a number is not finite.
+    pub fn restore_memory(&mut self, memory: &AllocatorMemory) -> Result<(), AllocError> {
+        let n = self.settings.n_propellers;
+        let bad = |field, reason| Err(AllocError::Memory { field, reason });
+        if memory.y_prev.len() != n {
+            return bad("y_prev", "one entry per propeller expected");
+        }
+        if memory.mu_prev.len() != n {
+            return bad("mu_prev", "one entry per propeller expected");
+        }
+        if !memory.y_prev.iter().flatten().all(|v| v.is_finite()) {
+            return bad("y_prev", "forces must be finite");
+        }
+        if !memory.mu_prev.iter().all(|v| v.is_finite()) {
+            return bad("mu_prev", "angles must be finite");
+        }
+        for (i, p) in memory.y_prev.iter().enumerate() {
+            self.y_prev[i] = p[0];
+            self.y_prev[n + i] = p[1];
+        }
+        self.mu_prev.copy_from_slice(&memory.mu_prev);
         Ok(())
     }
 

@@ -93,6 +93,14 @@ pub enum AllocError {
         /// The rule it breaks.
         reason: &'static str,
     },
+    /// A memory to restore does not fit this allocator or holds non-finite numbers.
+    #[error("allocator memory {field}: {reason}")]
+    Memory {
+        /// Offending field (`y_prev`, `mu_prev`).
+        field: &'static str,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// Clarabel refused the problem at setup.
     #[error("clarabel setup failed: {0}")]
     Solver(String),

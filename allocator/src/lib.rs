@@ -23,7 +23,7 @@ mod settings;
 
 use serde::{Deserialize, Serialize};
 
-pub use allocator::{Allocation, Allocator, Status};
+pub use allocator::{Allocation, Allocator, AllocatorMemory, Status};
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;
 pub use qp::{QpProblem, SCREENING_TOLERANCE};

@@ -43,3 +43,45 @@ fn mode_names_round_trip() {
     assert_eq!(Mode::Qp.to_string(), "qp");
     assert_eq!(Mode::Pinv.to_string(), "pinv");
 }
+
+#[test]
+fn restored_memory_replays_the_same_allocation() {
+    // With smoothness on, the result depends on the previous forces: save the memory, allocate,
+    // restore into a fresh allocator, allocate again: identical results. Bad memories are
+    // refused and change nothing.
+    use allocator::{AllocError, Settings};
+    let s = Settings::builder(4, 4).smoothness(2.0).build().unwrap();
+    let mut a = allocator_with(s.clone());
+    a.allocate(Mode::Qp, &[10.0, -5.0, -30.0, 20.0], &healthy())
+        .unwrap();
+    let saved = a.memory();
+    let first = a
+        .allocate(Mode::Qp, &[40.0, 10.0, -60.0, 80.0], &healthy())
+        .unwrap();
+    let mut b = allocator_with(s);
+    b.restore_memory(&saved).unwrap();
+    let replay = b
+        .allocate(Mode::Qp, &[40.0, 10.0, -60.0, 80.0], &healthy())
+        .unwrap();
+    assert_eq!(first, replay);
+    let mut bad = saved.clone();
+    bad.mu_prev.pop();
+    assert!(matches!(
+        b.restore_memory(&bad),
+        Err(AllocError::Memory {
+            field: "mu_prev",
+            ..
+        })
+    ));
+    let mut bad = saved;
+    bad.y_prev[2][1] = f64::NAN;
+    let before = b.memory();
+    assert!(matches!(
+        b.restore_memory(&bad),
+        Err(AllocError::Memory {
+            field: "y_prev",
+            ..
+        })
+    ));
+    assert_eq!(b.memory(), before);
+}
