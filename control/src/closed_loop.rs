@@ -3,7 +3,11 @@
 
 use plant::{actuate, Actuation, Aerostat, Command, Faults, Params, PropellerFault, State};
 
-use crate::controller::{ControlOutput, Controller, ControllerSettings, KnownHealth, Measurement};
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{
+    ControlOutput, Controller, ControllerMemory, ControllerSettings, KnownHealth, Measurement,
+};
 use crate::error::ControlError;
 
 /// The paper's target `P_c(-20, -10, 30, 0)` (section 4.2.3): m, m, m (z down), rad.
@@ -36,6 +40,25 @@ pub fn known_health(faults: &Faults) -> [KnownHealth; plant::N_PROPELLERS] {
         e: faults[i].e,
         stuck: faults[i].stuck.then_some(faults[i].mu_stuck),
     })
+}
+
+/// Everything a [`ClosedLoop`] remembers, to save and restore it (FMU states).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClosedLoopMemory {
+    /// Plant state.
+    pub state: State,
+    /// Controller memory.
+    pub controller: ControllerMemory,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Controller samples taken.
+    pub samples: u64,
+    /// The command being held.
+    pub command: Command,
+    /// The actuation of the last plant step.
+    pub actuation: Actuation,
+    /// The wind of the last plant step.
+    pub wind: [f64; 3],
 }
 
 /// Plant and controller; the controller samples at multiples of `Ts` and its command is held
@@ -73,6 +96,44 @@ impl ClosedLoop {
             wind: [0.0; 3],
             last: None,
         })
+    }
+
+    /// What the loop remembers (the last controller output is not part of it: it is
+    /// recomputed by the next sample).
+    pub fn memory(&self) -> ClosedLoopMemory {
+        ClosedLoopMemory {
+            state: *self.plant.state(),
+            controller: self.controller.memory(),
+            time: self.time,
+            samples: self.samples,
+            command: self.command,
+            actuation: self.actuation,
+            wind: self.wind,
+        }
+    }
+
+    /// Restores a memory taken from a loop with the same settings; refuses non-finite or
+    /// inconsistent data and then changes nothing.
+    pub fn restore_memory(&mut self, memory: &ClosedLoopMemory) -> Result<(), ControlError> {
+        memory.state.validate()?;
+        if !memory.time.is_finite() || memory.time < 0.0 {
+            return Err(ControlError::Setting {
+                field: "time",
+                value: memory.time,
+                reason: "a restored time must be finite and non-negative",
+            });
+        }
+        let mut controller = self.controller.clone();
+        controller.restore_memory(&memory.controller)?;
+        self.plant.set_state(memory.state);
+        self.controller = controller;
+        self.time = memory.time;
+        self.samples = memory.samples;
+        self.command = memory.command;
+        self.actuation = memory.actuation;
+        self.wind = memory.wind;
+        self.last = None;
+        Ok(())
     }
 
     /// Simulated time, s.

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use allocator::{Allocation, Allocator, Health, Mode, Settings};
+use allocator::{Allocation, Allocator, AllocatorMemory, Health, Mode, Settings};
 use plant::{Command, Params, State, N_PROPELLERS};
 
 use crate::error::ControlError;
@@ -118,6 +118,22 @@ impl ControllerSettings {
     }
 }
 
+/// Everything a [`Controller`] remembers between steps, to save and restore it (FMU states):
+/// with the same settings, restoring a memory and stepping replays bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerMemory {
+    /// Observer estimate.
+    pub observer: Observer,
+    /// PID integrators and bearing.
+    pub pid: Pid,
+    /// The command held since the last sample (`None` before the first).
+    pub last_command: Option<Command>,
+    /// Demanded minus achieved force of the last allocation, inertial axes.
+    pub last_shortfall: [f64; 4],
+    /// The allocator's memory (previous forces and angles).
+    pub allocator: AllocatorMemory,
+}
+
 /// The result of one controller step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControlOutput {
@@ -209,6 +225,37 @@ impl Controller {
     pub fn set_weights(&mut self, weights: [f64; 4]) -> Result<(), ControlError> {
         self.allocator.set_weights(&weights)?;
         self.settings.weights = weights;
+        Ok(())
+    }
+
+    /// What the controller remembers between steps.
+    pub fn memory(&self) -> ControllerMemory {
+        ControllerMemory {
+            observer: self.observer,
+            pid: self.pid,
+            last_command: self.last_command,
+            last_shortfall: self.last_shortfall,
+            allocator: self.allocator.memory(),
+        }
+    }
+
+    /// Restores a memory taken from a controller with the same settings; refuses (and changes
+    /// nothing) if it does not fit this controller's allocator or holds non-finite numbers.
+    pub fn restore_memory(&mut self, memory: &ControllerMemory) -> Result<(), ControlError> {
+        let mut numbers: Vec<f64> = memory.observer.d_hat.to_vec();
+        numbers.extend(memory.pid.integral);
+        numbers.extend(memory.pid.last_bearing);
+        numbers.extend(memory.last_shortfall);
+        if let Some(c) = &memory.last_command {
+            numbers.extend(c.f);
+            numbers.extend(c.mu);
+        }
+        check_finite("memory", &numbers)?;
+        self.allocator.restore_memory(&memory.allocator)?;
+        self.observer = memory.observer;
+        self.pid = memory.pid;
+        self.last_command = memory.last_command;
+        self.last_shortfall = memory.last_shortfall;
         Ok(())
     }
 

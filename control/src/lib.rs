@@ -16,7 +16,8 @@ mod pid;
 pub use allocator::{Allocation, Mode, Status};
 pub use closed_loop::{known_health, paper_faults, ClosedLoop, PAPER_DURATION, PAPER_TARGET};
 pub use controller::{
-    Compensation, ControlOutput, Controller, ControllerSettings, KnownHealth, Measurement,
+    Compensation, ControlOutput, Controller, ControllerMemory, ControllerSettings, KnownHealth,
+    Measurement,
 };
 pub use error::ControlError;
 pub use observer::{Observer, ObserverSettings, ObserverUpdate, DEFAULT_P, DEFAULT_THRESHOLD};

@@ -202,3 +202,41 @@ fn one_long_step_equals_many_short_ones() {
         assert!(sa.nu[j] == sb.nu[j], "nu[{j}]");
     }
 }
+
+#[test]
+fn a_restored_memory_replays_bit_for_bit() {
+    let mut cl = closed_loop(Mode::Qp, Compensation::Actuator, Params::default());
+    run(&mut cl, &PAPER_TARGET, 30.0, paper_faults, |_| {});
+    let saved = cl.memory();
+    run(
+        &mut cl,
+        &PAPER_TARGET,
+        20.0,
+        |t| paper_faults(t + 30.0),
+        |_| {},
+    );
+    let first = *cl.plant().state();
+
+    // Into a fresh loop with the same settings, through serde (as an FMU state blob would).
+    let json = serde_json::to_string(&saved).unwrap();
+    let mut other = closed_loop(Mode::Qp, Compensation::Actuator, Params::default());
+    other
+        .restore_memory(&serde_json::from_str(&json).unwrap())
+        .unwrap();
+    run(
+        &mut other,
+        &PAPER_TARGET,
+        20.0,
+        |t| paper_faults(t + 30.0),
+        |_| {},
+    );
+    assert_eq!(*other.plant().state(), first);
+    assert_eq!(other.time(), cl.time());
+
+    // A corrupted memory is refused and the loop is unchanged.
+    let mut bad = saved.clone();
+    bad.controller.observer.d_hat[1] = f64::NAN;
+    let before = other.memory();
+    assert!(other.restore_memory(&bad).is_err());
+    assert_eq!(other.memory(), before);
+}
