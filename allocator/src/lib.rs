@@ -12,6 +12,28 @@
 //!
 //! The allocator knows no plant: T, the limits and the health are data, for any number of
 //! propellers. Maths names follow the paper and Clarabel (`T`, `P`, `q`, `A`, `b`).
+//!
+//! ```
+//! use allocator::{Allocator, Health, Mode, Settings, Status};
+//!
+//! let s = std::f64::consts::FRAC_1_SQRT_2;
+//! let rp = 2.81; // Table 1
+//! let t = vec![
+//!     vec![s, s, -s, -s, 0.0, 0.0, 0.0, 0.0],
+//!     vec![-s, s, s, -s, 0.0, 0.0, 0.0, 0.0],
+//!     vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+//!     vec![-rp, -rp, -rp, -rp, 0.0, 0.0, 0.0, 0.0],
+//! ];
+//! let settings = Settings::builder(4, 4).weights(&[1.0, 1.0, 1.0, 10.0]).build()?;
+//! let mut alloc = Allocator::new(&t, settings)?;
+//! let mut health = [Health::default(); 4];
+//! health[1].stuck = Some(0.6);
+//! health[2].e = 0.3;
+//! let r = alloc.allocate(Mode::Qp, &[30.0, 10.0, -70.0, 40.0], &health)?;
+//! assert!(r.saturated && matches!(r.status, Status::Exact | Status::Solved));
+//! assert!(r.f_cmd.iter().all(|f| (0.0..=20.0).contains(f)));
+//! # Ok::<(), allocator::AllocError>(())
+//! ```
 #![allow(non_snake_case)]
 
 mod allocator;
