@@ -402,6 +402,7 @@ impl Allocator {
             .map(|(h, &fm)| h.capacity(fm))
             .collect();
         let mask = stuck_mask(health);
+        let mask_len = mask.iter().filter(|s| **s).count();
         let alive_stuck = mask.iter().zip(&dead).any(|(s, d)| *s && !*d);
 
         let mut unconstrained = None;
@@ -440,7 +441,7 @@ impl Allocator {
             // Guess the active set from the constraints the minimiser violates and prove (or
             // refute) optimality through the KKT conditions.
             let guess = kkt::guess(&kinds, &y, GUESS_UPPER, 0.0);
-            if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess) {
+            if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess, &vec![0.0; n]) {
                 let active = upper_active(&kinds, &y, SATURATION_TOL);
                 return Ok((y, Status::Exact, 0, active));
             }
@@ -487,14 +488,30 @@ impl Allocator {
         // again at the configured tolerance.
         let scale = self.scale;
         let cache = self.cache.as_ref();
-        let polish = |x: &[f64]| -> (Vec<f64>, bool) {
+        let n_s = mask_len;
+        let polish = |x: &[f64], z: &[f64]| -> (Vec<f64>, bool) {
             let mut y: Vec<f64> = x.iter().map(|v| v * scale).collect();
             zero_dead(&mut y, &dead);
             // Clarabel's active set, solved exactly and verified through the KKT conditions;
             // this pins down the directions where the objective is nearly flat (only eps
             // penalises them), which an interior-point tolerance does not.
             let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
-            match cache.and_then(|c| kkt::solve(&c.p_u, &q_u, &kinds, &guess)) {
+            // Cone duals give the multipliers: stationarity of the scaled problem puts
+            // (z_1, z_2) of cone i equal to the scaled gradient c s grad_i = c s nu_i |y_i|
+            // in norm, so nu_i = |(z_1, z_2)| / (c s |y_i|): Newton starts next to its root.
+            let c = cache.map_or(1.0, |c| c.c);
+            let nu0: Vec<f64> = (0..n)
+                .map(|i| {
+                    let base = 2 * n_s + 3 * i;
+                    let norm = y[i].hypot(y[n + i]);
+                    if norm > 0.0 {
+                        z[base + 1].hypot(z[base + 2]) / (c * scale * norm)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            match cache.and_then(|c| kkt::solve(&c.p_u, &q_u, &kinds, &guess, &nu0)) {
                 Some(p) => (p, true),
                 None => (y, false),
             }
@@ -503,7 +520,8 @@ impl Allocator {
         qs.solver.solve();
         let mut iterations = qs.solver.solution.iterations;
         let mut status = qs.solver.solution.status;
-        let mut result = (status == SolverStatus::Solved).then(|| polish(&qs.solver.solution.x));
+        let mut result = (status == SolverStatus::Solved)
+            .then(|| polish(&qs.solver.solution.x, &qs.solver.solution.z));
         if two_stage && !result.as_ref().is_some_and(|r| r.1) {
             let switched = qs.solver.update_settings(qs.accurate.clone()).is_ok();
             if switched {
@@ -511,7 +529,7 @@ impl Allocator {
                 iterations += qs.solver.solution.iterations;
                 status = qs.solver.solution.status;
                 if status == SolverStatus::Solved {
-                    result = Some(polish(&qs.solver.solution.x));
+                    result = Some(polish(&qs.solver.solution.x, &qs.solver.solution.z));
                 }
                 // Back to screening for the next call; the same settings were accepted at
                 // setup, so this cannot be refused.

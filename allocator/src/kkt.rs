@@ -52,19 +52,22 @@ const NEWTON_TOL: f64 = 1e-10;
 /// Newton steps for the multipliers of one active-set guess.
 const NEWTON_STEPS: usize = 60;
 
-/// Solve exactly, starting from the activity guess `guess` (see [`guess`]).
-/// Returns y (2n, column order of T) if the KKT conditions are verified.
+/// Solve exactly, starting from the activity guess `guess` (see [`guess`]) and the disk
+/// multipliers `nu0` (per propeller; zeros when nothing better is known: Newton then starts
+/// from the unconstrained point). Returns y (2n, column order of T) if the KKT conditions are
+/// verified.
 pub(crate) fn solve(
     p: &DMatrix<f64>,
     q: &[f64],
     kinds: &[Kind],
     guess: &[Act],
+    nu0: &[f64],
 ) -> Option<Vec<f64>> {
     let n = kinds.len();
     let mut act = guess.to_vec();
     // A bound on the number of active-set corrections: each propeller can enter and leave.
     for _ in 0..(3 * n + 3) {
-        let sol = solve_active(p, q, kinds, &act)?;
+        let sol = solve_active(p, q, kinds, &act, nu0)?;
         match check(p, q, kinds, &act, &sol) {
             Verdict::Optimal => return Some(sol.y),
             Verdict::Fail => return None,
@@ -227,7 +230,13 @@ fn dense_solve(mut a: Vec<f64>, mut b: Vec<f64>, s: usize) -> Option<Vec<f64>> {
 }
 
 /// Solve the equality-constrained problem of one active-set guess.
-fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Option<Point> {
+fn solve_active(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    kinds: &[Kind],
+    act: &[Act],
+    nu0: &[f64],
+) -> Option<Point> {
     let n = kinds.len();
     let Layout { basis, y0, first } = layout(kinds, act);
     let k = basis.len();
@@ -261,7 +270,7 @@ fn solve_active(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act]) -> Opt
         })
         .collect();
     let s = disks.len();
-    let mut nu = vec![0.0; s];
+    let mut nu: Vec<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
     let mut clamped = vec![false; s];
     let mut x = vec![0.0; k];
     let mut l = vec![0.0; k * k];

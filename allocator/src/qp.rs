@@ -37,9 +37,10 @@ pub struct QpProblem {
 }
 
 /// Gap and feasibility tolerance of the screening solve. Measured over 1000 random faulty
-/// saturated demands (paper's T): 1e-3 takes 4.1 Clarabel iterations on average against 7.2 at
-/// 1e-7, and the polish of its active set verifies in 95% of the cases (the rest is solved
-/// again at the configured tolerance).
+/// saturated demands (paper's T): 1e-3 takes 4.3 Clarabel iterations on average against 7.2 at
+/// 1e-7, and every result equals the accurate one after the polish (the few whose polish does
+/// not verify are solved again at the configured tolerance). Looser screening (1e-2 to 1e-1)
+/// saves iterations but costs more in the polish: 1.7x the instructions per call at 1e-2.
 pub const SCREENING_TOLERANCE: f64 = 1e-3;
 
 /// Tuned Clarabel settings for the small, repeatedly updated allocation problem: no presolve
