@@ -942,3 +942,48 @@ const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
 const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
 const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
 const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+
+#[cfg(test)]
+mod tests {
+    //! The panic guard: a panic inside a call is caught, logged, returned as `fmi2Fatal`, and
+    //! leaves the instance Fatal (every later call but `fmi2FreeInstance` refused).
+
+    use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    #[derive(Clone, Default)]
+    struct Collect(Rc<RefCell<Vec<(Status, String)>>>);
+
+    impl LogSink for Collect {
+        fn log(&self, status: Status, _category: &str, message: &str) {
+            self.0.borrow_mut().push((status, message.to_owned()));
+        }
+    }
+
+    #[test]
+    fn a_panic_becomes_fmi2fatal_and_poisons_the_instance() {
+        let log = Collect::default();
+        let inst = Instance::new("p", crate::aerostat::ENTRY, false, Box::new(log.clone()));
+        let c: fmi2Component = Box::into_raw(Box::new(inst)).cast();
+        // Silence the default hook's report of the deliberate panic.
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        // SAFETY: `c` is a live instance made above, freed once at the end.
+        let status = unsafe { with_instance(c, "fmi2DoStep", |_| panic!("deliberate")) };
+        std::panic::set_hook(hook);
+        assert_eq!(status, fmi2Status_fmi2Fatal);
+        let (s, text) = log.0.borrow().last().cloned().unwrap();
+        assert_eq!(s, Status::Fatal);
+        assert!(
+            text.contains("fmi2DoStep: internal error (deliberate)"),
+            "{text}"
+        );
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(fmi2Reset(c), fmi2Status_fmi2Fatal);
+            assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2Fatal);
+            fmi2FreeInstance(c);
+        }
+    }
+}
