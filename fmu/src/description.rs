@@ -200,6 +200,19 @@ impl Variable {
         Self::new(name, kind, c, v, None, description)
     }
 
+    /// A constant Real output (its start value is its value).
+    pub fn constant(name: impl Into<String>, value: f64, description: impl Into<String>) -> Self {
+        let (c, v) = (Causality::Output, Variability::Constant);
+        Self::new(
+            name,
+            VarType::Real,
+            c,
+            v,
+            Some(Value::Real(value)),
+            description,
+        )
+    }
+
     /// Sets the unit.
     pub fn unit(mut self, unit: &'static str) -> Self {
         self.unit = Some(unit);
@@ -219,9 +232,12 @@ impl Variable {
         self
     }
 
-    /// The `initial` attribute this variable has (FMI 2.0 table of defaults: parameters and
-    /// inputs exact, outputs calculated).
+    /// The `initial` attribute this variable has (FMI 2.0 table of defaults: constants,
+    /// parameters and inputs exact, other outputs calculated, or approx with a start value).
     pub fn initial(&self) -> Initial {
+        if self.variability == Variability::Constant {
+            return Initial::Exact;
+        }
         match self.causality {
             Causality::Parameter | Causality::Input => Initial::Exact,
             Causality::CalculatedParameter | Causality::Output | Causality::Local => {

@@ -549,8 +549,8 @@ impl Instance {
             let v = &self.desc.variables[i];
             if !v.settable(phase) {
                 let what = match (v.causality, v.variability) {
-                    (Causality::Output, _) => "an output",
                     (_, crate::description::Variability::Constant) => "a constant",
+                    (Causality::Output, _) => "an output",
                     (Causality::Parameter, crate::description::Variability::Fixed) => {
                         "a fixed parameter, which cannot change after initialisation mode"
                     }

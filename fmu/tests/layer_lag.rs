@@ -17,6 +17,7 @@ const TAU: u32 = 1;
 const METHOD: u32 = 2;
 const Y0: u32 = 3;
 const Y: u32 = 4;
+const ORDER: u32 = 5;
 
 fn description() -> ModelDescription {
     ModelDescription {
@@ -49,6 +50,7 @@ fn description() -> ModelDescription {
             ),
             Variable::parameter("y0", 0.0, "Initial output"),
             Variable::output("y", "Output").depends_on(vec![]),
+            Variable::constant("order", 1.0, "Order of the lag"),
         ],
     }
 }
@@ -120,6 +122,33 @@ fn the_table_is_consistent_and_declares_the_enumeration() {
     assert!(xml.contains(r#"<Item name="euler" value="2""#));
     assert!(xml.contains(r#"<Enumeration declaredType="Method" start="1"/>"#));
     assert!(xml.contains(r#"variability="tunable""#));
+    // A constant takes the default initial="exact" (not written) and keeps its start value.
+    assert!(xml.contains(
+        r#"causality="output" variability="constant">
+      <Real start="1.0"/>"#
+    ));
+}
+
+#[test]
+fn constants_cannot_be_set_in_any_state() {
+    let log = Collect::default();
+    let mut i = Instance::new("lag", ENTRY, false, Box::new(log));
+    for phase in 0..3 {
+        let r = i.set_real(&[ORDER], &[2.0]).unwrap_err();
+        assert!(
+            r.message.contains("is a constant; it cannot be set"),
+            "{}",
+            r.message
+        );
+        match phase {
+            0 => i.enter_initialization_mode().unwrap(),
+            1 => i.exit_initialization_mode().unwrap(),
+            _ => {}
+        }
+    }
+    let mut order = [0.0];
+    i.get_real(&[ORDER], &mut order).unwrap();
+    assert_eq!(order, [1.0]);
 }
 
 #[test]
