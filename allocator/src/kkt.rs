@@ -271,7 +271,10 @@ fn solve_active(
         .collect();
     let s = disks.len();
     let mut nu: Vec<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
-    let mut clamped = vec![false; s];
+    // A multiplier that Newton pushes below 0 twice in a row is frozen at 0: its disk is then
+    // inactive at the solution (checked below), and Newton continues on the others.
+    let mut frozen = vec![false; s];
+    let mut clamps = vec![0u8; s];
     let mut x = vec![0.0; k];
     let mut l = vec![0.0; k * k];
     let mut e = vec![0.0; k];
@@ -288,51 +291,56 @@ fn solve_active(
             *xi = -gi;
         }
         cholesky_solve(&l, k, &mut x);
-        if s == 0 {
+        let live: Vec<usize> = (0..s).filter(|&j| !frozen[j]).collect();
+        if live.is_empty() {
             break;
         }
         let norms: Vec<f64> = disks
             .iter()
             .map(|&(_, c, _)| x[c].hypot(x[c + 1]))
             .collect();
-        if norms.contains(&0.0) {
+        if live.iter().any(|&j| norms[j] == 0.0) {
             return None;
         }
-        let phi: Vec<f64> = disks
+        // Secular equations 1/|x_j| - 1/r_j = 0 of the live disks.
+        let phi: Vec<f64> = live
             .iter()
-            .zip(&norms)
-            .map(|(&(_, _, r), &nrm)| 1.0 / nrm - 1.0 / r)
+            .map(|&j| 1.0 / norms[j] - 1.0 / disks[j].2)
             .collect();
-        let converged = disks
+        let converged = live
             .iter()
             .zip(&phi)
-            .all(|(&(_, _, r), &f)| (f * r).abs() <= NEWTON_TOL);
+            .all(|(&j, &f)| (f * disks[j].2).abs() <= NEWTON_TOL);
         if converged {
             break;
         }
         if step == NEWTON_STEPS {
             return None;
         }
-        // A multiplier held at 0 whose propeller stays inside its disk belongs to an
-        // inactive constraint: stop, and let the checks release it.
-        if (0..s).any(|j| clamped[j] && phi[j] > 0.0) {
-            break;
-        }
-        // J_ij = d(1/|x_i|)/d nu_j = (1/|x_i|^3) x_i' (M^-1 E_j x)_i.
-        let mut jac = vec![0.0; s * s];
-        for (j, &(_, cj, _)) in disks.iter().enumerate() {
+        // J_ab = d(1/|x_a|)/d nu_b = (1/|x_a|^3) x_a' (M^-1 E_b x)_a over the live disks.
+        let sl = live.len();
+        let mut jac = vec![0.0; sl * sl];
+        for (bi, &jb) in live.iter().enumerate() {
+            let cb = disks[jb].1;
             e.iter_mut().for_each(|v| *v = 0.0);
-            e[cj] = x[cj];
-            e[cj + 1] = x[cj + 1];
+            e[cb] = x[cb];
+            e[cb + 1] = x[cb + 1];
             cholesky_solve(&l, k, &mut e);
-            for (i, &(_, ci, _)) in disks.iter().enumerate() {
-                jac[i * s + j] = (x[ci] * e[ci] + x[ci + 1] * e[ci + 1]) / norms[i].powi(3);
+            for (ai, &ja) in live.iter().enumerate() {
+                let ca = disks[ja].1;
+                jac[ai * sl + bi] = (x[ca] * e[ca] + x[ca + 1] * e[ca + 1]) / norms[ja].powi(3);
             }
         }
-        let delta = dense_solve(jac, phi.iter().map(|v| -v).collect(), s)?;
-        for (j, dn) in delta.iter().enumerate() {
-            clamped[j] = nu[j] + dn < 0.0;
-            nu[j] = (nu[j] + dn).max(0.0);
+        let delta = dense_solve(jac, phi.iter().map(|v| -v).collect(), sl)?;
+        for (&j, dn) in live.iter().zip(&delta) {
+            if nu[j] + dn < 0.0 {
+                nu[j] = 0.0;
+                clamps[j] += 1;
+                frozen[j] = clamps[j] >= 2;
+            } else {
+                nu[j] += dn;
+                clamps[j] = 0;
+            }
         }
     }
     let mut y = y0;
@@ -379,10 +387,12 @@ fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -
                 }
                 stationary &= gi[0].abs().max(gi[1].abs()) <= KKT_TOL * scale;
             }
-            (Kind::Disk { .. }, _) => {
+            (Kind::Disk { r }, _) => {
+                // A frozen multiplier (0): the disk is inactive at this point and must hold it;
+                // if it does not, Newton lost its way and the answer is refused.
                 let nu = pt.nu[i];
-                if nu <= 0.0 {
-                    note_worst_mult(&mut worst_multiplier, 0.0, i);
+                if nu == 0.0 && yi[0].hypot(yi[1]) > r * (1.0 + KKT_TOL) {
+                    return Verdict::Fail;
                 }
                 let res = (gi[0] + nu * yi[0]).abs().max((gi[1] + nu * yi[1]).abs());
                 stationary &= res <= KKT_TOL * scale;
