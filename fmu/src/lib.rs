@@ -9,14 +9,16 @@
 
 pub mod aerostat;
 pub mod blob;
+pub mod controller;
 pub mod description;
 pub mod ffi;
+pub mod ftc;
 mod hash;
 pub mod instance;
 pub mod model;
 
 /// Every model this library serves, selected by GUID at `fmi2Instantiate`.
-pub const MODELS: &[model::ModelEntry] = &[aerostat::ENTRY];
+pub const MODELS: &[model::ModelEntry] = &[aerostat::ENTRY, controller::ENTRY, ftc::ENTRY];
 
 /// The entry of the model whose `modelIdentifier` is `identifier`.
 pub fn model(identifier: &str) -> Option<model::ModelEntry> {

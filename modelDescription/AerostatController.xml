@@ -1,0 +1,485 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{4cd51359-82c8-0aff-cfa0-9ad7ab26e128}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m.s">
+      <BaseUnit kg="1" m="2" s="-1"/>
+    </Unit>
+    <Unit name="N.m.s2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="1/s3">
+      <BaseUnit s="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="AllocatorMode" description="Control allocation method">
+      <Enumeration>
+        <Item name="pinv" value="1" description="Pseudo-inverse, eq (25)-(26), thrust clipped to [0, f_max]"/>
+        <Item name="qp" value="2" description="Clarabel second-order-cone programme with thrust limits and known faults"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Compensation" description="How the estimated faults are compensated">
+      <Enumeration>
+        <Item name="none" value="1" description="No compensation: the allocator realises U"/>
+        <Item name="force" value="2" description="Eq (24): F_des = U - D, fault-free allocation"/>
+        <Item name="actuator" value="3" description="F_des = U, the allocator corrects each propeller for its known and estimated faults"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="YawMode" description="How the commanded yaw is chosen (section 4.2.1)">
+      <Enumeration>
+        <Item name="fixed" value="1" description="psi_c is the setpoint's yaw"/>
+        <Item name="toward_target" value="2" description="psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Lifecycle events: instantiation, initialisation, reset, termination"/>
+    <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Messages with status fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="200.0" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="x_c" valueReference="0" description="Target north position x_c (eq 22; paper: -20 m)" causality="input" variability="continuous">
+      <Real unit="m" start="-20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_c" valueReference="1" description="Target east position y_c (eq 22; paper: -10 m)" causality="input" variability="continuous">
+      <Real unit="m" start="-10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="z_c" valueReference="2" description="Target down position z_c (eq 22; paper: 30 m)" causality="input" variability="continuous">
+      <Real unit="m" start="30.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_c" valueReference="3" description="Target yaw psi_c (eq 22; paper: 0)" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x" valueReference="4" description="Measured (plant output `x`): North position x (inertial, z down)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y" valueReference="5" description="Measured (plant output `y`): East position y (inertial)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="z" valueReference="6" description="Measured (plant output `z`): Down position z (inertial; negative is up)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi" valueReference="7" description="Measured (plant output `psi`): Yaw angle psi" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u" valueReference="8" description="Measured (plant output `u`): Surge velocity u (body)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v" valueReference="9" description="Measured (plant output `v`): Sway velocity v (body)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="w" valueReference="10" description="Measured (plant output `w`): Heave velocity w (body, down)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="r" valueReference="11" description="Measured (plant output `r`): Yaw rate r" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="udot" valueReference="12" description="Measured (plant output `udot`): Body acceleration udot at the current state under the held inputs (eq 2)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="vdot" valueReference="13" description="Measured (plant output `vdot`): Body acceleration vdot at the current state under the held inputs (eq 2)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wdot" valueReference="14" description="Measured (plant output `wdot`): Body acceleration wdot at the current state under the held inputs (eq 2)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rdot" valueReference="15" description="Measured (plant output `rdot`): Body acceleration rdot at the current state under the held inputs (eq 2)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu[1]" valueReference="16" description="Measured (plant output `mu[1]`): Actual (measured) vectoring angle of propeller 1, in (-pi, pi]" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu[2]" valueReference="17" description="Measured (plant output `mu[2]`): Actual (measured) vectoring angle of propeller 2, in (-pi, pi]" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu[3]" valueReference="18" description="Measured (plant output `mu[3]`): Actual (measured) vectoring angle of propeller 3, in (-pi, pi]" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu[4]" valueReference="19" description="Measured (plant output `mu[4]`): Actual (measured) vectoring angle of propeller 4, in (-pi, pi]" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.e[1]" valueReference="20" description="Known efficiency loss of propeller 1 (fault detection and isolation): its thrust cone shrinks and the observer scales by 1 - e" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.e[2]" valueReference="21" description="Known efficiency loss of propeller 2 (fault detection and isolation): its thrust cone shrinks and the observer scales by 1 - e" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.e[3]" valueReference="22" description="Known efficiency loss of propeller 3 (fault detection and isolation): its thrust cone shrinks and the observer scales by 1 - e" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.e[4]" valueReference="23" description="Known efficiency loss of propeller 4 (fault detection and isolation): its thrust cone shrinks and the observer scales by 1 - e" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.stuck[1]" valueReference="24" description="Propeller 1 is known to be stuck at fault.mu_stuck[1]" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.stuck[2]" valueReference="25" description="Propeller 2 is known to be stuck at fault.mu_stuck[2]" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.stuck[3]" valueReference="26" description="Propeller 3 is known to be stuck at fault.mu_stuck[3]" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.stuck[4]" valueReference="27" description="Propeller 4 is known to be stuck at fault.mu_stuck[4]" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.mu_stuck[1]" valueReference="28" description="Known stuck angle of propeller 1 (used while fault.stuck[1])" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.mu_stuck[2]" valueReference="29" description="Known stuck angle of propeller 2 (used while fault.stuck[2])" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.mu_stuck[3]" valueReference="30" description="Known stuck angle of propeller 3 (used while fault.stuck[3])" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault.mu_stuck[4]" valueReference="31" description="Known stuck angle of propeller 4 (used while fault.stuck[4])" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="allocator" valueReference="32" description="Allocation method; may be switched between steps" causality="parameter" variability="tunable">
+      <Enumeration declaredType="AllocatorMode" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="compensation" valueReference="33" description="Fault compensation; may be switched between steps" causality="parameter" variability="tunable">
+      <Enumeration declaredType="Compensation" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="yaw_mode" valueReference="34" description="Yaw command mode" causality="parameter" variability="fixed">
+      <Enumeration declaredType="YawMode" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="kp[1]" valueReference="35" description="Proportional gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s2" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="kp[2]" valueReference="36" description="Proportional gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s2" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="kp[3]" valueReference="37" description="Proportional gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s2" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="kp[4]" valueReference="38" description="Proportional gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s2" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ki[1]" valueReference="39" description="Integral gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s3" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ki[2]" valueReference="40" description="Integral gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s3" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ki[3]" valueReference="41" description="Integral gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s3" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ki[4]" valueReference="42" description="Integral gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s3" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="kd[1]" valueReference="43" description="Derivative gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kd[2]" valueReference="44" description="Derivative gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kd[3]" valueReference="45" description="Derivative gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kd[4]" valueReference="46" description="Derivative gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+      <Real unit="1/s" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P[1]" valueReference="47" description="Observer gain P of eq (18) for the thrust offset of propeller 1 (paper: 0.1)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P[2]" valueReference="48" description="Observer gain P of eq (18) for the thrust offset of propeller 2 (paper: 0.1)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P[3]" valueReference="49" description="Observer gain P of eq (18) for the thrust offset of propeller 3 (paper: 0.1)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P[4]" valueReference="50" description="Observer gain P of eq (18) for the thrust offset of propeller 4 (paper: 0.1)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="observer_threshold" valueReference="51" description="Singular-value threshold of the observer's solve: directions of T S_f below it are frozen" causality="parameter" variability="fixed">
+      <Real min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="w_alloc[1]" valueReference="52" description="Allocation weight W of axis Fx; tunable, not all zero" causality="parameter" variability="tunable">
+      <Real min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="w_alloc[2]" valueReference="53" description="Allocation weight W of axis Fy; tunable, not all zero" causality="parameter" variability="tunable">
+      <Real min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="w_alloc[3]" valueReference="54" description="Allocation weight W of axis Fz; tunable, not all zero" causality="parameter" variability="tunable">
+      <Real min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="w_alloc[4]" valueReference="55" description="Allocation weight W of axis Mpsi; tunable, not all zero" causality="parameter" variability="tunable">
+      <Real min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ts" valueReference="56" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="57" description="Mass m (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="72.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m11" valueReference="58" description="Added mass along x, m11 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="10.8147"/>
+    </ScalarVariable>
+    <ScalarVariable name="m22" valueReference="59" description="Added mass along y, m22 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="10.8147"/>
+    </ScalarVariable>
+    <ScalarVariable name="m33" valueReference="60" description="Added mass along z, m33 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="38.9521"/>
+    </ScalarVariable>
+    <ScalarVariable name="m66" valueReference="61" description="Added yaw inertia m66 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Iz" valueReference="62" description="Yaw moment of inertia Iz (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="34.5941"/>
+    </ScalarVariable>
+    <ScalarVariable name="Rp" valueReference="63" description="Propeller arm Rp, enters T of eq 4 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="2.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_max" valueReference="64" description="Largest commanded thrust of one propeller (section 2.3) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="65" description="Gravitational acceleration (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="buoyancy" valueReference="66" description="Buoyancy B, upward (default m g: neutral) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="706.32"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="67" description="Air density (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0.0" start="1.225"/>
+    </ScalarVariable>
+    <ScalarVariable name="cd_h" valueReference="68" description="Horizontal drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real min="0.0" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_h" valueReference="69" description="Horizontal drag reference area (side silhouette) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="m2" min="0.0" start="14.883797851206218"/>
+    </ScalarVariable>
+    <ScalarVariable name="cd_v" valueReference="70" description="Vertical drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real min="0.0" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_v" valueReference="71" description="Vertical drag reference area (plan-view disc) (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="m2" min="0.0" start="24.806329752010367"/>
+    </ScalarVariable>
+    <ScalarVariable name="c_r1" valueReference="72" description="Linear yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.5393957843651835"/>
+    </ScalarVariable>
+    <ScalarVariable name="c_r2" valueReference="73" description="Quadratic yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s2" min="0.0" start="5.393957843651835"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_cmd[1]" valueReference="74" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_cmd[2]" valueReference="75" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_cmd[3]" valueReference="76" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_cmd[4]" valueReference="77" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_cmd[1]" valueReference="78" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_cmd[2]" valueReference="79" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_cmd[3]" valueReference="80" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_cmd[4]" valueReference="81" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat[1]" valueReference="82" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat[2]" valueReference="83" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat[3]" valueReference="84" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat[4]" valueReference="85" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="D[1]" valueReference="86" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="D[2]" valueReference="87" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="D[3]" valueReference="88" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="D[4]" valueReference="89" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="U[1]" valueReference="90" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="U[2]" valueReference="91" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="U[3]" valueReference="92" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="U[4]" valueReference="93" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_des[1]" valueReference="94" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_des[2]" valueReference="95" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_des[3]" valueReference="96" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_des[4]" valueReference="97" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="alloc_error" valueReference="98" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="alloc_status" valueReference="99" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="alloc_iterations" valueReference="100" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="saturated" valueReference="101" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="dmu_meas[1]" valueReference="102" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="dmu_meas[2]" valueReference="103" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="dmu_meas[3]" valueReference="104" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="dmu_meas[4]" valueReference="105" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="observer_sigma_min" valueReference="106" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="83" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="84" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="85" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="86" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="87" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="88" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="89" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="90" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="103" dependencies="17"/>
+      <Unknown index="104" dependencies="18"/>
+      <Unknown index="105" dependencies="19"/>
+      <Unknown index="106" dependencies="20"/>
+      <Unknown index="107" dependencies="17 18 19 20 21 22 23 24"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
