@@ -165,6 +165,10 @@ fn build_release(args: &[&str], kind: &str) -> Result<PathBuf, String> {
         if !kinds.iter().any(|k| k == kind) {
             continue;
         }
+        // Dependencies can be cdylibs too (Clarabel is): only the fmu library counts.
+        if kind == "cdylib" && msg["target"]["name"] != "fmu" {
+            continue;
+        }
         let path = if kind == "example" {
             msg["executable"].as_str()
         } else {
