@@ -191,5 +191,9 @@ criterion_group! {
 fn main() {
     benches();
     Criterion::default().configure_from_args().final_summary();
-    summary();
+    // `cargo bench` passes `--bench`; `cargo test --all-targets` runs this binary without it,
+    // to check that every case runs once, and then the timed summary is skipped.
+    if std::env::args().any(|a| a == "--bench") {
+        summary();
+    }
 }

@@ -9,7 +9,9 @@
 //!   written to `modelDescription/<Model>.xml`, the committed copy).
 //! - `cargo xtask bench-fmu`: doStep throughput and real-time factor through the Rust importer
 //!   and fmpy (not a test).
-//! - `cargo xtask demo`: the main job: builds what it needs and writes its results to `out/`.
+//! - `cargo xtask demo`: the main job: the Fig. 3-7 fault forces, the FMUs, and the paper
+//!   scenario with the pinv-against-qp saturation study through `AerostatFTC.fmu` in fmpy,
+//!   writing plots and a summary to `out/`.
 
 use std::env;
 use std::path::{Path, PathBuf};
@@ -262,6 +264,9 @@ fn bench_fmu() -> Result<(), String> {
     Ok(())
 }
 
+/// The main job: the fault forces of the paper's Fig. 3-7 conditions, then the FMUs, then the
+/// paper scenario and the pinv-against-qp saturation study through `AerostatFTC.fmu` in fmpy
+/// (plots and `summary.md` in `out/`).
 fn demo() -> Result<(), String> {
     let out = root().join("out");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
@@ -279,9 +284,17 @@ fn demo() -> Result<(), String> {
             "fault_forces",
         ])
         .stdout(file))?;
-    let text = std::fs::read_to_string(&report).map_err(|e| e.to_string())?;
-    print!("{text}");
     eprintln!("xtask: wrote {}", report.display());
+
+    let built = fmu()?;
+    let python = venv_python()?;
+    run(Command::new(python)
+        .arg(root().join("examples").join("paper_scenario.py"))
+        .arg("--fmu")
+        .arg(built.fmu_dir.join("AerostatFTC.fmu"))
+        .arg("--out")
+        .arg(&out))?;
+    eprintln!("xtask: plots and summary in {}", out.display());
     Ok(())
 }
 

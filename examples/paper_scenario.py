@@ -1,0 +1,321 @@
+#!/usr/bin/env python3
+"""The paper's tracking scenario and the pinv-against-qp saturation study, run through
+AerostatFTC.fmu in fmpy (Chen et al., 2022, section 4.2.3).
+
+For each scenario and each allocator (`allocator` = pinv, qp) the closed-loop FMU is simulated
+with its faults given as an fmpy input table; the script writes the paper's Fig. 9-13 for the
+paper scenario, one tracking figure per scenario, and a summary table (Markdown and JSON) of
+
+- RMS position error, m, and RMS yaw error, deg, over the run;
+- peak force error: the largest `alloc_error`, the norm of achieved minus demanded force, N;
+- time at the thrust limit: how long some thrust command sat at f_max = 20 N, s (the
+  allocator's own `saturated` flag also counts a propeller held above the force it should make
+  by a positive thrust offset, which lasts whole fault phases);
+- settling time: the last time the position error exceeded 2 % of the initial distance, s
+  (the run's end if it never settles).
+
+Usage: paper_scenario.py --fmu target/fmu/AerostatFTC.fmu --out out/
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+import fmpy
+from fmpy.model_description import read_model_description
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+N = 4
+IDX = range(1, N + 1)
+
+# Section 4.2.3: thrust offsets (N) and angle offsets (rad) stepping at 50 s and 100 s.
+PAPER_PHASES = [
+    (0.0, [3.0, 1.0, -5.0, -4.0], [0.0, 0.0, 0.0, 0.0]),
+    (50.0, [0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2]),
+    (100.0, [2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1]),
+]
+PAPER_TARGET = (-20.0, -10.0, 30.0, 0.0)
+F_MAX = 20.0  # N, section 2.3; the FMU's default f_max
+
+
+def scenarios():
+    """The study's scenarios: the paper's, and a harder one that saturates for longer."""
+    paper = dict(
+        name="paper",
+        title="paper scenario: target (-20, -10, 30, 0), fault schedule of section 4.2.3",
+        target=PAPER_TARGET,
+        stop=200.0,
+        phases=[(t, df, dmu, {}) for t, df, dmu in PAPER_PHASES],
+        compensation="force",
+    )
+    # Harder: a three times larger step, propeller 2 stuck at pi/6 from the start and
+    # propeller 3 losing half its thrust at 30 s, on top of the paper's offsets. The controller
+    # is told of the stuck angle and the efficiency loss (compensation `actuator`), so both
+    # allocators correct each propeller; only qp also respects what the faulty propellers can
+    # still deliver.
+    stuck = {"fault.stuck[2]": True, "fault.mu_stuck[2]": math.pi / 6}
+    hard = dict(
+        name="hard",
+        title="harder: target (-60, -30, 60, 0), propeller 2 stuck at pi/6, e3 = 0.5 from 30 s",
+        target=(-60.0, -30.0, 60.0, 0.0),
+        stop=300.0,
+        phases=[
+            (0.0, PAPER_PHASES[0][1], PAPER_PHASES[0][2], dict(stuck)),
+            (30.0, PAPER_PHASES[0][1], PAPER_PHASES[0][2], dict(stuck, **{"fault.e[3]": 0.5})),
+            (50.0, PAPER_PHASES[1][1], PAPER_PHASES[1][2], dict(stuck, **{"fault.e[3]": 0.5})),
+            (100.0, PAPER_PHASES[2][1], PAPER_PHASES[2][2], dict(stuck, **{"fault.e[3]": 0.5})),
+        ],
+        compensation="actuator",
+    )
+    return [paper, hard]
+
+
+def input_table(phases, stop, target):
+    """fmpy input table of every input: the fault schedule, with each step given as two rows at
+    the same time (fmpy applies the right-hand value at a discontinuity), the constant setpoint
+    and no wind."""
+    constant = dict(zip(["x_c", "y_c", "z_c", "psi_c"], target))
+    constant.update({"wind_x": 0.0, "wind_y": 0.0, "wind_z": 0.0})
+    names = list(constant) + [f"fault.df[{i}]" for i in IDX] + [f"fault.dmu[{i}]" for i in IDX]
+    names += [f"fault.e[{i}]" for i in IDX] + [f"fault.mu_stuck[{i}]" for i in IDX]
+    bools = [f"fault.stuck[{i}]" for i in IDX]
+    dtype = [("time", np.float64)] + [(n, np.float64) for n in names] + [(b, np.bool_) for b in bools]
+
+    def row(t, df, dmu, extra):
+        values = dict(constant)
+        values.update({f"fault.df[{i}]": df[i - 1] for i in IDX})
+        values.update({f"fault.dmu[{i}]": dmu[i - 1] for i in IDX})
+        values.update({f"fault.e[{i}]": 0.0 for i in IDX})
+        values.update({f"fault.mu_stuck[{i}]": 0.0 for i in IDX})
+        values.update({b: False for b in bools})
+        values.update(extra)
+        return tuple([t] + [values[n] for n in names] + [values[b] for b in bools])
+
+    rows = []
+    for k, (t, df, dmu, extra) in enumerate(phases):
+        if k > 0:
+            prev = phases[k - 1]
+            rows.append(row(t, prev[1], prev[2], prev[3]))
+        rows.append(row(t, df, dmu, extra))
+    last = phases[-1]
+    rows.append(row(stop, last[1], last[2], last[3]))
+    return np.array(rows, dtype=dtype)
+
+
+def true_offsets(phases, t):
+    """The thrust offsets of the schedule at the times t (for Fig. 12)."""
+    out = np.zeros((len(t), N))
+    for start, df, _dmu, _extra in phases:
+        out[t >= start] = df
+    return out
+
+
+OUTPUTS = (
+    ["x", "y", "z", "psi", "alloc_error", "saturated", "alloc_status"]
+    + [f"f_cmd[{i}]" for i in IDX]
+    + [f"mu_cmd[{i}]" for i in IDX]
+    + [f"f[{i}]" for i in IDX]
+    + [f"mu[{i}]" for i in IDX]
+    + [f"d_hat[{i}]" for i in IDX]
+    + [f"D[{j}]" for j in IDX]
+    + ["dFx", "dFy", "dFz", "dMpsi"]
+)
+
+
+def simulate(fmu, md, scenario, allocator):
+    """One run; returns the fmpy result and the wall time."""
+    items = enum_items(md)
+    start_values = {
+        "allocator": items["allocator"][allocator],
+        "compensation": items["compensation"][scenario["compensation"]],
+    }
+    wall = time.perf_counter()
+    result = fmpy.simulate_fmu(
+        fmu,
+        start_time=0.0,
+        stop_time=scenario["stop"],
+        output_interval=0.01,
+        start_values=start_values,
+        input=input_table(scenario["phases"], scenario["stop"], scenario["target"]),
+        output=OUTPUTS,
+        model_description=md,
+    )
+    return result, time.perf_counter() - wall
+
+
+def enum_items(md):
+    """Item numbers of the Enumeration parameters: {'allocator': {'pinv': 1, 'qp': 2}, ...}."""
+    types = {t.name: t for t in md.typeDefinitions}
+    out = {}
+    for v in md.modelVariables:
+        if v.type == "Enumeration":
+            t = types[v.declaredType.name]
+            out[v.name] = {item.name: int(item.value) for item in t.items}
+    return out
+
+
+def metrics(result, scenario):
+    t = result["time"]
+    target = np.array(scenario["target"])
+    pos = np.stack([result["x"], result["y"], result["z"]], axis=1)
+    err = np.linalg.norm(pos - target[:3], axis=1)
+    yaw = np.degrees(np.angle(np.exp(1j * (result["psi"] - target[3]))))
+    dt = np.diff(t, prepend=t[0])
+    threshold = 0.02 * np.linalg.norm(target[:3])
+    outside = np.nonzero(err > threshold)[0]
+    f_cmd = np.stack([result[f"f_cmd[{i}]"] for i in IDX], axis=1)
+    at_limit = np.any(f_cmd >= F_MAX * (1.0 - 1e-6), axis=1)
+    settled = t[outside[-1]] if len(outside) else 0.0
+    return dict(
+        rms_position_m=float(np.sqrt(np.mean(err**2))),
+        rms_yaw_deg=float(np.sqrt(np.mean(yaw**2))),
+        final_position_m=float(err[-1]),
+        peak_force_error_N=float(np.max(result["alloc_error"])),
+        time_saturated_s=float(np.sum(dt[at_limit])),
+        settling_time_s=float(settled),
+        max_f_cmd_N=float(max(np.max(result[f"f_cmd[{i}]"]) for i in IDX)),
+    )
+
+
+def plot_tracking(runs, scenario, path):
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    labels = ["x (m)", "y (m)", "z (m, down)", "psi (rad)"]
+    for ax, name, label, target in zip(axes, ["x", "y", "z", "psi"], labels, scenario["target"]):
+        for alloc, (result, _) in runs.items():
+            ax.plot(result["time"], result[name], label=alloc)
+        ax.axhline(target, color="k", linestyle="--", linewidth=0.8, label="target")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(f"Fig. 9: tracking, {scenario['title']}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_per_propeller(result, series, ylabel, title, path, overlay=None):
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    for k, ax in enumerate(axes):
+        i = k + 1
+        for name_fmt, style, label in series:
+            ax.plot(result["time"], result[name_fmt.format(i=i)], style, label=label, linewidth=1)
+        if overlay is not None:
+            ax.plot(result["time"], overlay[:, k], "k--", linewidth=1, label="true offset")
+        ax.set_ylabel(f"{ylabel} {i}")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_fault_forces(result, title, path):
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    names = ["dFx", "dFy", "dFz", "dMpsi"]
+    units = ["N", "N", "N", "N m"]
+    for j, ax in enumerate(axes):
+        ax.plot(result["time"], result[f"D[{j + 1}]"], label=f"D{j + 1} (estimated)", linewidth=1)
+        ax.plot(result["time"], result[names[j]], "k--", label=f"{names[j]} (true)", linewidth=1)
+        ax.set_ylabel(units[j])
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", required=True, help="path to AerostatFTC.fmu")
+    parser.add_argument("--out", required=True, help="folder for plots and the summary")
+    args = parser.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    md = read_model_description(args.fmu)
+
+    summary = []
+    for scenario in scenarios():
+        runs = {alloc: simulate(args.fmu, md, scenario, alloc) for alloc in ("pinv", "qp")}
+        name = scenario["name"]
+        plot_tracking(runs, scenario, out / f"{name}_fig09_tracking.png")
+        for alloc, (result, wall) in runs.items():
+            m = metrics(result, scenario)
+            m.update(scenario=name, allocator=alloc, wall_s=wall, rtf=scenario["stop"] / wall)
+            summary.append(m)
+            if name != "paper":
+                continue
+            offsets = true_offsets(scenario["phases"], result["time"])
+            plot_per_propeller(
+                result,
+                [("f_cmd[{i}]", "-", "commanded f_cmd"), ("f[{i}]", "-", "actual f")],
+                "thrust (N)",
+                f"Fig. 10: thrust commands and actual thrust ({alloc})",
+                out / f"paper_fig10_thrust_{alloc}.png",
+            )
+            plot_per_propeller(
+                result,
+                [("mu_cmd[{i}]", "-", "commanded mu_cmd"), ("mu[{i}]", "-", "actual mu")],
+                "angle (rad)",
+                f"Fig. 11: vectoring angle commands and actual angles ({alloc})",
+                out / f"paper_fig11_angle_{alloc}.png",
+            )
+            plot_per_propeller(
+                result,
+                [("d_hat[{i}]", "-", "estimate d_hat")],
+                "offset (N)",
+                f"Fig. 12: thrust offset estimates against the true offsets ({alloc})",
+                out / f"paper_fig12_offsets_{alloc}.png",
+                overlay=offsets,
+            )
+            plot_fault_forces(
+                result,
+                f"Fig. 13: estimated against true fault forces ({alloc})",
+                out / f"paper_fig13_fault_forces_{alloc}.png",
+            )
+
+    columns = [
+        ("scenario", "scenario", "{}"),
+        ("allocator", "allocator", "{}"),
+        ("rms_position_m", "RMS position error (m)", "{:.3f}"),
+        ("rms_yaw_deg", "RMS yaw error (deg)", "{:.3f}"),
+        ("final_position_m", "final position error (m)", "{:.4f}"),
+        ("peak_force_error_N", "peak force error (N)", "{:.2f}"),
+        ("time_saturated_s", "time at f_max (s)", "{:.2f}"),
+        ("settling_time_s", "settling time (s)", "{:.1f}"),
+        ("max_f_cmd_N", "max f_cmd (N)", "{:.2f}"),
+        ("rtf", "real-time factor (fmpy)", "{:.0f}"),
+    ]
+    lines = [
+        "| " + " | ".join(c[1] for c in columns) + " |",
+        "|" + "---|" * len(columns),
+    ]
+    for m in summary:
+        lines.append("| " + " | ".join(fmt.format(m[key]) for key, _, fmt in columns) + " |")
+    table = "\n".join(lines)
+    notes = "\n".join(f"- {s['name']}: {s['title']} (compensation `{s['compensation']}`)" for s in scenarios())
+    (out / "summary.md").write_text(
+        "# pinv against qp: saturation study (AerostatFTC.fmu in fmpy)\n\n"
+        + notes
+        + "\n\nSettling time: last time the position error exceeded 2 % of the initial distance.\n\n"
+        + table
+        + "\n"
+    )
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(table)
+    print(f"wrote plots and summary to {out}")
+
+
+if __name__ == "__main__":
+    main()
