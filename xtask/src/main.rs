@@ -9,6 +9,8 @@
 //!   written to `modelDescription/<Model>.xml`, the committed copy).
 //! - `cargo xtask bench-fmu`: doStep throughput and real-time factor through the Rust importer
 //!   and fmpy (not a test).
+//! - `cargo xtask bench-ftc`: real-time factor of the paper's closed-loop scenario, natively
+//!   and through `AerostatFTC.fmu` in fmpy, for pinv and qp (not a test).
 //! - `cargo xtask demo`: the main job: the Fig. 3-7 fault forces, the FMUs, and the paper
 //!   scenario with the pinv-against-qp saturation study through `AerostatFTC.fmu` in fmpy,
 //!   writing plots and a summary to `out/`.
@@ -27,6 +29,7 @@ fn main() -> ExitCode {
         "test" => test(),
         "fmu" => fmu().map(|_| ()),
         "bench-fmu" => bench_fmu(),
+        "bench-ftc" => bench_ftc(),
         "demo" => demo(),
         "help" | "--help" | "-h" => {
             print_help();
@@ -50,6 +53,7 @@ fn print_help() {
          test       run every test of the workspace\n  \
          fmu        build target/fmu/<Model>.fmu for every model\n  \
          bench-fmu  doStep throughput through the Rust importer and fmpy\n  \
+         bench-ftc  real-time factor of the paper scenario, natively and through fmpy\n  \
          demo       run the main job, writing results to out/\n"
     );
 }
@@ -261,6 +265,26 @@ fn bench_fmu() -> Result<(), String> {
     run(Command::new(python)
         .arg(root().join("tests").join("bench_fmpy.py"))
         .arg(built.fmu_dir.join("Aerostat.fmu")))?;
+    Ok(())
+}
+
+/// Real-time factor of the paper's closed-loop scenario: natively (`control::ClosedLoop`) and
+/// through `AerostatFTC.fmu` in fmpy, for each allocator (not a test).
+fn bench_ftc() -> Result<(), String> {
+    run(cargo().args([
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "control",
+        "--example",
+        "bench_scenario",
+    ]))?;
+    let built = fmu()?;
+    let python = venv_python()?;
+    run(Command::new(python)
+        .arg(root().join("examples").join("bench_ftc_fmpy.py"))
+        .arg(built.fmu_dir.join("AerostatFTC.fmu")))?;
     Ok(())
 }
 
