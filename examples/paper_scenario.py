@@ -2,12 +2,14 @@
 """The paper's tracking scenario and the pinv-against-qp saturation study, run through
 AerostatFTC.fmu in fmpy (Chen et al., 2022, section 4.2.3).
 
-For each scenario and each allocator (`allocator` = pinv, qp) the closed-loop FMU is simulated
-with its faults given as an fmpy input table; the script writes the paper's Fig. 9-13 for the
+For each scenario and each allocator variant (`allocator` = pinv; qp with equal axis weights;
+qp with yaw priority, `w_alloc[4]` = 10) the closed-loop FMU is simulated with its faults given
+as an fmpy input table; the script writes the paper's Fig. 9-13 for the
 paper scenario, one tracking figure per scenario, and a summary table (Markdown and JSON) of
 
 - RMS position error, m, and RMS yaw error, deg, over the run;
-- peak force error: the largest `alloc_error`, the norm of achieved minus demanded force, N;
+- peak alloc_error: the largest `alloc_error`, the W-weighted norm of achieved minus demanded
+  force, N (so the yaw-priority variant counts its yaw error ten times);
 - time at the thrust limit: how long some thrust command sat at f_max = 20 N, s (the
   allocator's own `saturated` flag also counts a propeller held above the force it should make
   by a positive thrust offset, which lasts whole fault phases);
@@ -129,12 +131,23 @@ OUTPUTS = (
 )
 
 
-def simulate(fmu, md, scenario, allocator):
+# The allocator variants compared: the paper's pseudo-inverse, the Clarabel allocator with equal
+# axis weights, and the Clarabel allocator with yaw given priority (W = diag(1, 1, 1, 10)).
+VARIANTS = {
+    "pinv": ("pinv", {}),
+    "qp": ("qp", {}),
+    "qp, yaw priority": ("qp", {"w_alloc[4]": 10.0}),
+}
+
+
+def simulate(fmu, md, scenario, variant):
     """One run; returns the fmpy result and the wall time."""
     items = enum_items(md)
+    allocator, extra = VARIANTS[variant]
     start_values = {
         "allocator": items["allocator"][allocator],
         "compensation": items["compensation"][scenario["compensation"]],
+        **extra,
     }
     wall = time.perf_counter()
     result = fmpy.simulate_fmu(
@@ -247,14 +260,14 @@ def main():
 
     summary = []
     for scenario in scenarios():
-        runs = {alloc: simulate(args.fmu, md, scenario, alloc) for alloc in ("pinv", "qp")}
+        runs = {v: simulate(args.fmu, md, scenario, v) for v in VARIANTS}
         name = scenario["name"]
         plot_tracking(runs, scenario, out / f"{name}_fig09_tracking.png")
         for alloc, (result, wall) in runs.items():
             m = metrics(result, scenario)
             m.update(scenario=name, allocator=alloc, wall_s=wall, rtf=scenario["stop"] / wall)
             summary.append(m)
-            if name != "paper":
+            if name != "paper" or alloc not in ("pinv", "qp"):
                 continue
             offsets = true_offsets(scenario["phases"], result["time"])
             plot_per_propeller(
@@ -291,11 +304,10 @@ def main():
         ("rms_position_m", "RMS position error (m)", "{:.3f}"),
         ("rms_yaw_deg", "RMS yaw error (deg)", "{:.3f}"),
         ("final_position_m", "final position error (m)", "{:.4f}"),
-        ("peak_force_error_N", "peak force error (N)", "{:.2f}"),
+        ("peak_force_error_N", "peak alloc_error (N)", "{:.2f}"),
         ("time_saturated_s", "time at f_max (s)", "{:.2f}"),
         ("settling_time_s", "settling time (s)", "{:.1f}"),
         ("max_f_cmd_N", "max f_cmd (N)", "{:.2f}"),
-        ("rtf", "real-time factor (fmpy)", "{:.0f}"),
     ]
     lines = [
         "| " + " | ".join(c[1] for c in columns) + " |",
@@ -308,7 +320,9 @@ def main():
     (out / "summary.md").write_text(
         "# pinv against qp: saturation study (AerostatFTC.fmu in fmpy)\n\n"
         + notes
-        + "\n\nSettling time: last time the position error exceeded 2 % of the initial distance.\n\n"
+        + "\n\nSettling time: last time the position error exceeded 2 % of the initial distance. "
+        + "Peak alloc_error: the W-weighted norm of achieved minus demanded force. "
+        + "Time at f_max: how long some thrust command sat at 20 N.\n\n"
         + table
         + "\n"
     )
