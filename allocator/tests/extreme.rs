@@ -85,7 +85,7 @@ fn demands() -> Vec<[f64; 4]> {
 /// Feasibility of one allocation for `health`, by the definitions of eq (3), (10), (12).
 fn check_feasible(what: &str, a: &Allocation, health: &[Health]) {
     let t = paper_t();
-    for i in 0..4 {
+    for (i, h) in health.iter().enumerate() {
         let (f, mu, y) = (a.f_cmd[i], a.mu_cmd[i], a.y[i]);
         assert!(
             f.is_finite() && (0.0..=F_MAX).contains(&f),
@@ -99,7 +99,6 @@ fn check_feasible(what: &str, a: &Allocation, health: &[Health]) {
             y[0].is_finite() && y[1].is_finite(),
             "{what}: y[{i}] = {y:?}"
         );
-        let h = &health[i];
         // Actual thrust (1 - e)(f_cmd + df)^+ (eq 10, 12), never more than the capacity.
         let actual = ((1.0 - h.e) * (f + h.df)).max(0.0);
         let norm = y[0].hypot(y[1]);
