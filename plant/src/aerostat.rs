@@ -93,6 +93,10 @@ impl Aerostat {
                 state = rk4_step(&self.params, &state, &act.forces, wind, rest);
             }
         }
+        // Absurd but finite parameters or inputs (say a 1e300 N thrust offset) overflow the
+        // integration; such a step is refused like a non-finite input and changes nothing.
+        state.validate()?;
+        derivatives(&self.params, &state, &act.forces, wind).validate()?;
         self.state = state;
         Ok(act)
     }
