@@ -521,23 +521,45 @@ impl AerostatModel {
             .ok_or_else(|| ModelError::StepFailed("the model is not initialised".into()))
     }
 
-    fn write_outputs(&self, values: &mut Values) -> Result<(), ModelError> {
+    /// Writes the outputs for the current state and the inputs of `values`, after checking
+    /// that every one is finite: absurd but finite inputs or parameters (a 1e300 m/s initial
+    /// speed, a 1e300 m/s wind) overflow the drag terms, and such outputs are refused, naming
+    /// the first one, with `values` unchanged. `invalid` makes the error of the caller.
+    fn write_outputs(
+        &self,
+        values: &mut Values,
+        invalid: fn(String) -> ModelError,
+    ) -> Result<(), ModelError> {
         let plant = self.plant()?;
         let act = actuate(&command(values), &faults(values), plant.params());
         let w = wind(values);
         let accel = plant.acceleration(&act, &w);
         let s = *plant.state();
-        values.set_reals(vr::ETA, &s.eta);
-        values.set_reals(vr::NU, &s.nu);
-        values.set_reals(vr::NU_DOT, &accel);
-        values.set_reals(vr::F, &act.f);
-        values.set_reals(vr::MU, &act.mu);
-        values.set_reals(vr::F_H, &act.f_h);
-        values.set_reals(vr::F_V, &act.f_v);
-        values.set_reals(vr::FORCES, &act.forces);
-        values.set_reals(vr::DF_H, &act.df_h);
-        values.set_reals(vr::DF_V, &act.df_v);
-        values.set_reals(vr::DFORCES, &act.fault_forces);
+        let groups: [(u32, &[f64]); 11] = [
+            (vr::ETA, &s.eta),
+            (vr::NU, &s.nu),
+            (vr::NU_DOT, &accel),
+            (vr::F, &act.f),
+            (vr::MU, &act.mu),
+            (vr::F_H, &act.f_h),
+            (vr::F_V, &act.f_v),
+            (vr::FORCES, &act.forces),
+            (vr::DF_H, &act.df_h),
+            (vr::DF_V, &act.df_v),
+            (vr::DFORCES, &act.fault_forces),
+        ];
+        for (base, xs) in groups {
+            if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
+                let name = &description().variables[(base as usize) + k].name;
+                return Err(invalid(format!(
+                    "output `{name}` would be {}, not finite, for these inputs and parameters",
+                    xs[k]
+                )));
+            }
+        }
+        for (base, xs) in groups {
+            values.set_reals(base, xs);
+        }
         Ok(())
     }
 
@@ -550,11 +572,11 @@ impl AerostatModel {
 impl Model for AerostatModel {
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
         self.plant = Some(Self::build(values, vr::STATE0)?);
-        self.write_outputs(values)
+        self.write_outputs(values, ModelError::InvalidParameters)
     }
 
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.write_outputs(values)
+        self.write_outputs(values, ModelError::StepFailed)
     }
 
     fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
@@ -567,7 +589,7 @@ impl Model for AerostatModel {
         plant
             .step(&cmd, &f, &w, step)
             .map_err(|e| ModelError::StepFailed(e.to_string()))?;
-        self.write_outputs(values)
+        self.write_outputs(values, ModelError::StepFailed)
     }
 
     fn save_internal(&self) -> Vec<u8> {

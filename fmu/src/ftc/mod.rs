@@ -162,6 +162,16 @@ pub struct FtcModel {
 impl Model for FtcModel {
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let cl = build(values)?;
+        // An absurd but finite initial state (say u0 = 1e300 m/s) overflows the drag of the
+        // initial acceleration; refuse it rather than show it (steps check their own result).
+        let nu_dot = cl.measurement().nu_dot;
+        if let Some(k) = nu_dot.iter().position(|x| !x.is_finite()) {
+            let name = ["udot", "vdot", "wdot", "rdot"][k];
+            return Err(ModelError::InvalidParameters(format!(
+                "the initial state makes output `{name}` = {}, not finite",
+                nu_dot[k]
+            )));
+        }
         write_outputs(&cl, values);
         self.cl = Some(cl);
         Ok(())
