@@ -229,9 +229,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let guid = unsafe { string_arg(fmuGUID) }.unwrap_or("");
         let found = MODELS
             .iter()
-            .map(|m| (m, (m.description)()))
-            .find(|(_, d)| d.guid() == guid);
-        let Some((entry, _)) = found else {
+            .map(|m| {
+                let d = (m.description)();
+                let g = d.guid();
+                (m, d, g)
+            })
+            .find(|(_, _, g)| g == guid);
+        let Some((entry, desc, guid)) = found else {
             let known: Vec<String> = MODELS
                 .iter()
                 .map(|m| {
@@ -247,7 +251,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 ),
             );
         };
-        let instance = Instance::new(name, *entry, loggingOn != 0, Box::new(clog));
+        let instance =
+            Instance::with_description(name, *entry, desc, guid, loggingOn != 0, Box::new(clog));
         Box::into_raw(Box::new(instance)).cast::<c_void>()
     }));
     outcome.unwrap_or(std::ptr::null_mut())

@@ -244,6 +244,20 @@ impl Instance {
     pub fn new(name: &str, entry: ModelEntry, logging_on: bool, sink: Box<dyn LogSink>) -> Self {
         let desc = (entry.description)();
         let guid = desc.guid();
+        Self::with_description(name, entry, desc, guid, logging_on, sink)
+    }
+
+    /// [`Instance::new`] with the description of `entry` and its GUID already built (by
+    /// `fmi2Instantiate`, which needs them to find the model; building them is most of the
+    /// cost of an instantiation).
+    pub(crate) fn with_description(
+        name: &str,
+        entry: ModelEntry,
+        desc: ModelDescription,
+        guid: String,
+        logging_on: bool,
+        sink: Box<dyn LogSink>,
+    ) -> Self {
         let values = Values::start(&desc);
         let instance = Self {
             name: name.to_owned(),
@@ -529,6 +543,42 @@ impl Instance {
         }
     }
 
+    /// Checks a value for variable `v` (value reference `vr`) as the setters do: a Real is
+    /// finite and inside `[min, max]`, an enumeration value is one of its items.
+    fn check_value(&self, v: &crate::description::Variable, value: &Value) -> FmiResult<()> {
+        if let Value::Real(x) = value {
+            if !x.is_finite() {
+                return Err(Refusal::error(format!(
+                    "Value {x} for `{}` is not finite; the previous value is kept.",
+                    v.name
+                )));
+            }
+            if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) {
+                return Err(Refusal::error(format!(
+                    "Value {x} for `{}` is outside its range [{}, {}]; the previous value is kept.",
+                    v.name,
+                    v.min.map_or("-inf".into(), |m| m.to_string()),
+                    v.max.map_or("inf".into(), |m| m.to_string())
+                )));
+            }
+        }
+        if let (VarType::Enumeration(t), Value::Integer(k)) = (v.kind, value) {
+            let n = self
+                .desc
+                .enumerations
+                .iter()
+                .find(|e| e.name == t)
+                .map_or(0, |e| e.items.len());
+            if *k < 1 || *k as usize > n {
+                return Err(Refusal::error(format!(
+                    "Value {k} for `{}` is not an item of enumeration `{t}` (1..{n}).",
+                    v.name
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every value before storing any, so that a refused call leaves all values as they
     /// were.
     fn set_values(
@@ -562,36 +612,7 @@ impl Instance {
                     v.name
                 )));
             }
-            if let Value::Real(x) = value {
-                if !x.is_finite() {
-                    return Err(Refusal::error(format!(
-                        "Value {x} for `{}` is not finite; the previous value is kept.",
-                        v.name
-                    )));
-                }
-                if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) {
-                    return Err(Refusal::error(format!(
-                        "Value {x} for `{}` is outside its range [{}, {}]; the previous value is kept.",
-                        v.name,
-                        v.min.map_or("-inf".into(), |m| m.to_string()),
-                        v.max.map_or("inf".into(), |m| m.to_string())
-                    )));
-                }
-            }
-            if let (VarType::Enumeration(t), Value::Integer(k)) = (v.kind, value) {
-                let n = self
-                    .desc
-                    .enumerations
-                    .iter()
-                    .find(|e| e.name == t)
-                    .map_or(0, |e| e.items.len());
-                if *k < 1 || *k as usize > n {
-                    return Err(Refusal::error(format!(
-                        "Value {k} for `{}` is not an item of enumeration `{t}` (1..{n}).",
-                        v.name
-                    )));
-                }
-            }
+            self.check_value(v, value)?;
         }
         for (&vr, value) in vrs.iter().zip(values) {
             self.values.set(vr, *value);
@@ -678,6 +699,11 @@ impl Instance {
     /// Checks a blob fully (format, model, checksum, every value against the table, the model's
     /// internal part) before touching the instance; a refused blob leaves it as it was.
     pub fn validate_state(&self, bytes: &[u8]) -> FmiResult<blob::Snapshot> {
+        self.checked_state(bytes).map(|(snap, _)| snap)
+    }
+
+    /// [`Instance::validate_state`], also returning the model restored from the blob.
+    fn checked_state(&self, bytes: &[u8]) -> FmiResult<(blob::Snapshot, Box<dyn Model>)> {
         let snap = blob::decode(bytes, &self.guid).map_err(|e| Refusal::error(format!("{e}.")))?;
         if snap.values.slots().len() != self.desc.variables.len() {
             return Err(Refusal::error(
@@ -700,18 +726,37 @@ impl Instance {
                     v.name
                 )));
             }
+            // A blob whose checksum matches may still have been written by hand: the values
+            // it holds must be ones the setters would accept (outputs only need to be finite).
+            let stored = match (v.causality, value) {
+                (Causality::Output, Value::Real(x)) if !x.is_finite() => Err(Refusal::error(
+                    format!("Value {x} for `{}` is not finite.", v.name),
+                )),
+                (Causality::Output, _) => Ok(()),
+                _ => self.check_value(v, value),
+            };
+            stored.map_err(|e| {
+                Refusal::error(format!("The saved state is refused: {}", e.message))
+            })?;
         }
-        Ok(snap)
+        let times_finite = snap.time.is_finite() && snap.stop_time.is_none_or(f64::is_finite);
+        if !times_finite || snap.state == MachineState::Fatal {
+            return Err(Refusal::error(
+                "The saved state has a non-finite time or the Fatal state, which no saved state can have.",
+            ));
+        }
+        // The model's internal part must restore too, so that fmi2SetFMUstate cannot fail later.
+        let mut model = (self.entry.create)();
+        model
+            .restore_internal(&snap.values, &snap.internal)
+            .map_err(|e| Refusal::error(format!("The saved state is refused: {e}.")))?;
+        Ok((snap, model))
     }
 
     /// Restores a blob made by [`Instance::save_state`] of an instance of the same model.
     pub fn restore_state(&mut self, bytes: &[u8]) -> FmiResult<()> {
         self.check(Call::FmuState)?;
-        let snap = self.validate_state(bytes)?;
-        let mut model = (self.entry.create)();
-        model
-            .restore_internal(&snap.values, &snap.internal)
-            .map_err(|e| Refusal::error(format!("{e}.")))?;
+        let (snap, model) = self.checked_state(bytes)?;
         self.model = model;
         self.values = snap.values;
         self.time = snap.time;
