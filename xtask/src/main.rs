@@ -11,6 +11,10 @@
 //!   and fmpy (not a test).
 //! - `cargo xtask bench-ftc`: real-time factor of the paper's closed-loop scenario, natively
 //!   and through `AerostatFTC.fmu` in fmpy, for pinv and qp (not a test).
+//! - `cargo xtask fuzz [cases]`: the C-API fuzzers (`fmu/tests/hardening_fuzz.rs`) with many
+//!   cases in a release build (`cargo xtask test` runs them with a few cases).
+//! - `cargo xtask valgrind`: the full paper scenario of the three FMUs under valgrind memcheck
+//!   (also a step of `cargo xtask test`).
 //! - `cargo xtask demo`: the main job: the Fig. 3-7 fault forces, the FMUs, and the paper
 //!   scenario with the pinv-against-qp saturation study through `AerostatFTC.fmu` in fmpy,
 //!   writing plots and a summary to `out/`.
@@ -31,6 +35,8 @@ fn main() -> ExitCode {
         "bench-fmu" => bench_fmu(),
         "bench-ftc" => bench_ftc(),
         "demo" => demo(),
+        "fuzz" => fuzz(args.get(1).map(String::as_str)),
+        "valgrind" => valgrind(),
         "help" | "--help" | "-h" => {
             print_help();
             Ok(())
@@ -54,7 +60,9 @@ fn print_help() {
          fmu        build target/fmu/<Model>.fmu for every model\n  \
          bench-fmu  doStep throughput through the Rust importer and fmpy\n  \
          bench-ftc  real-time factor of the paper scenario, natively and through fmpy\n  \
-         demo       run the main job, writing results to out/\n"
+         demo       run the main job, writing results to out/\n  \
+         fuzz [N]   the C-API fuzzers with N cases per model (default {FUZZ_CASES}), release\n  \
+         valgrind   the full paper scenario of the three FMUs under valgrind memcheck\n"
     );
 }
 
@@ -103,12 +111,62 @@ fn test() -> Result<(), String> {
             "--ignored",
         ])
         .env("FMU_DIR", &built.fmu_dir))?;
+    valgrind_run(&built)?;
     let python = venv_python()?;
     run(Command::new(python)
         .args(["-m", "pytest", "-q", "tests/"])
         .current_dir(root())
         .env("FMU_DIR", &built.fmu_dir)
         .env("PLANT_TRAJECTORY", &built.plant_trajectory))?;
+    Ok(())
+}
+
+/// Cases per model of `cargo xtask fuzz` without an argument (chosen: about a minute in a
+/// release build on the 2-core development machine).
+const FUZZ_CASES: u32 = 2000;
+
+/// `cargo xtask fuzz [cases]`: the proptest fuzzers of `fmu/tests/hardening_fuzz.rs` (random
+/// C-API call sequences, random and mutated state blobs) with many cases, in a release build.
+fn fuzz(cases: Option<&str>) -> Result<(), String> {
+    let cases = match cases {
+        None => FUZZ_CASES,
+        Some(s) => s
+            .parse()
+            .map_err(|_| format!("fuzz: `{s}` is not a number of cases"))?,
+    };
+    run(cargo()
+        .args(["test", "--release", "-p", "fmu", "--test", "hardening_fuzz"])
+        .env("PROPTEST_CASES", cases.to_string()))
+}
+
+/// `cargo xtask valgrind`: the memory check of `cargo xtask test` on its own.
+fn valgrind() -> Result<(), String> {
+    let built = fmu()?;
+    valgrind_run(&built)
+}
+
+/// Runs `fmu/examples/valgrind_scenario.rs` (the three FMUs loaded by the `fmi` importer, the
+/// full paper scenario, 200 s at 0.01 s) under valgrind memcheck; any memory error or definite
+/// leak fails. About 45 s on the 2-core development machine.
+fn valgrind_run(built: &Built) -> Result<(), String> {
+    if Command::new("valgrind").arg("--version").output().is_err() {
+        return Err("valgrind is not installed (run `bash .ci/deps`)".into());
+    }
+    let exe = build_release(&["--example", "valgrind_scenario"], "example")?;
+    let t0 = std::time::Instant::now();
+    run(Command::new("valgrind")
+        .args([
+            "--error-exitcode=1",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite",
+            "--quiet",
+        ])
+        .arg(exe)
+        .arg(&built.fmu_dir))?;
+    eprintln!(
+        "xtask: valgrind memcheck clean ({:.0} s)",
+        t0.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 
