@@ -11,6 +11,9 @@
 //!   and fmpy (not a test).
 //! - `cargo xtask bench-ftc`: real-time factor of the paper's closed-loop scenario, natively
 //!   and through `AerostatFTC.fmu` in fmpy, for pinv and qp (not a test).
+//! - `cargo xtask soak [seconds] [seed]`: the soak run of `AerostatFTC` in-process (release,
+//!   default 24 simulated hours: seeded fault schedule, wind, moving setpoints, qp), printing
+//!   wall time, real-time factor, memory and error figures (`cargo xtask test` runs 400 s).
 //! - `cargo xtask fuzz [cases]`: the C-API fuzzers (`fmu/tests/hardening_fuzz.rs`) with many
 //!   cases in a release build (`cargo xtask test` runs them with a few cases).
 //! - `cargo xtask valgrind`: the full paper scenario of the three FMUs under valgrind memcheck
@@ -34,6 +37,7 @@ fn main() -> ExitCode {
         "fmu" => fmu().map(|_| ()),
         "bench-fmu" => bench_fmu(),
         "bench-ftc" => bench_ftc(),
+        "soak" => soak(&args[1..]),
         "demo" => demo(),
         "fuzz" => fuzz(args.get(1).map(String::as_str)),
         "valgrind" => valgrind(),
@@ -60,6 +64,7 @@ fn print_help() {
          fmu        build target/fmu/<Model>.fmu for every model\n  \
          bench-fmu  doStep throughput through the Rust importer and fmpy\n  \
          bench-ftc  real-time factor of the paper scenario, natively and through fmpy\n  \
+         soak [S]   S simulated seconds (default 24 h) of AerostatFTC under changing faults\n  \
          demo       run the main job, writing results to out/\n  \
          fuzz [N]   the C-API fuzzers with N cases per model (default {FUZZ_CASES}), release\n  \
          valgrind   the full paper scenario of the three FMUs under valgrind memcheck\n"
@@ -344,6 +349,23 @@ fn bench_ftc() -> Result<(), String> {
         .arg(root().join("examples").join("bench_ftc_fmpy.py"))
         .arg(built.fmu_dir.join("AerostatFTC.fmu")))?;
     Ok(())
+}
+
+/// The soak run (`fmu/examples/soak.rs`) in release; extra arguments (simulated seconds, seed)
+/// are passed on.
+fn soak(extra: &[String]) -> Result<(), String> {
+    let mut cmd = cargo();
+    cmd.args([
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "fmu",
+        "--example",
+        "soak",
+        "--",
+    ]);
+    run(cmd.args(extra))
 }
 
 /// The main job: the fault forces of the paper's Fig. 3-7 conditions, then the FMUs, then the
