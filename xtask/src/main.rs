@@ -126,9 +126,9 @@ fn test() -> Result<(), String> {
     Ok(())
 }
 
-/// Cases per model of `cargo xtask fuzz` without an argument (chosen: about a minute in a
-/// release build on the 2-core development machine).
-const FUZZ_CASES: u32 = 2000;
+/// Cases per model and property of `cargo xtask fuzz` without an argument (chosen: about 50 s
+/// in a release build on the 2-core development machine; 20 000 take about 190 s).
+const FUZZ_CASES: u32 = 5000;
 
 /// `cargo xtask fuzz [cases]`: the proptest fuzzers of `fmu/tests/hardening_fuzz.rs` (random
 /// C-API call sequences, random and mutated state blobs) with many cases, in a release build.
