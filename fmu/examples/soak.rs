@@ -8,7 +8,8 @@
 //! it may not grow by more than `RSS_GROWTH_BOUND`. Prints wall time, real-time factor, memory,
 //! position-error statistics and the fraction of time the allocator was saturated.
 //!
-//! `cargo run --release -p fmu --example soak -- [simulated seconds, default 86400] [seed]`
+//! `cargo run --release -p fmu --example soak -- [simulated seconds, default 86400] [seed]
+//! [wind factor 1] [stuck probability 0.1] [loss probability 0.1] [compensation 2]`
 //! (`cargo xtask soak`). A 400 s version runs in the test command
 //! (`fmu/tests/extreme_faults.rs`).
 
@@ -109,6 +110,40 @@ fn set(inst: &mut Instance, name: &str, x: f64) -> Result<(), String> {
 /// sampling memory every `sample_every` simulated seconds. Returns the figures, or the first
 /// violated check.
 pub fn soak(seconds: f64, seed: u64, sample_every: f64) -> Result<SoakReport, String> {
+    soak_with(seconds, seed, sample_every, &Knobs::default())
+}
+
+/// Scales of the schedule, for experiments (`soak` uses the defaults).
+#[derive(Debug, Clone)]
+pub struct Knobs {
+    /// Factor on the wind.
+    pub wind: f64,
+    /// Probability that a propeller is stuck during a fault period.
+    pub stuck: f64,
+    /// Probability that a propeller loses efficiency during a fault period.
+    pub loss: f64,
+    /// `compensation` item (1 none, 2 force, 3 actuator).
+    pub compensation: i32,
+}
+
+impl Default for Knobs {
+    fn default() -> Self {
+        Knobs {
+            wind: 1.0,
+            stuck: 0.1,
+            loss: 0.1,
+            compensation: 2,
+        }
+    }
+}
+
+/// [`soak`] with other [`Knobs`].
+pub fn soak_with(
+    seconds: f64,
+    seed: u64,
+    sample_every: f64,
+    knobs: &Knobs,
+) -> Result<SoakReport, String> {
     let entry = fmu::model("AerostatFTC").ok_or("no AerostatFTC model")?;
     let mut inst = Instance::new("soak", entry, false, Box::new(Quiet));
     let fail = |what: &str, e: fmu::instance::Refusal| format!("{what}: {}", e.message);
@@ -117,7 +152,8 @@ pub fn soak(seconds: f64, seed: u64, sample_every: f64) -> Result<SoakReport, St
     inst.enter_initialization_mode()
         .map_err(|e| fail("init", e))?;
     let alloc = vr(&inst, "allocator")?;
-    inst.set_integer(&[alloc], &[2])
+    let comp = vr(&inst, "compensation")?;
+    inst.set_integer(&[alloc, comp], &[2, knobs.compensation])
         .map_err(|e| fail("qp", e))?;
     inst.exit_initialization_mode()
         .map_err(|e| fail("init", e))?;
@@ -192,13 +228,13 @@ pub fn soak(seconds: f64, seed: u64, sample_every: f64) -> Result<SoakReport, St
                     &format!("fault.dmu[{i}]"),
                     rng.uniform(-0.3, 0.3),
                 )?;
-                let e = if rng.next() < 0.1 {
+                let e = if rng.next() < knobs.loss {
                     rng.uniform(0.0, 0.5)
                 } else {
                     0.0
                 };
                 set(&mut inst, &format!("fault.e[{i}]"), e)?;
-                let stuck = rng.next() < 0.1;
+                let stuck = rng.next() < knobs.stuck;
                 set(
                     &mut inst,
                     &format!("fault.mu_stuck[{i}]"),
@@ -215,7 +251,8 @@ pub fn soak(seconds: f64, seed: u64, sample_every: f64) -> Result<SoakReport, St
             2.0 * (2.0 * PI * t / 3600.0 + phase_x).sin() + (2.0 * PI * t / 900.0).sin(),
             2.0 * (2.0 * PI * t / 3600.0 + phase_y).cos(),
             0.3 * (2.0 * PI * t / 600.0).sin(),
-        ];
+        ]
+        .map(|w| w * knobs.wind);
         for (j, n) in ["wind_x", "wind_y", "wind_z"].iter().enumerate() {
             set(&mut inst, n, wind[j])?;
         }
@@ -308,7 +345,14 @@ fn main() -> std::process::ExitCode {
         .and_then(|s| s.parse().ok())
         .unwrap_or(86_400.0);
     let seed = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2022);
-    match soak(seconds, seed, 3600.0_f64.min(seconds / 4.0)) {
+    let num = |k: usize, d: f64| args.get(k).and_then(|s| s.parse().ok()).unwrap_or(d);
+    let knobs = Knobs {
+        wind: num(2, 1.0),
+        stuck: num(3, 0.1),
+        loss: num(4, 0.1),
+        compensation: num(5, 2.0) as i32,
+    };
+    match soak_with(seconds, seed, 3600.0_f64.min(seconds / 4.0), &knobs) {
         Ok(r) => {
             print_report(&r);
             std::process::ExitCode::SUCCESS
