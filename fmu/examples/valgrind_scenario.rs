@@ -7,12 +7,13 @@
 //!   `fmu/README-ftc.md`): the plant gets the controller's commands and the paper's faults, the
 //!   controller a plausible measurement sequence, the plant's own outputs, every step.
 //!
-//! Every step also saves, serialises, deserialises and frees an FMU state, every 500 steps, so
-//! that the state functions are exercised under the checker too. The program fails if a call
+//! Every 500 steps each instance also saves, serialises, deserialises and restores its FMU
+//! state, so that the state functions run under the checker too. The program fails if a call
 //! fails or an output is not finite, and prints the final positions.
 //!
-//! Usage: `valgrind_scenario <fmu dir> [stop time, s]` (`cargo xtask test` runs it under
-//! `valgrind` with a short stop time; `cargo xtask valgrind` with the full 200 s).
+//! Usage: `valgrind_scenario <fmu dir> [stop time, s]` (`cargo xtask test` and `cargo xtask
+//! valgrind` run it under `valgrind` for the full 200 s; a shorter stop time is for quick
+//! checks by hand).
 
 use std::path::Path;
 use std::process::ExitCode;
