@@ -10,6 +10,11 @@ use crate::controller::{
 };
 use crate::error::ControlError;
 
+/// Most controller samples one [`ClosedLoop::advance`] may take (`dt / Ts`): about half a
+/// minute of computation at the slowest (qp) rate measured here, 100 simulated minutes at the
+/// default Ts; it keeps an absurd step (or a tiny Ts) from hanging the caller.
+pub const MAX_SAMPLES_PER_STEP: f64 = 1e6;
+
 /// The paper's target `P_c(-20, -10, 30, 0)` (section 4.2.3): m, m, m (z down), rad.
 pub const PAPER_TARGET: [f64; 4] = [-20.0, -10.0, 30.0, 0.0];
 
@@ -196,6 +201,15 @@ impl ClosedLoop {
                 field: "dt",
                 value: dt,
                 reason: "a step must be finite and positive",
+            });
+        }
+        let ts = self.controller.settings().ts;
+        if dt / ts > MAX_SAMPLES_PER_STEP {
+            return Err(ControlError::Setting {
+                field: "dt",
+                value: dt,
+                reason:
+                    "a step may hold at most 1e6 controller samples (dt / Ts): use shorter steps",
             });
         }
         for (i, f) in faults.iter().enumerate() {

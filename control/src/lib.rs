@@ -14,7 +14,10 @@ mod observer;
 mod pid;
 
 pub use allocator::{Allocation, Mode, Status};
-pub use closed_loop::{known_health, paper_faults, ClosedLoop, PAPER_DURATION, PAPER_TARGET};
+pub use closed_loop::{
+    known_health, paper_faults, ClosedLoop, ClosedLoopMemory, MAX_SAMPLES_PER_STEP, PAPER_DURATION,
+    PAPER_TARGET,
+};
 pub use controller::{
     Compensation, ControlOutput, Controller, ControllerMemory, ControllerSettings, KnownHealth,
     Measurement,

@@ -240,3 +240,17 @@ fn a_restored_memory_replays_bit_for_bit() {
     assert!(other.restore_memory(&bad).is_err());
     assert_eq!(other.memory(), before);
 }
+
+#[test]
+fn a_step_of_more_than_a_million_samples_is_refused() {
+    // Ts = 0.01 s: a 1e5 s step would hold 1e7 samples (minutes of computation); refused
+    // before any work, and the loop is unchanged.
+    let mut cl = closed_loop(Mode::Qp, Compensation::Force, Params::default());
+    let before = cl.memory();
+    let err = cl
+        .advance(&PAPER_TARGET, &Faults::default(), &[0.0; 3], 1e5)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("1e6 controller samples"), "{err}");
+    assert_eq!(cl.memory(), before);
+}

@@ -10,6 +10,11 @@ use crate::propeller::{actuate, check_finite, Actuation, Command};
 /// that `dt = 0.01` with `h_int = 1e-3` makes ten equal steps instead of ten and a sliver.
 const WHOLE_STEPS_TOL: f64 = 1e-9;
 
+/// Most internal RK4 steps one [`Aerostat::step`] may take (`dt / h_int`): 1e7 steps are about
+/// 3 s of computation here, far beyond any sensible communication step (the paper's 0.01 s at
+/// the default 1 ms is 10), and keep an absurd step from hanging the caller.
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
 /// The plant with actuators: holds the state and integrates with RK4 at `params.h_int`.
 #[derive(Clone, Debug)]
 pub struct Aerostat {
@@ -68,6 +73,15 @@ impl Aerostat {
     ) -> Result<Actuation, PlantError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(PlantError::InvalidStep { dt });
+        }
+        let substeps = dt / self.params.h_int;
+        if substeps > MAX_SUBSTEPS {
+            return Err(PlantError::TooManySubsteps {
+                dt,
+                h_int: self.params.h_int,
+                substeps,
+                max: MAX_SUBSTEPS,
+            });
         }
         validate_faults(faults)?;
         cmd.validate()?;

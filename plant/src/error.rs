@@ -57,4 +57,20 @@ pub enum PlantError {
         /// The refused step length in s.
         dt: f64,
     },
+    /// The step would take more internal RK4 steps than [`crate::aerostat::MAX_SUBSTEPS`]:
+    /// refused so that an absurd step (or a tiny `h_int`) cannot hang the caller.
+    #[error(
+        "a step of {dt} s would take {substeps:.3e} RK4 steps of h_int = {h_int} s, more than \
+         the {max:.0e} allowed per step: use shorter steps or a larger h_int"
+    )]
+    TooManySubsteps {
+        /// The refused step length in s.
+        dt: f64,
+        /// The internal step in s.
+        h_int: f64,
+        /// `dt / h_int`.
+        substeps: f64,
+        /// The limit.
+        max: f64,
+    },
 }

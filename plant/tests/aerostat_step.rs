@@ -217,3 +217,21 @@ fn params_and_faults_round_trip_through_json() {
     let json = serde_json::to_string(&f).unwrap();
     assert_eq!(serde_json::from_str::<PropellerFault>(&json).unwrap(), f);
 }
+
+#[test]
+fn a_step_needing_more_than_1e7_substeps_is_refused_and_leaves_the_state() {
+    // h_int = 1 us and dt = 100 s would take 1e8 RK4 steps (minutes of computation): refused
+    // before any work, naming the count; a 1 s step (1e6 sub-steps) still runs.
+    let params = Params {
+        h_int: 1e-6,
+        ..Params::default()
+    };
+    let mut plant = Aerostat::new(params, State::default()).unwrap();
+    let before = *plant.state();
+    let err = plant
+        .step(&Command::default(), &Faults::default(), &[0.0; 3], 100.0)
+        .unwrap_err();
+    assert!(matches!(err, PlantError::TooManySubsteps { .. }), "{err}");
+    assert!(err.to_string().contains("1.000e8"), "{err}");
+    assert_eq!(*plant.state(), before);
+}

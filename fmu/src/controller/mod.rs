@@ -332,6 +332,14 @@ impl Model for ControllerModel {
         let origin = r.origin.unwrap_or(time);
         let (start, end) = (time - origin, time + step - origin);
         let ts = r.ts();
+        if step / ts > control::MAX_SAMPLES_PER_STEP {
+            return Err(ModelError::StepFailed(format!(
+                "a step of {step} s would take {:.3e} controller samples of Ts = {ts} s, more than \
+                 the {:.0e} allowed per step: use shorter steps",
+                step / ts,
+                control::MAX_SAMPLES_PER_STEP
+            )));
+        }
         let key = sample_key(values);
         let mut samples = r.samples;
         let mut last: Option<ControlOutput> = None;
