@@ -118,8 +118,9 @@ enum Verdict {
 
 /// Coordinates of the reduced problem `y = B x + y0`.
 struct Layout {
-    /// Columns of B, sparse: (row, value) pairs, at most two per column.
-    basis: Vec<Vec<(usize, f64)>>,
+    /// Columns of B, sparse: two (row, value) pairs per column; a column with one nonzero has
+    /// value 0 in its second pair (which then adds exact zeros).
+    basis: Vec<[(usize, f64); 2]>,
     /// The fixed part of y (rays at their upper bound).
     y0: Vec<f64>,
     /// (propeller, index of its first free variable).
@@ -138,12 +139,12 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
             (Kind::Dead, _) => {}
             (Kind::Disk { .. }, _) => {
                 first.push((i, basis.len()));
-                basis.push(vec![(i, 1.0)]);
-                basis.push(vec![(n + i, 1.0)]);
+                basis.push([(i, 1.0), (i, 0.0)]);
+                basis.push([(n + i, 1.0), (n + i, 0.0)]);
             }
             (Kind::Ray { d, .. }, Act::Inactive) => {
                 first.push((i, basis.len()));
-                basis.push(vec![(i, d[0]), (n + i, d[1])]);
+                basis.push([(i, d[0]), (n + i, d[1])]);
             }
             (Kind::Ray { r, d }, Act::Upper) => {
                 y0[i] = r * d[0];
@@ -155,25 +156,28 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
     Layout { basis, y0, first }
 }
 
-/// In-place Cholesky factorisation of the symmetric k x k row-major matrix `a` (the lower
-/// triangle is read and overwritten by L); false unless positive definite.
+/// In-place Cholesky factorisation `A = L L'` of the symmetric k x k row-major matrix `a` (the
+/// lower triangle is read); false unless positive definite. On return the strict lower
+/// triangle holds L, the strict upper triangle L' (so both substitutions read rows), and the
+/// diagonal 1 / L_jj (the solves multiply instead of dividing).
 fn cholesky(a: &mut [f64], k: usize) -> bool {
     for j in 0..k {
-        let mut d = a[j * k + j];
-        for p in 0..j {
-            d -= a[j * k + p] * a[j * k + p];
-        }
+        let rest = &mut a[j * k..];
+        let row_j = &mut rest[..k];
+        let d = row_j[j] - row_j[..j].iter().map(|v| v * v).sum::<f64>();
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        let d = d.sqrt();
-        a[j * k + j] = d;
+        let inv = 1.0 / d.sqrt();
+        row_j[j] = inv;
+        // Column j of L below the diagonal, mirrored into row j's upper part (= row j of L').
         for i in j + 1..k {
-            let mut s = a[i * k + j];
-            for p in 0..j {
-                s -= a[i * k + p] * a[j * k + p];
-            }
-            a[i * k + j] = s / d;
+            let (head, tail) = rest.split_at_mut(k);
+            let row_i = &mut tail[(i - j - 1) * k..(i - j) * k];
+            let dot: f64 = row_i[..j].iter().zip(&head[..j]).map(|(x, y)| x * y).sum();
+            let lij = (row_i[j] - dot) * inv;
+            row_i[j] = lij;
+            head[i] = lij;
         }
     }
     true
@@ -182,28 +186,58 @@ fn cholesky(a: &mut [f64], k: usize) -> bool {
 /// Solve `L L' x = b` in place, with L from [`cholesky`].
 fn cholesky_solve(l: &[f64], k: usize, b: &mut [f64]) {
     for i in 0..k {
-        let mut s = b[i];
-        for p in 0..i {
-            s -= l[i * k + p] * b[p];
-        }
-        b[i] = s / l[i * k + i];
+        let row = &l[i * k..(i + 1) * k];
+        let dot: f64 = row[..i].iter().zip(&b[..i]).map(|(x, y)| x * y).sum();
+        b[i] = (b[i] - dot) * row[i];
     }
     for i in (0..k).rev() {
-        let mut s = b[i];
-        for p in i + 1..k {
-            s -= l[p * k + i] * b[p];
-        }
-        b[i] = s / l[i * k + i];
+        let row = &l[i * k..(i + 1) * k];
+        let dot: f64 = row[i + 1..]
+            .iter()
+            .zip(&b[i + 1..])
+            .map(|(x, y)| x * y)
+            .sum();
+        b[i] = (b[i] - dot) * row[i];
     }
 }
 
-/// Solve the small dense system `a x = b` (row-major s x s) by Gaussian elimination with
-/// partial pivoting; None if singular.
-fn dense_solve(mut a: Vec<f64>, mut b: Vec<f64>, s: usize) -> Option<Vec<f64>> {
+/// Solve `L L' X = B` in place for `m` right-hand sides at once, with L from [`cholesky`]; B is
+/// k x m row-major. The inner loop runs over the independent columns: one pass with m
+/// independent chains instead of m passes of dependent ones.
+fn cholesky_solve_many(l: &[f64], k: usize, b: &mut [f64], m: usize) {
+    for i in 0..k {
+        let (done, rest) = b.split_at_mut(i * m);
+        let row = &mut rest[..m];
+        for (lp, bp) in l[i * k..i * k + i].iter().zip(done.chunks_exact(m)) {
+            row.iter_mut().zip(bp).for_each(|(x, v)| *x -= lp * v);
+        }
+        let inv = l[i * k + i];
+        row.iter_mut().for_each(|x| *x *= inv);
+    }
+    for i in (0..k).rev() {
+        let (head, tail) = b.split_at_mut((i + 1) * m);
+        let row = &mut head[i * m..];
+        for (lp, bp) in l[i * k + i + 1..(i + 1) * k]
+            .iter()
+            .zip(tail.chunks_exact(m))
+        {
+            row.iter_mut().zip(bp).for_each(|(x, v)| *x -= lp * v);
+        }
+        let inv = l[i * k + i];
+        row.iter_mut().for_each(|x| *x *= inv);
+    }
+}
+
+/// Solve the small dense system `a x = b` (row-major s x s) in place by Gaussian elimination
+/// with partial pivoting (x overwrites b, a is destroyed); false if singular.
+fn dense_solve(a: &mut [f64], b: &mut [f64], s: usize) -> bool {
     for c in 0..s {
-        let piv = (c..s).max_by(|&i, &j| a[i * s + c].abs().total_cmp(&a[j * s + c].abs()))?;
+        let Some(piv) = (c..s).max_by(|&i, &j| a[i * s + c].abs().total_cmp(&a[j * s + c].abs()))
+        else {
+            return false;
+        };
         if a[piv * s + c] == 0.0 || !a[piv * s + c].is_finite() {
-            return None;
+            return false;
         }
         if piv != c {
             for j in 0..s {
@@ -226,7 +260,7 @@ fn dense_solve(mut a: Vec<f64>, mut b: Vec<f64>, s: usize) -> Option<Vec<f64>> {
         }
         b[c] = v / a[c * s + c];
     }
-    Some(b)
+    true
 }
 
 /// Solve the equality-constrained problem of one active-set guess.
@@ -277,7 +311,13 @@ fn solve_active(
     let mut clamps = vec![0u8; s];
     let mut x = vec![0.0; k];
     let mut l = vec![0.0; k * k];
-    let mut e = vec![0.0; k];
+    // Scratch reused by every Newton step: live disks, their norms and secular residuals, the
+    // right-hand sides E_b x (k x live, row-major) and the Jacobian.
+    let mut live: Vec<usize> = Vec::with_capacity(s);
+    let mut norms = vec![0.0; s];
+    let mut phi: Vec<f64> = Vec::with_capacity(s);
+    let mut e: Vec<f64> = Vec::with_capacity(k * s);
+    let mut jac: Vec<f64> = Vec::with_capacity(s * s);
     for step in 0..=NEWTON_STEPS {
         l.copy_from_slice(&h);
         for (j, &(_, c, _)) in disks.iter().enumerate() {
@@ -291,22 +331,20 @@ fn solve_active(
             *xi = -gi;
         }
         cholesky_solve(&l, k, &mut x);
-        let live: Vec<usize> = (0..s).filter(|&j| !frozen[j]).collect();
+        live.clear();
+        live.extend((0..s).filter(|&j| !frozen[j]));
         if live.is_empty() {
             break;
         }
-        let norms: Vec<f64> = disks
-            .iter()
-            .map(|&(_, c, _)| x[c].hypot(x[c + 1]))
-            .collect();
+        for (nrm, &(_, c, _)) in norms.iter_mut().zip(&disks) {
+            *nrm = x[c].hypot(x[c + 1]);
+        }
         if live.iter().any(|&j| norms[j] == 0.0) {
             return None;
         }
         // Secular equations 1/|x_j| - 1/r_j = 0 of the live disks.
-        let phi: Vec<f64> = live
-            .iter()
-            .map(|&j| 1.0 / norms[j] - 1.0 / disks[j].2)
-            .collect();
+        phi.clear();
+        phi.extend(live.iter().map(|&j| 1.0 / norms[j] - 1.0 / disks[j].2));
         let converged = live
             .iter()
             .zip(&phi)
@@ -317,22 +355,32 @@ fn solve_active(
         if step == NEWTON_STEPS {
             return None;
         }
-        // J_ab = d(1/|x_a|)/d nu_b = (1/|x_a|^3) x_a' (M^-1 E_b x)_a over the live disks.
+        // J_ab = d(1/|x_a|)/d nu_b = (1/|x_a|^3) x_a' (M^-1 E_b x)_a over the live disks, with
+        // all M^-1 E_b x from one multi-right-hand-side solve.
         let sl = live.len();
-        let mut jac = vec![0.0; sl * sl];
+        e.clear();
+        e.resize(k * sl, 0.0);
         for (bi, &jb) in live.iter().enumerate() {
             let cb = disks[jb].1;
-            e.iter_mut().for_each(|v| *v = 0.0);
-            e[cb] = x[cb];
-            e[cb + 1] = x[cb + 1];
-            cholesky_solve(&l, k, &mut e);
-            for (ai, &ja) in live.iter().enumerate() {
-                let ca = disks[ja].1;
-                jac[ai * sl + bi] = (x[ca] * e[ca] + x[ca + 1] * e[ca + 1]) / norms[ja].powi(3);
-            }
+            e[cb * sl + bi] = x[cb];
+            e[(cb + 1) * sl + bi] = x[cb + 1];
         }
-        let delta = dense_solve(jac, phi.iter().map(|v| -v).collect(), sl)?;
-        for (&j, dn) in live.iter().zip(&delta) {
+        cholesky_solve_many(&l, k, &mut e, sl);
+        jac.clear();
+        for &ja in &live {
+            let ca = disks[ja].1;
+            let cube = norms[ja].powi(3);
+            jac.extend(
+                (0..sl)
+                    .map(|bi| (x[ca] * e[ca * sl + bi] + x[ca + 1] * e[(ca + 1) * sl + bi]) / cube),
+            );
+        }
+        // Newton step: J delta = -phi, solved in place (phi becomes delta).
+        phi.iter_mut().for_each(|v| *v = -*v);
+        if !dense_solve(&mut jac, &mut phi, sl) {
+            return None;
+        }
+        for (&j, dn) in live.iter().zip(&phi) {
             if nu[j] + dn < 0.0 {
                 nu[j] = 0.0;
                 clamps[j] += 1;
@@ -443,5 +491,83 @@ fn note_worst(slot: &mut Option<(f64, usize, Act)>, amount: f64, i: usize, a: Ac
 fn note_worst_mult(slot: &mut Option<(f64, usize)>, value: f64, i: usize) {
     if slot.is_none_or(|(w, _)| value < w) {
         *slot = Some((value, i));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A = L L' for a chosen lower-triangular L (3 x 3), so the factor and solutions are known.
+    fn known() -> (Vec<f64>, [[f64; 3]; 3]) {
+        let l = [[2.0, 0.0, 0.0], [1.0, 3.0, 0.0], [-1.0, 0.5, 1.5]];
+        let mut a = vec![0.0; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i * 3 + j] = (0..3).map(|p| l[i][p] * l[j][p]).sum();
+            }
+        }
+        (a, l)
+    }
+
+    #[test]
+    fn cholesky_recovers_the_factor_and_its_layout() {
+        let (mut a, l) = known();
+        assert!(cholesky(&mut a, 3));
+        for i in 0..3 {
+            assert!(
+                (a[i * 3 + i] - 1.0 / l[i][i]).abs() < 1e-15,
+                "inverse diagonal {i}"
+            );
+            for j in 0..i {
+                assert!((a[i * 3 + j] - l[i][j]).abs() < 1e-15, "L[{i}][{j}]");
+                assert!((a[j * 3 + i] - l[i][j]).abs() < 1e-15, "L'[{j}][{i}]");
+            }
+        }
+    }
+
+    #[test]
+    fn solves_match_a_chosen_solution_one_or_many_at_a_time() {
+        let (a, _) = known();
+        let xs = [[1.0, -2.0, 0.5], [0.0, 4.0, -3.0]];
+        let rhs = |x: &[f64; 3]| -> Vec<f64> {
+            (0..3)
+                .map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum())
+                .collect()
+        };
+        let mut l = a.clone();
+        assert!(cholesky(&mut l, 3));
+        // Two right-hand sides at once, k x m row-major.
+        let (b0, b1) = (rhs(&xs[0]), rhs(&xs[1]));
+        let mut many: Vec<f64> = (0..3).flat_map(|i| [b0[i], b1[i]]).collect();
+        cholesky_solve_many(&l, 3, &mut many, 2);
+        for (c, x) in xs.iter().enumerate() {
+            let mut one = rhs(x);
+            cholesky_solve(&l, 3, &mut one);
+            for i in 0..3 {
+                assert!((one[i] - x[i]).abs() < 1e-14, "single rhs {c}, entry {i}");
+                assert!(
+                    (many[i * 2 + c] - x[i]).abs() < 1e-14,
+                    "multi rhs {c}, entry {i}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cholesky_refuses_an_indefinite_matrix() {
+        // Eigenvalues 3 and -1.
+        let mut a = vec![1.0, 2.0, 2.0, 1.0];
+        assert!(!cholesky(&mut a, 2));
+    }
+
+    #[test]
+    fn dense_solve_pivots_and_detects_singularity() {
+        // A zero leading entry needs the row swap; solution (1, 2).
+        let (mut a, mut b) = (vec![0.0, 1.0, 2.0, 1.0], vec![2.0, 4.0]);
+        assert!(dense_solve(&mut a, &mut b, 2));
+        assert!((b[0] - 1.0).abs() < 1e-15 && (b[1] - 2.0).abs() < 1e-15);
+        let (mut a, mut b) = (vec![1.0, 2.0, 2.0, 4.0], vec![1.0, 2.0]);
+        assert!(!dense_solve(&mut a, &mut b, 2));
     }
 }
