@@ -1,6 +1,6 @@
 //! The allocator: one object, two modes chosen per call.
 
-use clarabel::solver::{IPSolver, SolverStatus};
+use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -8,7 +8,7 @@ use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
 use crate::kkt::{self, Kind};
 use crate::qp::{
     constraint_matrix, constraint_rhs, constraint_values, hessian_csc, hessian_pattern, stuck_mask,
-    QpProblem, QpSolver, SolverSlot,
+    tuned_settings, QpProblem, QpSolver, SolverSlot, OBJECTIVE_SCALE, SCREENING_TOLERANCE,
 };
 use crate::settings::check_weights;
 use crate::{AllocError, Health, Mode, Settings};
@@ -172,6 +172,17 @@ impl Allocator {
         self.builds
     }
 
+    /// The tuned Clarabel settings this allocator's solver uses: the screening solve (tolerance
+    /// [`crate::SCREENING_TOLERANCE`]) and the accurate one (the configured tolerance). For
+    /// benchmarks that time Clarabel alone on [`Allocator::qp_problem`].
+    pub fn clarabel_settings(&self) -> (DefaultSettings<f64>, DefaultSettings<f64>) {
+        let tol = self.settings.tolerance;
+        (
+            tuned_settings(&self.settings, tol.max(SCREENING_TOLERANCE)),
+            tuned_settings(&self.settings, tol),
+        )
+    }
+
     /// The settings in force.
     pub fn settings(&self) -> &Settings {
         &self.settings
@@ -324,7 +335,7 @@ impl Allocator {
         let gain_f = chol.solve(&taw);
         let gain_prev = chol.inverse() * self.settings.smoothness;
         let pmax = (0..nv).map(|j| p[(j, j)]).fold(0.0, f64::max);
-        let c = 1.0 / (self.scale * self.scale * pmax);
+        let c = OBJECTIVE_SCALE / (self.scale * self.scale * pmax);
         let cs2 = c * self.scale * self.scale;
         let p_vals: Vec<f64> = self.pattern.iter().map(|&(j, k)| cs2 * p[(j, k)]).collect();
         self.cache = Some(Cache {

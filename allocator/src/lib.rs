@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 pub use allocator::{Allocation, Allocator, AllocatorMemory, Status};
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;
-pub use qp::{QpProblem, SCREENING_TOLERANCE};
+pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};
 pub use settings::{
     Settings, SettingsBuilder, DEFAULT_EFFORT, DEFAULT_F_MAX, DEFAULT_MAX_ITER, DEFAULT_TOLERANCE,
 };

@@ -1,9 +1,9 @@
 //! The second-order-cone allocation problem in Clarabel's form, and the reusable solver.
 //!
 //! Variables `z = y / s` (forces in units of `s = max f_max`, column order of T), objective
-//! scaled by `c` so the largest diagonal of the Hessian is 1: equilibration is off (it would
-//! forbid nothing but costs time every call), so this fixed scaling keeps the problem well
-//! conditioned instead.
+//! scaled by `c` so the largest diagonal of the Hessian is [`OBJECTIVE_SCALE`]: equilibration
+//! is off (it would forbid nothing but costs time every call), so this fixed scaling keeps the
+//! problem well conditioned instead.
 //!
 //! Rows of `A z + s_slack = b` (in Clarabel's cone order):
 //! - zero cone, one row per stuck propeller k at angle mu: `cos(mu) H_k + sin(mu) V_k = 0`
@@ -35,6 +35,14 @@ pub struct QpProblem {
     /// Force unit s, N: the forces are `y = s x` for Clarabel's solution `x`.
     pub force_scale: f64,
 }
+
+/// Largest diagonal entry of the scaled Hessian (the cone rows stay at unit scale: radii
+/// `r_k / s <= 1`). Clarabel's iteration count depends on the balance between the objective
+/// and the constraint scaling; measured over 300 random faulty saturated demands (paper's T,
+/// screening tolerance 1e-3): mean iterations 4.19 at 1, 3.45 at 3, 3.15 at 10, 3.34 at 30,
+/// 3.90 at 100 (scaling the cone rows instead moves the optimum along the same ratio). The
+/// fresh default solve, which equilibrates, does not depend on it.
+pub const OBJECTIVE_SCALE: f64 = 10.0;
 
 /// Gap and feasibility tolerance of the screening solve. Measured over 1000 random faulty
 /// saturated demands (paper's T): 1e-3 takes 4.3 Clarabel iterations on average against 7.2 at

@@ -18,8 +18,8 @@ pub const DEFAULT_F_MAX: f64 = 20.0;
 pub const DEFAULT_EFFORT: f64 = 1e-4;
 
 /// Default solver tolerance (Clarabel gap and feasibility tolerances, on the scaled problem
-/// whose objective Hessian has unit largest diagonal and whose forces are in units of
-/// max f_max). 1e-7 of 20 N is 2 uN: far below any thrust resolution.
+/// whose objective Hessian has largest diagonal [`crate::OBJECTIVE_SCALE`] and whose forces are
+/// in units of max f_max). 1e-7 of 20 N is 2 uN: far below any thrust resolution.
 pub const DEFAULT_TOLERANCE: f64 = 1e-7;
 
 /// Default Clarabel iteration limit: the 8-variable problems take 8 to 15 iterations; 50 leaves
