@@ -2,7 +2,9 @@
 //!
 //! Criterion measures each case; then, in the same run, a summary prints the median time per
 //! call of each case (1001 samples of 20 calls) and the speed-up of the tuned, reused Clarabel
-//! solver over a fresh default-settings Clarabel solve of the same problem.
+//! solver over a fresh default-settings Clarabel solve of the same problem, both as the
+//! allocator's whole Clarabel-path call (screening solve plus exact polish) and as Clarabel
+//! alone; then the same ratios as medians over a seeded set of 200 saturated faulty demands.
 //! Run: `cargo bench -p allocator --bench allocate`.
 
 // `criterion_group!` generates an undocumented public function.
@@ -11,8 +13,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use allocator::{Allocator, Health, Mode, Settings};
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
+use allocator::{Allocator, Health, Mode, QpProblem, Settings};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 use criterion::{criterion_group, Criterion};
 
 /// The paper's T (eq 4), Rp = 2.81 m (Table 1).
@@ -93,29 +95,156 @@ fn cases() -> Vec<Case> {
             )));
         }),
     ));
+    // Clarabel alone on the same problem: the allocator's tuned settings (screening solve), the
+    // solver built once and only updated (q and b, as every allocator call does).
+    let mut a = allocator(false);
+    let problem = a.qp_problem(&SATURATED, &healthy).unwrap();
+    let mut reused = tuned_solver(&a, &problem);
+    v.push((
+        "clarabel alone, reused, tuned (screening)",
+        Box::new(move || {
+            reused.update_q(&problem.q).unwrap();
+            reused.update_b(&problem.b).unwrap();
+            reused.solve();
+            black_box(reused.solution.status);
+        }),
+    ));
     // The same saturated problem, solved by a fresh Clarabel solver with default settings.
     let problem = allocator(false).qp_problem(&SATURATED, &healthy).unwrap();
     v.push((
         "fresh default Clarabel solve",
         Box::new(move || {
-            let settings = DefaultSettings {
-                verbose: false,
-                ..DefaultSettings::default()
-            };
-            let mut s = DefaultSolver::new(
-                &problem.P,
-                &problem.q,
-                &problem.A,
-                &problem.b,
-                &problem.cones,
-                settings,
-            )
-            .unwrap();
-            s.solve();
-            black_box(s.solution.status);
+            black_box(fresh_default_solve(&problem));
         }),
     ));
     v
+}
+
+/// A Clarabel solver for `problem` with the allocator's tuned screening settings.
+fn tuned_solver(a: &Allocator, problem: &QpProblem) -> DefaultSolver<f64> {
+    let (screening, _) = a.clarabel_settings();
+    DefaultSolver::new(
+        &problem.P,
+        &problem.q,
+        &problem.A,
+        &problem.b,
+        &problem.cones,
+        screening,
+    )
+    .unwrap()
+}
+
+/// Build a Clarabel solver with default settings (quiet) and solve: the baseline.
+fn fresh_default_solve(problem: &QpProblem) -> SolverStatus {
+    let settings = DefaultSettings {
+        verbose: false,
+        ..DefaultSettings::default()
+    };
+    let mut s = DefaultSolver::new(
+        &problem.P,
+        &problem.q,
+        &problem.A,
+        &problem.b,
+        &problem.cones,
+        settings,
+    )
+    .unwrap();
+    s.solve();
+    s.solution.status
+}
+
+/// 200 saturating demands with random efficiency losses (0 to 0.3) and thrust offsets (-2 to
+/// 2 N), seeded: a single fixed problem can be easy or hard for an interior-point method, so
+/// the ratio is also taken over a set. No stuck or dead propeller, so one solver serves all.
+fn problem_set() -> Vec<([f64; 4], Vec<Health>)> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut set = Vec::new();
+    while set.len() < 200 {
+        let health: Vec<Health> = (0..4)
+            .map(|_| Health {
+                e: 0.3 * uniform(),
+                df: 4.0 * uniform() - 2.0,
+                ..Health::default()
+            })
+            .collect();
+        let demand = [
+            120.0 * (uniform() - 0.5),
+            120.0 * (uniform() - 0.5),
+            -40.0 - 60.0 * uniform(),
+            200.0 * (uniform() - 0.5),
+        ];
+        let saturated = allocator(true)
+            .allocate(Mode::Qp, &demand, &health)
+            .is_ok_and(|r| r.saturated);
+        if saturated {
+            set.push((demand, health));
+        }
+    }
+    set
+}
+
+/// Mean time per call of `f`, us, over `reps` calls after one warm-up call.
+fn mean_us(reps: u32, mut f: impl FnMut()) -> f64 {
+    f();
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        f();
+    }
+    t0.elapsed().as_secs_f64() * 1e6 / f64::from(reps)
+}
+
+/// Median over the problem set of: the allocator's Clarabel path, Clarabel alone (reused,
+/// tuned), and the fresh default solve.
+fn set_summary() {
+    let set = problem_set();
+    let mut a = allocator(false);
+    let first = a.qp_problem(&set[0].0, &set[0].1).unwrap();
+    let mut reused = tuned_solver(&a, &first);
+    let (mut path, mut alone, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
+    for (demand, health) in &set {
+        path.push(mean_us(20, || {
+            black_box(a.allocate(Mode::Qp, demand, health).unwrap());
+        }));
+        let problem = a.qp_problem(demand, health).unwrap();
+        alone.push(mean_us(20, || {
+            reused.update_q(&problem.q).unwrap();
+            reused.update_b(&problem.b).unwrap();
+            reused.solve();
+            black_box(reused.solution.status);
+        }));
+        fresh.push(mean_us(20, || {
+            black_box(fresh_default_solve(&problem));
+        }));
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (path, alone, fresh) = (median(&mut path), median(&mut alone), median(&mut fresh));
+    println!(
+        "\nover {} saturated faulty demands, median per problem:",
+        set.len()
+    );
+    println!(
+        "  {:42} {path:8.2} us",
+        "allocator, Clarabel path (with polish)"
+    );
+    println!(
+        "  {:42} {alone:8.2} us",
+        "clarabel alone, reused, tuned (screening)"
+    );
+    println!("  {:42} {fresh:8.2} us", "fresh default Clarabel solve");
+    println!(
+        "  speed-up vs fresh default solve: allocator path {:.1}x, Clarabel alone {:.1}x",
+        fresh / path,
+        fresh / alone
+    );
 }
 
 fn bench(c: &mut Criterion) {
@@ -173,10 +302,13 @@ fn summary() {
             .map(|(_, m)| *m)
             .unwrap_or(f64::NAN)
     };
+    let fresh = get("fresh default Clarabel solve");
     println!(
-        "  speed-up, reused tuned solver vs fresh default solve: {:.1}x",
-        get("fresh default Clarabel solve") / get("qp saturated (Clarabel, reused, tuned)")
+        "  speed-up vs fresh default solve: allocator Clarabel path {:.1}x, Clarabel alone {:.1}x",
+        fresh / get("qp saturated (Clarabel, reused, tuned)"),
+        fresh / get("clarabel alone, reused, tuned (screening)")
     );
+    set_summary();
 }
 
 criterion_group! {
