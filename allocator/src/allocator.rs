@@ -434,10 +434,7 @@ impl Allocator {
         let kinds: Vec<Kind> = (0..n)
             .map(|i| match (dead[i], health[i].stuck) {
                 (true, _) => Kind::Dead,
-                (false, Some(mu)) => Kind::Ray {
-                    r: capacity[i],
-                    d: [mu.sin(), -mu.cos()],
-                },
+                (false, Some(mu)) => Kind::ray(capacity[i], [mu.sin(), -mu.cos()]),
                 (false, None) => Kind::Disk { r: capacity[i] },
             })
             .collect();

@@ -25,17 +25,45 @@ pub(crate) enum Kind {
     Dead,
     /// Any force in the disk of radius r.
     Disk { r: f64 },
-    /// Force t d with 0 <= t <= r, d = (sin mu, -cos mu).
-    Ray { r: f64, d: [f64; 2] },
+    /// Force c + t d with lo <= t <= hi, d a unit vector: a stuck propeller (c = 0, d =
+    /// (sin mu, -cos mu), t in [0, r]) or a propeller held on the line of its floor cut (see
+    /// [`Cut`]): the chord of its disk, both ends on the circle.
+    Seg {
+        c: [f64; 2],
+        d: [f64; 2],
+        lo: f64,
+        hi: f64,
+    },
+}
+
+impl Kind {
+    /// A stuck propeller: the half-line of direction d, up to radius r.
+    pub(crate) fn ray(r: f64, d: [f64; 2]) -> Self {
+        Kind::Seg {
+            c: [0.0, 0.0],
+            d,
+            lo: 0.0,
+            hi: r,
+        }
+    }
+}
+
+/// Coordinate and length scale of a segment: `t = (y - c) . d` and `hi - lo` (never 0).
+fn seg_t(c: [f64; 2], d: [f64; 2], yh: f64, yv: f64) -> f64 {
+    (yh - c[0]) * d[0] + (yv - c[1]) * d[1]
+}
+
+fn span(lo: f64, hi: f64) -> f64 {
+    (hi - lo).max(f64::MIN_POSITIVE)
 }
 
 /// Activity of one propeller's constraint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Act {
     Inactive,
-    /// On the circle |y| = r (disk) or at t = r (ray).
+    /// On the circle |y| = r (disk) or at t = hi (segment).
     Upper,
-    /// At t = 0 (ray only).
+    /// At t = lo (segment only).
     Lower,
 }
 
@@ -78,7 +106,8 @@ pub(crate) fn solve(
 }
 
 /// Activity guess from a point y: an upper bound is taken as active when y is within the
-/// fraction `upper` of it or beyond; a ray's lower bound when t <= `lower` r.
+/// fraction `upper` of it or beyond; a segment's lower bound when t is within the fraction
+/// `lower` of its length from lo, or below.
 pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Vec<Act> {
     let n = kinds.len();
     kinds
@@ -88,11 +117,12 @@ pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Vec<Ac
             Kind::Dead => Act::Inactive,
             Kind::Disk { r } if y[i].hypot(y[n + i]) >= (1.0 - upper) * r => Act::Upper,
             Kind::Disk { .. } => Act::Inactive,
-            Kind::Ray { r, d } => {
-                let t = y[i] * d[0] + y[n + i] * d[1];
-                if t >= (1.0 - upper) * r {
+            Kind::Seg { c, d, lo, hi } => {
+                let t = seg_t(c, d, y[i], y[n + i]);
+                let len = span(lo, hi);
+                if t >= hi - upper * len {
                     Act::Upper
-                } else if t <= lower * r {
+                } else if t <= lo + lower * len {
                     Act::Lower
                 } else {
                     Act::Inactive
@@ -127,8 +157,8 @@ struct Layout {
     first: Vec<(usize, usize)>,
 }
 
-/// Per propeller its free variables: disk, two (H, V); inactive ray, one (t); fixed (dead, ray
-/// at a bound), none.
+/// Per propeller its free variables: disk, two (H, V); inactive segment, one (t); fixed (dead,
+/// segment at a bound), none.
 fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
     let n = kinds.len();
     let mut basis = Vec::new();
@@ -142,15 +172,19 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
                 basis.push([(i, 1.0), (i, 0.0)]);
                 basis.push([(n + i, 1.0), (n + i, 0.0)]);
             }
-            (Kind::Ray { d, .. }, Act::Inactive) => {
-                first.push((i, basis.len()));
-                basis.push([(i, d[0]), (n + i, d[1])]);
+            (Kind::Seg { c, d, lo, hi }, a) => {
+                let t0 = match a {
+                    Act::Inactive => {
+                        first.push((i, basis.len()));
+                        basis.push([(i, d[0]), (n + i, d[1])]);
+                        0.0
+                    }
+                    Act::Upper => hi,
+                    Act::Lower => lo,
+                };
+                y0[i] = c[0] + t0 * d[0];
+                y0[n + i] = c[1] + t0 * d[1];
             }
-            (Kind::Ray { r, d }, Act::Upper) => {
-                y0[i] = r * d[0];
-                y0[n + i] = r * d[1];
-            }
-            (Kind::Ray { .. }, Act::Lower) => {}
         }
     }
     Layout { basis, y0, first }
@@ -445,19 +479,20 @@ fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -
                 let res = (gi[0] + nu * yi[0]).abs().max((gi[1] + nu * yi[1]).abs());
                 stationary &= res <= KKT_TOL * scale;
             }
-            (Kind::Ray { r, d }, a) => {
-                let t = yi[0] * d[0] + yi[1] * d[1];
+            (Kind::Seg { c, d, lo, hi }, a) => {
+                let t = seg_t(c, d, yi[0], yi[1]);
                 let gt = gi[0] * d[0] + gi[1] * d[1];
+                let len = span(lo, hi);
                 match a {
                     Act::Inactive => {
-                        if t > r * (1.0 + KKT_TOL) {
-                            note_worst(&mut worst_violation, (t - r) / r, i, Act::Upper);
-                        } else if t < -KKT_TOL * r {
-                            note_worst(&mut worst_violation, -t / r, i, Act::Lower);
+                        if t > hi + KKT_TOL * len {
+                            note_worst(&mut worst_violation, (t - hi) / len, i, Act::Upper);
+                        } else if t < lo - KKT_TOL * len {
+                            note_worst(&mut worst_violation, (lo - t) / len, i, Act::Lower);
                         }
                         stationary &= gt.abs() <= KKT_TOL * scale;
                     }
-                    // At t = r the multiplier is -gt; at t = 0 it is gt; both must be >= 0.
+                    // At t = hi the multiplier is -gt; at t = lo it is gt; both must be >= 0.
                     Act::Upper if gt > KKT_TOL * scale => {
                         note_worst_mult(&mut worst_multiplier, -gt, i)
                     }
