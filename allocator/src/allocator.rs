@@ -5,10 +5,12 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::kkt::Cut;
 use crate::kkt::{self, Kind};
 use crate::qp::{
-    constraint_matrix, constraint_rhs, constraint_values, hessian_csc, hessian_pattern, stuck_mask,
-    tuned_settings, QpProblem, QpSolver, SolverSlot, OBJECTIVE_SCALE, SCREENING_TOLERANCE,
+    cone_offset, constraint_matrix, constraint_rhs, constraint_values, hessian_csc,
+    hessian_pattern, structure, tuned_settings, QpProblem, QpSolver, SolverSlot, OBJECTIVE_SCALE,
+    SCREENING_TOLERANCE,
 };
 use crate::settings::check_weights;
 use crate::{AllocError, Health, Mode, Settings};
@@ -102,6 +104,8 @@ pub struct Allocator {
     a_vals: Vec<f64>,
     b: Vec<f64>,
     q: Vec<f64>,
+    /// The floor cuts of the current `Qp` call (see [`Allocator::allocate`]).
+    cuts: Vec<Cut>,
 }
 
 impl std::fmt::Debug for Allocator {
@@ -161,13 +165,15 @@ impl Allocator {
             solver: SolverSlot::default(),
             builds: 0,
             a_vals: Vec::new(),
+            cuts: Vec::new(),
             b: Vec::new(),
             q: vec![0.0; 2 * n],
         })
     }
 
     /// How many times this allocator has built a Clarabel solver: once at the first solver
-    /// call, then only when the set of stuck propellers changes (or after a clone).
+    /// call, then only when the set of stuck propellers or of floor cuts changes (or after a
+    /// clone).
     pub fn solver_builds(&self) -> u64 {
         self.builds
     }
@@ -241,6 +247,13 @@ impl Allocator {
 
     /// Allocate the demanded force `demand` (one entry per axis, the controller's F_des of
     /// eq 24) over the propellers whose known health is `health`.
+    ///
+    /// In `Qp`, a live, free propeller with a known positive thrust offset cannot produce less
+    /// than its floor `(1 - e) df`; it gets a floor cut `d . y >= floor`, d the direction of its
+    /// previous angle command plus its angle offset: the convex part of what it can reach next
+    /// to where it points. So it never reverses from one call to the next (a reversal would
+    /// reverse its floor force too, and a small demand changing sign would drive a relay at
+    /// the call rate), and every force the programme gives it is reachable.
     pub fn allocate(
         &mut self,
         mode: Mode,
@@ -267,8 +280,32 @@ impl Allocator {
         self.check_input(demand, health)?;
         let dead = self.dead_mask(health);
         self.ensure_cache(&dead)?;
+        self.cuts = self.floor_cuts(health, &dead);
         self.fill_qp_data(demand, health);
         Ok(self.problem(health))
+    }
+
+    /// The floor cuts of a `Qp` call: a live, free propeller whose thrust cannot go below
+    /// `floor = (1 - e) df > 0` (a known positive offset) must keep its force on the side of
+    /// the direction it pointed at the previous call, `d . y >= floor` with d at angle
+    /// `mu_prev + dmu`. Floors below `CUT_MIN_FLOOR f_max` are ignored.
+    fn floor_cuts(&self, health: &[Health], dead: &[bool]) -> Vec<Cut> {
+        health
+            .iter()
+            .enumerate()
+            .filter(|&(i, h)| !dead[i] && h.stuck.is_none())
+            .filter_map(|(i, h)| {
+                let floor = (1.0 - h.e) * h.df;
+                (floor > CUT_MIN_FLOOR * self.settings.f_max[i]).then(|| {
+                    let (sin, cos) = (self.mu_prev[i] + h.dmu).sin_cos();
+                    Cut {
+                        i,
+                        d: [sin, -cos],
+                        floor,
+                    }
+                })
+            })
+            .collect()
     }
 
     fn check_input(&self, demand: &[f64], health: &[Health]) -> Result<(), AllocError> {
@@ -369,9 +406,10 @@ impl Allocator {
         let cs = cache.c * self.scale;
         self.q.clear();
         self.q.extend(lin.iter().map(|v| -cs * v));
-        constraint_values(health, &mut self.a_vals);
+        constraint_values(health, &self.cuts, &mut self.a_vals);
         constraint_rhs(
             health,
+            &self.cuts,
             &self.settings.f_max,
             &cache.dead,
             self.scale,
@@ -383,7 +421,7 @@ impl Allocator {
     fn problem(&self, health: &[Health]) -> QpProblem {
         let nv = 2 * self.settings.n_propellers;
         let p_vals = self.cache.as_ref().map_or(&[][..], |c| &c.p_vals[..]);
-        let (a, cones) = constraint_matrix(health);
+        let (a, cones) = constraint_matrix(health, &self.cuts);
         QpProblem {
             P: hessian_csc(nv, &self.pattern, p_vals),
             q: self.q.clone(),
@@ -412,9 +450,12 @@ impl Allocator {
             .zip(&self.settings.f_max)
             .map(|(h, &fm)| h.capacity(fm))
             .collect();
-        let mask = stuck_mask(health);
-        let mask_len = mask.iter().filter(|s| **s).count();
-        let alive_stuck = mask.iter().zip(&dead).any(|(s, d)| *s && !*d);
+        let alive_stuck = (0..n).any(|i| health[i].stuck.is_some() && !dead[i]);
+        let cuts = self.floor_cuts(health, &dead);
+        let cuts_hold = |y: &[f64]| {
+            cuts.iter()
+                .all(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] >= c.floor)
+        };
 
         let mut unconstrained = None;
         if self.settings.shortcut {
@@ -425,7 +466,10 @@ impl Allocator {
             }
             let mut y = y.as_slice().to_vec();
             zero_dead(&mut y, &dead);
-            if !alive_stuck && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i]) {
+            if !alive_stuck
+                && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i])
+                && cuts_hold(&y)
+            {
                 return Ok((y, Status::Exact, 0, false));
             }
             unconstrained = Some(y);
@@ -448,20 +492,24 @@ impl Allocator {
         if let Some(y) = unconstrained {
             // Guess the active set from the constraints the minimiser violates and prove (or
             // refute) optimality through the KKT conditions.
-            let guess = kkt::guess(&kinds, &y, GUESS_UPPER, 0.0);
-            if let Some(y) = kkt::solve(&cache.p_u, &q_u, &kinds, &guess, &vec![0.0; n]) {
-                let active = upper_active(&kinds, &y, SATURATION_TOL);
+            let zeros = vec![0.0; n];
+            let guess = (GUESS_UPPER, 0.0);
+            if let Some(y) = kkt::solve_cut(&cache.p_u, &q_u, &kinds, &cuts, &y, guess, &zeros) {
+                let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&cuts, &y);
                 return Ok((y, Status::Exact, 0, active));
             }
         }
 
         let version = cache.version;
+        let shape = structure(health, &cuts);
+        let offset = cone_offset(&shape);
+        self.cuts = cuts;
         self.fill_qp_data(demand, health);
-        let rebuild = self.solver.0.as_ref().is_none_or(|s| s.stuck != mask);
+        let rebuild = self.solver.0.as_ref().is_none_or(|s| s.structure != shape);
         if rebuild {
             self.solver.0 = None;
             let problem = self.problem(health);
-            match QpSolver::new(&problem, mask, version, &self.settings) {
+            match QpSolver::new(&problem, shape, version, &self.settings) {
                 Ok(s) => {
                     self.solver.0 = Some(s);
                     self.builds += 1;
@@ -496,21 +544,21 @@ impl Allocator {
         // again at the configured tolerance.
         let scale = self.scale;
         let cache = self.cache.as_ref();
-        let n_s = mask_len;
+        let cuts = &self.cuts;
         let polish = |x: &[f64], z: &[f64]| -> (Vec<f64>, bool) {
             let mut y: Vec<f64> = x.iter().map(|v| v * scale).collect();
             zero_dead(&mut y, &dead);
             // Clarabel's active set, solved exactly and verified through the KKT conditions;
             // this pins down the directions where the objective is nearly flat (only eps
             // penalises them), which an interior-point tolerance does not.
-            let guess = kkt::guess(&kinds, &y, POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
+            let guess = (POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
             // Cone duals give the multipliers: stationarity of the scaled problem puts
             // (z_1, z_2) of cone i equal to the scaled gradient c s grad_i = c s nu_i |y_i|
             // in norm, so nu_i = |(z_1, z_2)| / (c s |y_i|): Newton starts next to its root.
             let c = cache.map_or(1.0, |c| c.c);
             let nu0: Vec<f64> = (0..n)
                 .map(|i| {
-                    let base = 2 * n_s + 3 * i;
+                    let base = offset + 3 * i;
                     let norm = y[i].hypot(y[n + i]);
                     if norm > 0.0 {
                         z[base + 1].hypot(z[base + 2]) / (c * scale * norm)
@@ -519,7 +567,7 @@ impl Allocator {
                     }
                 })
                 .collect();
-            match cache.and_then(|c| kkt::solve(&c.p_u, &q_u, &kinds, &guess, &nu0)) {
+            match cache.and_then(|c| kkt::solve_cut(&c.p_u, &q_u, &kinds, cuts, &y, guess, &nu0)) {
                 Some(p) => (p, true),
                 None => (y, false),
             }
@@ -550,7 +598,7 @@ impl Allocator {
             out.2 = iterations;
             return Ok(out);
         };
-        let active = upper_active(&kinds, &y, SATURATION_TOL);
+        let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&self.cuts, &y);
         Ok((y, Status::Solved, iterations, active))
     }
 
@@ -652,9 +700,21 @@ const GUESS_UPPER: f64 = 0.1;
 /// per call than 1e-4 over 300 random faulty demands, no gain beyond) catches those points.
 const POLISH_ACTIVE_TOL: f64 = 1e-2;
 
+/// Floors below this fraction of f_max get no cut: the relay they could drive (a force of the
+/// floor's size reversing every call) is negligible, and cutting them would only restrict the
+/// optimum and add solver rebuilds as an estimated offset wanders around zero.
+pub const CUT_MIN_FLOOR: f64 = 1e-3;
+
 /// Whether some propeller is at (within `tol` of) its upper thrust limit.
 fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {
     kkt::guess(kinds, y, tol, 0.0).contains(&kkt::Act::Upper)
+}
+
+/// Whether some propeller sits on its floor cut (its lower thrust limit binds).
+fn floor_active(cuts: &[Cut], y: &[f64]) -> bool {
+    let n = y.len() / 2;
+    cuts.iter()
+        .any(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor * (1.0 + SATURATION_TOL))
 }
 
 /// Set the forces of dead propellers to exactly 0.

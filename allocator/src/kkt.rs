@@ -105,6 +105,113 @@ pub(crate) fn solve(
     None
 }
 
+/// A floor cut on propeller i: its force must satisfy `d . y_i >= floor` (d a unit vector, the
+/// direction the propeller pointed at the previous call; floor > 0). With the disk it bounds a
+/// cap, the convex part of the reachable annulus next to that direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Cut {
+    pub i: usize,
+    pub d: [f64; 2],
+    pub floor: f64,
+}
+
+impl Cut {
+    /// The propeller held on the cut line inside its disk of radius r: the chord
+    /// `floor d + t e`, e = d turned by +90 degrees, |t| <= sqrt(r^2 - floor^2).
+    fn chord(&self, r: f64) -> Kind {
+        let w = (r * r - self.floor * self.floor).max(0.0).sqrt();
+        Kind::Seg {
+            c: [self.floor * self.d[0], self.floor * self.d[1]],
+            d: [-self.d[1], self.d[0]],
+            lo: -w,
+            hi: w,
+        }
+    }
+}
+
+/// Solve exactly with floor cuts on some disk propellers (`kinds[cut.i]` is their `Disk`): an
+/// outer active-set loop over the cuts around [`solve`]. A cut taken as active holds its
+/// propeller on the chord (an equality, solved by [`solve`]); the loop then verifies the
+/// conditions [`solve`] cannot see: an inactive cut holds (`d . y_i >= floor`), and an active
+/// one has a nonnegative multiplier. From stationarity `g_i = -nu y_i + rho d` (g the gradient
+/// of the objective on block i, nu >= 0 the disk multiplier, rho >= 0 the cut's), so with
+/// `y_i = floor d + t e`: `rho = g_i . d + nu floor`, where `nu = -(g_i . e) / t` at an end of
+/// the chord (disk active too) and 0 inside it. `start` (2n) guesses the activities; the
+/// guesses for [`solve`] use `upper` and `lower` as in [`guess`]. Without cuts this is [`solve`].
+pub(crate) fn solve_cut(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    kinds: &[Kind],
+    cuts: &[Cut],
+    start: &[f64],
+    (upper, lower): (f64, f64),
+    nu0: &[f64],
+) -> Option<Vec<f64>> {
+    let n = kinds.len();
+    let radius = |c: &Cut| match kinds[c.i] {
+        Kind::Disk { r } => Some(r),
+        _ => None,
+    };
+    let near = |c: &Cut, y: &[f64]| {
+        let r = radius(c).unwrap_or(0.0);
+        c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor + upper * r
+    };
+    let mut on: Vec<bool> = cuts.iter().map(|c| near(c, start)).collect();
+    let mut point = start.to_vec();
+    // Each cut can enter and leave; a few more rounds for the inner loop's own corrections.
+    for _ in 0..(2 * cuts.len() + 2) {
+        let mut k = kinds.to_vec();
+        for (c, &active) in cuts.iter().zip(&on) {
+            if active {
+                k[c.i] = c.chord(radius(c)?);
+            }
+        }
+        let y = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
+        let yv = DVector::from_column_slice(&y);
+        let grad = p * &yv + DVector::from_column_slice(q);
+        let scale =
+            DVector::from_column_slice(q).amax() + (p * yv.abs()).amax() + f64::MIN_POSITIVE;
+        // The most violated inactive cut, else the most negative multiplier of an active one.
+        let mut add: Option<(f64, usize)> = None;
+        let mut release: Option<(f64, usize)> = None;
+        for (j, c) in cuts.iter().enumerate() {
+            let r = radius(c)?;
+            let (yh, yv) = (y[c.i], y[n + c.i]);
+            let along = c.d[0] * yh + c.d[1] * yv;
+            if !on[j] {
+                let short = (c.floor - along) / r;
+                if short > KKT_TOL && add.is_none_or(|(w, _)| short > w) {
+                    add = Some((short, j));
+                }
+                continue;
+            }
+            let e = [-c.d[1], c.d[0]];
+            let t = e[0] * yh + e[1] * yv;
+            let (ge, gd) = (
+                grad[c.i] * e[0] + grad[n + c.i] * e[1],
+                grad[c.i] * c.d[0] + grad[n + c.i] * c.d[1],
+            );
+            let w = (r * r - c.floor * c.floor).max(0.0).sqrt();
+            let nu = if t.abs() >= w * (1.0 - KKT_TOL) && t != 0.0 {
+                -ge / t
+            } else {
+                0.0
+            };
+            let rho = gd + nu * c.floor;
+            if rho < -KKT_TOL * scale && release.is_none_or(|(w, _)| rho < w) {
+                release = Some((rho, j));
+            }
+        }
+        match (add, release) {
+            (None, None) => return Some(y),
+            (Some((_, j)), _) => on[j] = true,
+            (None, Some((_, j))) => on[j] = false,
+        }
+        point = y;
+    }
+    None
+}
+
 /// Activity guess from a point y: an upper bound is taken as active when y is within the
 /// fraction `upper` of it or beyond; a segment's lower bound when t is within the fraction
 /// `lower` of its length from lo, or below.

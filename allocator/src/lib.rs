@@ -45,7 +45,7 @@ mod settings;
 
 use serde::{Deserialize, Serialize};
 
-pub use allocator::{Allocation, Allocator, AllocatorMemory, Status};
+pub use allocator::{Allocation, Allocator, AllocatorMemory, Status, CUT_MIN_FLOOR};
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;
 pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};

@@ -9,13 +9,16 @@
 //! - zero cone, one row per stuck propeller k at angle mu: `cos(mu) H_k + sin(mu) V_k = 0`
 //!   (the force is parallel to `d = (sin mu, -cos mu)`);
 //! - nonnegative cone, one row per stuck propeller: `d . y_k >= 0` (on the half-line, not the
-//!   opposite one);
+//!   opposite one), then one row per floor cut: `d_k . y_k >= floor_k` (see
+//!   [`crate::Allocator::allocate`]: a propeller with a positive thrust floor stays on the side
+//!   of the direction it pointed at the previous call);
 //! - one 3-row second-order cone per propeller: `(r_k, H_k, V_k)`, i.e. `|y_k| <= r_k` with
 //!   `r_k = (1 - e_k)(f_max_k + df_k)^+` (the convex upper bound of the actual thrust).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, SupportedConeT};
 
+use crate::kkt::Cut;
 use crate::{AllocError, Health, Settings};
 
 /// One instance of the allocation SOCP in Clarabel's data format (scaled as described in the
@@ -26,7 +29,7 @@ pub struct QpProblem {
     pub P: CscMatrix<f64>,
     /// Scaled linear term `-c s (T_a' W F + lambda y_prev)`.
     pub q: Vec<f64>,
-    /// Constraint matrix (stuck rows, then one 3-row block per propeller).
+    /// Constraint matrix (stuck rows, floor-cut rows, then one 3-row block per propeller).
     pub A: CscMatrix<f64>,
     /// Constraint right-hand side.
     pub b: Vec<f64>,
@@ -100,17 +103,31 @@ pub(crate) fn hessian_csc(nv: usize, pattern: &[(usize, usize)], vals: &[f64]) -
     CscMatrix::new(nv, nv, colptr, rowval, vals.to_vec())
 }
 
-/// Which propellers are stuck: the one thing that changes the constraint structure.
-pub(crate) fn stuck_mask(health: &[Health]) -> Vec<bool> {
-    health.iter().map(|h| h.stuck.is_some()).collect()
+/// What shapes the constraint rows of each propeller: 0 none beyond its cone, 1 stuck (a zero
+/// and a nonnegative row), 2 a floor cut (a nonnegative row). The solver is rebuilt when it
+/// changes.
+pub(crate) fn structure(health: &[Health], cuts: &[Cut]) -> Vec<u8> {
+    let mut s: Vec<u8> = health.iter().map(|h| u8::from(h.stuck.is_some())).collect();
+    for c in cuts {
+        s[c.i] = 2;
+    }
+    s
 }
 
-/// Constraint matrix values in CSC order for the structure of `stuck`, with the current angles.
-/// Column H_k: [zero row, nonneg row if stuck], SOC row 3k+1; column V_k likewise, SOC row 3k+2.
-pub(crate) fn constraint_values(health: &[Health], out: &mut Vec<f64>) {
+/// Row indices of the stuck, cut and cone blocks: (stuck count, cut count).
+fn counts(structure: &[u8]) -> (usize, usize) {
+    let n_s = structure.iter().filter(|&&k| k == 1).count();
+    let n_c = structure.iter().filter(|&&k| k == 2).count();
+    (n_s, n_c)
+}
+
+/// Constraint matrix values in CSC order for `structure`, with the current angles and cut
+/// directions. Column H_k: [zero row, nonneg row] if stuck or [cut row] if cut, then SOC row
+/// 3k+1 of its block; column V_k likewise, SOC row 3k+2.
+pub(crate) fn constraint_values(health: &[Health], cuts: &[Cut], out: &mut Vec<f64>) {
     out.clear();
     for part in 0..2 {
-        for h in health {
+        for (i, h) in health.iter().enumerate() {
             if let Some(mu) = h.stuck {
                 let (sin, cos) = mu.sin_cos();
                 if part == 0 {
@@ -118,49 +135,60 @@ pub(crate) fn constraint_values(health: &[Health], out: &mut Vec<f64>) {
                 } else {
                     out.extend_from_slice(&[sin, cos]);
                 }
+            } else if let Some(c) = cuts.iter().find(|c| c.i == i) {
+                out.push(-c.d[part]);
             }
             out.push(-1.0);
         }
     }
 }
 
-/// Constraint matrix (structure from `health`'s stuck set) and its cones.
-pub(crate) fn constraint_matrix(health: &[Health]) -> (CscMatrix<f64>, Vec<SupportedConeT<f64>>) {
+/// Constraint matrix (structure from `health`'s stuck set and the cuts) and its cones.
+pub(crate) fn constraint_matrix(
+    health: &[Health],
+    cuts: &[Cut],
+) -> (CscMatrix<f64>, Vec<SupportedConeT<f64>>) {
     let n = health.len();
-    let mask = stuck_mask(health);
-    let n_s = mask.iter().filter(|s| **s).count();
-    let m = 2 * n_s + 3 * n;
+    let st = structure(health, cuts);
+    let (n_s, n_c) = counts(&st);
+    let m = 2 * n_s + n_c + 3 * n;
     let mut colptr = vec![0usize];
     let mut rowval = Vec::new();
     for part in 0..2 {
-        let mut k = 0;
-        for (i, &stuck) in mask.iter().enumerate() {
-            if stuck {
+        let (mut k, mut kc) = (0, 0);
+        for (i, &kind) in st.iter().enumerate() {
+            if kind == 1 {
                 rowval.extend_from_slice(&[k, n_s + k]);
                 k += 1;
+            } else if kind == 2 {
+                rowval.push(2 * n_s + kc);
+                kc += 1;
             }
-            rowval.push(2 * n_s + 3 * i + 1 + part);
+            rowval.push(2 * n_s + n_c + 3 * i + 1 + part);
             colptr.push(rowval.len());
         }
     }
     let mut vals = Vec::new();
-    constraint_values(health, &mut vals);
+    constraint_values(health, cuts, &mut vals);
     let a = CscMatrix::new(m, 2 * n, colptr, rowval, vals);
     let mut cones = Vec::with_capacity(n + 2);
     if n_s > 0 {
         cones.push(SupportedConeT::ZeroConeT(n_s));
-        cones.push(SupportedConeT::NonnegativeConeT(n_s));
+    }
+    if n_s + n_c > 0 {
+        cones.push(SupportedConeT::NonnegativeConeT(n_s + n_c));
     }
     cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
     (a, cones)
 }
 
-/// Right-hand side: zeros for the stuck rows, `(r_k / s, 0, 0)` per propeller. A dead
-/// propeller gets radius `f_max / s` instead of 0 (a zero-radius cone has no interior, which
-/// interior-point methods handle badly); its columns are decoupled from the objective, so its
-/// optimum is 0 anyway and the allocator sets it to exactly 0 afterwards.
+/// Right-hand side: zeros for the stuck rows, `-floor_k / s` for the cut rows, `(r_k / s, 0, 0)`
+/// per propeller. A dead propeller gets radius `f_max / s` instead of 0 (a zero-radius cone has
+/// no interior, which interior-point methods handle badly); its columns are decoupled from the
+/// objective, so its optimum is 0 anyway and the allocator sets it to exactly 0 afterwards.
 pub(crate) fn constraint_rhs(
     health: &[Health],
+    cuts: &[Cut],
     f_max: &[f64],
     dead: &[bool],
     scale: f64,
@@ -169,6 +197,9 @@ pub(crate) fn constraint_rhs(
     let n_s = health.iter().filter(|h| h.stuck.is_some()).count();
     out.clear();
     out.resize(2 * n_s, 0.0);
+    let mut sorted: Vec<&Cut> = cuts.iter().collect();
+    sorted.sort_by_key(|c| c.i);
+    out.extend(sorted.iter().map(|c| -c.floor / scale));
     for (i, h) in health.iter().enumerate() {
         let r = if dead[i] {
             f_max[i]
@@ -179,6 +210,12 @@ pub(crate) fn constraint_rhs(
     }
 }
 
+/// Offset of the cone rows: the stuck and cut rows come first.
+pub(crate) fn cone_offset(structure: &[u8]) -> usize {
+    let (n_s, n_c) = counts(structure);
+    2 * n_s + n_c
+}
+
 /// A Clarabel solver kept across calls, with the structure it was built for.
 pub(crate) struct QpSolver {
     pub solver: DefaultSolver<f64>,
@@ -186,16 +223,17 @@ pub(crate) struct QpSolver {
     pub screening: DefaultSettings<f64>,
     /// Settings at the configured tolerance, for the second stage.
     pub accurate: DefaultSettings<f64>,
-    pub stuck: Vec<bool>,
+    /// See [`structure`].
+    pub structure: Vec<u8>,
     /// Version of the Hessian values loaded in the solver.
     pub p_version: u64,
 }
 
 impl QpSolver {
-    /// Build a solver for `problem` (its structure is `stuck`).
+    /// Build a solver for `problem` (its shape is `structure`).
     pub fn new(
         problem: &QpProblem,
-        stuck: Vec<bool>,
+        structure: Vec<u8>,
         p_version: u64,
         settings: &Settings,
     ) -> Result<Self, AllocError> {
@@ -214,7 +252,7 @@ impl QpSolver {
             solver,
             screening,
             accurate,
-            stuck,
+            structure,
             p_version,
         })
     }

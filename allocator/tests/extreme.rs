@@ -248,22 +248,53 @@ fn two_stuck_vertical_leave_fx_and_mpsi_coupled() {
 fn thrust_offsets_beyond_f_max_are_handled_at_both_ends() {
     let h = Health::default();
     // df = +30 N on #1: it produces at least 30 N whatever the command (eq 10 with f_cmd >= 0),
-    // so a zero demand cannot be met: its command is clipped to 0, it pushes 30 N, and the
-    // allocation reports the clipping.
+    // so its command is 0 and it pushes 30 N. Pinv ignores that (the paper's allocation): a
+    // zero demand leaves the 30 N unbalanced, and the clipping is reported.
     let mut alloc = paper_allocator();
-    for mode in [Mode::Pinv, Mode::Qp] {
-        let a = alloc
-            .allocate(mode, &[0.0; 4], &[offset(30.0), h, h, h])
-            .unwrap();
-        assert_eq!(a.f_cmd[0], 0.0, "{mode:?}");
+    let a = alloc
+        .allocate(Mode::Pinv, &[0.0; 4], &[offset(30.0), h, h, h])
+        .unwrap();
+    assert_eq!(a.f_cmd[0], 0.0);
+    assert!(
+        (a.y[0][0].hypot(a.y[0][1]) - 30.0).abs() < 1e-9,
+        "{:?}",
+        a.y[0]
+    );
+    assert!(a.saturated);
+    assert!(a.error > 1.0, "error {}", a.error);
+    // Qp knows the floor: #1 stays on its cut d . y_1 >= 30 with d = (0, -1) (its previous
+    // angle 0, after `new`), so it pushes (0, -30) (upwards, Fz = -30 N), and the three others
+    // balance it with V = +10 N each (angle pi). With the effort term the residual is
+    // minimise (3 v - 30)^2 + eps 3 v^2: v = 30 / (3 + eps), Fz = -30 eps / (3 + eps) = 1e-3 N.
+    let mut alloc = paper_allocator();
+    let a = alloc
+        .allocate(Mode::Qp, &[0.0; 4], &[offset(30.0), h, h, h])
+        .unwrap();
+    let eps = allocator::DEFAULT_EFFORT;
+    assert_eq!(a.f_cmd[0], 0.0);
+    assert!(
+        a.y[0][0].abs() < 1e-9 && (a.y[0][1] + 30.0).abs() < 1e-9,
+        "{:?}",
+        a.y[0]
+    );
+    for j in 1..4 {
         assert!(
-            (a.y[0][0].hypot(a.y[0][1]) - 30.0).abs() < 1e-9,
-            "{mode:?}: {:?}",
-            a.y[0]
+            (a.f_cmd[j] - 30.0 / (3.0 + eps)).abs() < 1e-6,
+            "{j}: {}",
+            a.f_cmd[j]
         );
-        assert!(a.saturated, "{mode:?}");
-        assert!(a.error > 1.0, "{mode:?}: error {}", a.error);
+        assert!(
+            (a.mu_cmd[j].abs() - PI).abs() < 1e-6,
+            "{j}: {}",
+            a.mu_cmd[j]
+        );
     }
+    assert!(
+        (a.error - 30.0 * eps / (3.0 + eps)).abs() < 1e-9,
+        "error {}",
+        a.error
+    );
+    assert!(a.saturated, "the floor binds");
     // df = -30 N on #2: capacity (20 - 30)^+ = 0, it is dead (no force), whatever the demand.
     for mode in [Mode::Pinv, Mode::Qp] {
         let a = alloc

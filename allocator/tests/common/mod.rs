@@ -68,22 +68,67 @@ pub fn weighted_error(t: &[Vec<f64>], w: &[f64], demand: &[f64], y: &[[f64; 2]])
         .sqrt()
 }
 
+/// One propeller's feasible set in the reference solver.
+#[derive(Clone, Copy, Debug)]
+pub enum Set {
+    /// The disk of radius r.
+    Disk(f64),
+    /// Stuck at mu: the segment {t d : 0 <= t <= r}, d = (sin mu, -cos mu) (eq 3).
+    Stuck(f64, f64),
+    /// The disk of radius r cut by the half-plane d . y >= floor (d a unit vector).
+    Cap { r: f64, d: [f64; 2], floor: f64 },
+}
+
 /// Projection of one propeller's force on its feasible set: the disk of radius r, or for a
 /// stuck propeller the segment {t d : 0 <= t <= r} with d = (sin mu, -cos mu) (eq 3).
 pub fn project(p: [f64; 2], r: f64, stuck: Option<f64>) -> [f64; 2] {
     match stuck {
-        Some(mu) => {
+        Some(mu) => project_on(p, Set::Stuck(r, mu)),
+        None => project_on(p, Set::Disk(r)),
+    }
+}
+
+/// Projection on a [`Set`]. For a cap, the nearest of the candidates that are feasible: p
+/// itself, its projection on the disk, its projection on the cut line, and the two ends of the
+/// chord (the projection on a convex set is unique, and it lies inside, on the arc, on the
+/// chord, or at a corner, where these are the nearest points).
+pub fn project_on(p: [f64; 2], set: Set) -> [f64; 2] {
+    match set {
+        Set::Stuck(r, mu) => {
             let d = [mu.sin(), -mu.cos()];
             let t = (p[0] * d[0] + p[1] * d[1]).clamp(0.0, r);
             [t * d[0], t * d[1]]
         }
-        None => {
+        Set::Disk(r) => {
             let norm = p[0].hypot(p[1]);
             if norm <= r {
                 p
             } else {
                 [p[0] * r / norm, p[1] * r / norm]
             }
+        }
+        Set::Cap { r, d, floor } => {
+            let e = [-d[1], d[0]];
+            let w = (r * r - floor * floor).sqrt();
+            let on_line = |t: f64| [floor * d[0] + t * e[0], floor * d[1] + t * e[1]];
+            let t = p[0] * e[0] + p[1] * e[1];
+            let feasible = |y: [f64; 2]| {
+                y[0].hypot(y[1]) <= r * (1.0 + 1e-12)
+                    && y[0] * d[0] + y[1] * d[1] >= floor * (1.0 - 1e-12)
+            };
+            let candidates = [
+                p,
+                project_on(p, Set::Disk(r)),
+                on_line(t.clamp(-w, w)),
+                on_line(w),
+                on_line(-w),
+            ];
+            let dist = |y: &[f64; 2]| (y[0] - p[0]).hypot(y[1] - p[1]);
+            candidates
+                .into_iter()
+                .filter(|y| feasible(*y))
+                .min_by(|a, b| dist(a).total_cmp(&dist(b)))
+                .unwrap_or(on_line(0.0))
         }
     }
 }
@@ -100,7 +145,24 @@ pub fn projected_gradient(
     stuck: &[Option<f64>],
     iterations: usize,
 ) -> Vec<[f64; 2]> {
-    let n = radius.len();
+    let sets: Vec<Set> = radius
+        .iter()
+        .zip(stuck)
+        .map(|(&r, s)| s.map_or(Set::Disk(r), |mu| Set::Stuck(r, mu)))
+        .collect();
+    projected_gradient_on(t, w, eps, demand, &sets, iterations)
+}
+
+/// [`projected_gradient`] over any per-propeller [`Set`]s.
+pub fn projected_gradient_on(
+    t: &[Vec<f64>],
+    w: &[f64],
+    eps: f64,
+    demand: &[f64],
+    sets: &[Set],
+    iterations: usize,
+) -> Vec<[f64; 2]> {
+    let n = sets.len();
     let m = t.len();
     // Hessian H = T' W T + eps I, gradient H y - T' W F.
     let col = |j: usize| -> Vec<f64> { (0..m).map(|r| t[r][j]).collect() };
@@ -135,7 +197,7 @@ pub fn projected_gradient(
         let x_new: Vec<[f64; 2]> = (0..n)
             .map(|i| {
                 let p = [zf[i] - grad[i] / lip, zf[n + i] - grad[n + i] / lip];
-                project(p, radius[i], stuck[i])
+                project_on(p, sets[i])
             })
             .collect();
         let t_new = 0.5 * (1.0 + (1.0 + 4.0 * tk * tk).sqrt());
