@@ -4,8 +4,9 @@
 //! Invariants: the paper scenario reaches its target with either allocator and the `qp`
 //! commands never leave the actuator limits; a constant thrust deficit leaves the steady error
 //! that a proportional loop must leave (deficit / (kp M)) unless the fault is compensated; a
-//! stuck propeller keeps its angle while the others still reach the target; bad input changes
-//! nothing.
+//! stuck propeller keeps its angle while the others still reach the target; with actuator
+//! compensation `qp` never turns a propeller with a positive offset estimate by 90 degrees or
+//! more in one sample; bad input changes nothing.
 
 use std::f64::consts::{FRAC_PI_6, PI};
 
@@ -81,6 +82,41 @@ fn paper_scenario_with_pinv_also_reaches_the_target() {
     run(&mut cl, &PAPER_TARGET, 200.0, paper_faults, |cl| {
         assert!(cl.command().f.iter().all(|f| (0.0..=20.0).contains(f)));
     });
+    assert!(position_error(&cl, &PAPER_TARGET) < 0.5);
+}
+
+#[test]
+fn with_actuator_compensation_qp_keeps_offset_propellers_from_reversing() {
+    // With the estimated offsets handed to the allocator, Qp gives every propeller whose
+    // estimate exceeds the cut threshold a floor cut at its previous angle plus its angle
+    // offset; the new actual angle is mu_cmd plus the same offset, so the command itself turns
+    // by less than 90 degrees from one sample to the next (by construction, checked here
+    // through the whole loop). Pinv has no such bound (the study's summary counts its
+    // reversals).
+    let mut cl = closed_loop(Mode::Qp, Compensation::Actuator, Params::default());
+    let threshold = allocator::CUT_MIN_FLOOR * 20.0;
+    let mut prev: Option<[f64; 4]> = None;
+    let mut floored = 0usize;
+    run(&mut cl, &PAPER_TARGET, 200.0, paper_faults, |cl| {
+        let out = cl.last_output().unwrap();
+        let mu = out.command.mu;
+        if let Some(p) = prev {
+            for i in 0..4 {
+                let turn = plant::wrap_angle(mu[i] - p[i]).abs();
+                if out.d_hat[i] > threshold {
+                    floored += 1;
+                    assert!(
+                        turn < PI / 2.0,
+                        "#{i} turned {turn} rad with d_hat {}",
+                        out.d_hat[i]
+                    );
+                }
+            }
+        }
+        prev = Some(mu);
+    });
+    // The schedule gives #1, #2, #4 positive offsets for most of the run: the bound was tested.
+    assert!(floored > 20_000, "only {floored} floored samples");
     assert!(position_error(&cl, &PAPER_TARGET) < 0.5);
 }
 
