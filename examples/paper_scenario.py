@@ -14,7 +14,10 @@ paper scenario, one tracking figure per scenario, and a summary table (Markdown 
   allocator's own `saturated` flag also counts a propeller held above the force it should make
   by a positive thrust offset, which lasts whole fault phases);
 - settling time: the last time the position error exceeded 2 % of the initial distance, s
-  (the run's end if it never settles).
+  (the run's end if it never settles);
+- angle reversals: how many times an angle command turned by more than 90 degrees from one
+  sample to the next, over all propellers, and the servo travel, the total angle the commands
+  swept per second of the run (rad/s): a relay at the sample rate shows in both.
 
 Usage: paper_scenario.py --fmu target/fmu/AerostatFTC.fmu --out out/
 """
@@ -56,6 +59,16 @@ def scenarios():
         stop=200.0,
         phases=[(t, df, dmu, {}) for t, df, dmu in PAPER_PHASES],
         compensation="force",
+        figures=True,
+    )
+    # The same with the faults compensated at the actuators (the allocator is told the
+    # estimated offsets): qp then knows each propeller's thrust floor and keeps it from
+    # reversing (its floor cut), where pinv, and force-level compensation, chatter.
+    paper_actuator = dict(
+        paper,
+        name="paper-actuator",
+        title="paper scenario, faults compensated at the actuators",
+        compensation="actuator",
     )
     # Harder: a three times larger step, propeller 2 stuck at pi/6 from the start and
     # propeller 3 losing half its thrust at 30 s, on top of the paper's offsets. The controller
@@ -75,8 +88,9 @@ def scenarios():
             (100.0, PAPER_PHASES[2][1], PAPER_PHASES[2][2], dict(stuck, **{"fault.e[3]": 0.5})),
         ],
         compensation="actuator",
+        figures=False,
     )
-    return [paper, hard]
+    return [paper, paper_actuator, hard]
 
 
 def input_table(phases, stop, target):
@@ -186,6 +200,8 @@ def metrics(result, scenario):
     f_cmd = np.stack([result[f"f_cmd[{i}]"] for i in IDX], axis=1)
     at_limit = np.any(f_cmd >= F_MAX * (1.0 - 1e-6), axis=1)
     settled = t[outside[-1]] if len(outside) else 0.0
+    mu_cmd = np.stack([result[f"mu_cmd[{i}]"] for i in IDX], axis=1)
+    turn = np.abs(np.angle(np.exp(1j * np.diff(mu_cmd, axis=0))))
     return dict(
         rms_position_m=float(np.sqrt(np.mean(err**2))),
         rms_yaw_deg=float(np.sqrt(np.mean(yaw**2))),
@@ -194,6 +210,8 @@ def metrics(result, scenario):
         time_saturated_s=float(np.sum(dt[at_limit])),
         settling_time_s=float(settled),
         max_f_cmd_N=float(max(np.max(result[f"f_cmd[{i}]"]) for i in IDX)),
+        angle_reversals=int(np.sum(turn > math.pi / 2)),
+        servo_travel_rad_s=float(np.sum(turn) / (t[-1] - t[0])),
     )
 
 
@@ -262,40 +280,41 @@ def main():
     for scenario in scenarios():
         runs = {v: simulate(args.fmu, md, scenario, v) for v in VARIANTS}
         name = scenario["name"]
-        plot_tracking(runs, scenario, out / f"{name}_fig09_tracking.png")
+        prefix = name.replace("-", "_")
+        plot_tracking(runs, scenario, out / f"{prefix}_fig09_tracking.png")
         for alloc, (result, wall) in runs.items():
             m = metrics(result, scenario)
             m.update(scenario=name, allocator=alloc, wall_s=wall, rtf=scenario["stop"] / wall)
             summary.append(m)
-            if name != "paper" or alloc not in ("pinv", "qp"):
+            if not scenario["figures"] or alloc not in ("pinv", "qp"):
                 continue
             offsets = true_offsets(scenario["phases"], result["time"])
             plot_per_propeller(
                 result,
                 [("f_cmd[{i}]", "-", "commanded f_cmd"), ("f[{i}]", "-", "actual f")],
                 "thrust (N)",
-                f"Fig. 10: thrust commands and actual thrust ({alloc})",
-                out / f"paper_fig10_thrust_{alloc}.png",
+                f"Fig. 10: thrust commands and actual thrust ({name}, {alloc})",
+                out / f"{prefix}_fig10_thrust_{alloc}.png",
             )
             plot_per_propeller(
                 result,
                 [("mu_cmd[{i}]", "-", "commanded mu_cmd"), ("mu[{i}]", "-", "actual mu")],
                 "angle (rad)",
-                f"Fig. 11: vectoring angle commands and actual angles ({alloc})",
-                out / f"paper_fig11_angle_{alloc}.png",
+                f"Fig. 11: vectoring angle commands and actual angles ({name}, {alloc})",
+                out / f"{prefix}_fig11_angle_{alloc}.png",
             )
             plot_per_propeller(
                 result,
                 [("d_hat[{i}]", "-", "estimate d_hat")],
                 "offset (N)",
-                f"Fig. 12: thrust offset estimates against the true offsets ({alloc})",
-                out / f"paper_fig12_offsets_{alloc}.png",
+                f"Fig. 12: thrust offset estimates against the true offsets ({name}, {alloc})",
+                out / f"{prefix}_fig12_offsets_{alloc}.png",
                 overlay=offsets,
             )
             plot_fault_forces(
                 result,
-                f"Fig. 13: estimated against true fault forces ({alloc})",
-                out / f"paper_fig13_fault_forces_{alloc}.png",
+                f"Fig. 13: estimated against true fault forces ({name}, {alloc})",
+                out / f"{prefix}_fig13_fault_forces_{alloc}.png",
             )
 
     columns = [
@@ -308,6 +327,8 @@ def main():
         ("time_saturated_s", "time at f_max (s)", "{:.2f}"),
         ("settling_time_s", "settling time (s)", "{:.1f}"),
         ("max_f_cmd_N", "max f_cmd (N)", "{:.2f}"),
+        ("angle_reversals", "angle reversals", "{}"),
+        ("servo_travel_rad_s", "servo travel (rad/s)", "{:.1f}"),
     ]
     lines = [
         "| " + " | ".join(c[1] for c in columns) + " |",
@@ -322,7 +343,9 @@ def main():
         + notes
         + "\n\nSettling time: last time the position error exceeded 2 % of the initial distance. "
         + "Peak alloc_error: the W-weighted norm of achieved minus demanded force. "
-        + "Time at f_max: how long some thrust command sat at 20 N.\n\n"
+        + "Time at f_max: how long some thrust command sat at 20 N. "
+        + "Angle reversals: angle commands that turned by more than 90 degrees in one sample "
+        + "(all propellers); servo travel: the angle swept by the commands per second.\n\n"
         + table
         + "\n"
     )
