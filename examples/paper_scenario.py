@@ -4,8 +4,9 @@ AerostatFTC.fmu in fmpy (Chen et al., 2022, section 4.2.3).
 
 For each scenario and each allocator variant (`allocator` = pinv; qp with equal axis weights;
 qp with yaw priority, `w_alloc[4]` = 10) the closed-loop FMU is simulated with its faults given
-as an fmpy input table; the script writes the paper's Fig. 9-13 for the
-paper scenario, one tracking figure per scenario, and a summary table (Markdown and JSON) of
+as an fmpy input table; the script writes the paper's Fig. 9-13 for the paper scenario and for
+its twin with actuator compensation, one tracking figure per scenario, and a summary table
+(Markdown and JSON) of
 
 - RMS position error, m, and RMS yaw error, deg, over the run;
 - peak alloc_error: the largest `alloc_error`, the W-weighted norm of achieved minus demanded
