@@ -9,7 +9,9 @@
 //! position-error statistics and the fraction of time the allocator was saturated.
 //!
 //! `cargo run --release -p fmu --example soak -- [simulated seconds, default 86400] [seed]
-//! [wind factor 1] [stuck probability 0.1] [loss probability 0.1] [compensation 2]`
+//! [wind factor 1] [stuck probability 0.1] [loss probability 0.1] [compensation force]`
+//! (compensation `none`, `force` or `actuator`, or 1, 2, 3; an argument that does not parse
+//! is refused)
 //! (`cargo xtask soak`). A 400 s version runs in the test command
 //! (`fmu/tests/extreme_faults.rs`).
 
@@ -339,20 +341,54 @@ pub fn print_report(r: &SoakReport) {
 
 #[allow(dead_code)]
 fn main() -> std::process::ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let seconds = args
-        .first()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(86_400.0);
-    let seed = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2022);
-    let num = |k: usize, d: f64| args.get(k).and_then(|s| s.parse().ok()).unwrap_or(d);
-    let knobs = Knobs {
-        wind: num(2, 1.0),
-        stuck: num(3, 0.1),
-        loss: num(4, 0.1),
-        compensation: num(5, 2.0) as i32,
+    match parse_args(&std::env::args().skip(1).collect::<Vec<_>>()) {
+        Ok((seconds, seed, knobs)) => run_soak(seconds, seed, &knobs),
+        Err(e) => {
+            eprintln!("soak: {e}");
+            eprintln!(
+                "usage: soak [seconds 86400] [seed 2022] [wind factor 1] [stuck probability 0.1] \
+                 [loss probability 0.1] [compensation none|force|actuator (or 1|2|3), force]"
+            );
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+/// The positional arguments; an argument that is given but does not parse is an error (a
+/// silently ignored typo would run a different experiment than the one asked for).
+fn parse_args(args: &[String]) -> Result<(f64, u64, Knobs), String> {
+    let num = |k: usize, name: &str, d: f64| -> Result<f64, String> {
+        args.get(k).map_or(Ok(d), |s| {
+            s.parse()
+                .map_err(|_| format!("{name} must be a number, got {s:?}"))
+        })
     };
-    match soak_with(seconds, seed, 3600.0_f64.min(seconds / 4.0), &knobs) {
+    let seconds = num(0, "seconds", 86_400.0)?;
+    let seed = args.get(1).map_or(Ok(2022), |s| {
+        s.parse()
+            .map_err(|_| format!("seed must be a non-negative integer, got {s:?}"))
+    })?;
+    let compensation = match args.get(5).map(String::as_str) {
+        None | Some("force") | Some("2") => 2,
+        Some("none") | Some("1") => 1,
+        Some("actuator") | Some("3") => 3,
+        Some(other) => {
+            return Err(format!(
+                "compensation must be none, force or actuator (1, 2, 3), got {other:?}"
+            ))
+        }
+    };
+    let knobs = Knobs {
+        wind: num(2, "wind factor", 1.0)?,
+        stuck: num(3, "stuck probability", 0.1)?,
+        loss: num(4, "loss probability", 0.1)?,
+        compensation,
+    };
+    Ok((seconds, seed, knobs))
+}
+
+fn run_soak(seconds: f64, seed: u64, knobs: &Knobs) -> std::process::ExitCode {
+    match soak_with(seconds, seed, 3600.0_f64.min(seconds / 4.0), knobs) {
         Ok(r) => {
             print_report(&r);
             std::process::ExitCode::SUCCESS
