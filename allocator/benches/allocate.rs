@@ -10,6 +10,7 @@
 // `criterion_group!` generates an undocumented public function.
 #![allow(missing_docs)]
 
+use std::collections::HashMap;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -154,8 +155,9 @@ fn fresh_default_solve(problem: &QpProblem) -> SolverStatus {
 }
 
 /// 200 saturating demands with random efficiency losses (0 to 0.3) and thrust offsets (-2 to
-/// 2 N), seeded: a single fixed problem can be easy or hard for an interior-point method, so
-/// the ratio is also taken over a set. No stuck or dead propeller, so one solver serves all.
+/// 2 N; a positive one adds its floor cut), seeded: a single fixed problem can be easy or hard
+/// for an interior-point method, so the ratio is also taken over a set. No stuck or dead
+/// propeller.
 fn problem_set() -> Vec<([f64; 4], Vec<Health>)> {
     let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut uniform = move || {
@@ -204,16 +206,22 @@ fn mean_us(reps: u32, mut f: impl FnMut()) -> f64 {
 fn set_summary() {
     let set = problem_set();
     let mut a = allocator(false);
-    let first = a.qp_problem(&set[0].0, &set[0].1).unwrap();
-    let mut reused = tuned_solver(&a, &first);
+    // Positive offsets add floor-cut rows, so the constraint structure varies over the set:
+    // one reused solver per structure (built outside the timing), as the allocator keeps.
+    let mut solvers: HashMap<(Vec<usize>, Vec<usize>), DefaultSolver<f64>> = HashMap::new();
     let (mut path, mut alone, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
     for (demand, health) in &set {
         path.push(mean_us(20, || {
             black_box(a.allocate(Mode::Qp, demand, health).unwrap());
         }));
         let problem = a.qp_problem(demand, health).unwrap();
+        let key = (problem.A.colptr.clone(), problem.A.rowval.clone());
+        let reused = solvers
+            .entry(key)
+            .or_insert_with(|| tuned_solver(&a, &problem));
         alone.push(mean_us(20, || {
             reused.update_q(&problem.q).unwrap();
+            reused.update_A(&problem.A.nzval).unwrap();
             reused.update_b(&problem.b).unwrap();
             reused.solve();
             black_box(reused.solution.status);
