@@ -2,73 +2,22 @@
 //! standard asks for and logs a sentence naming the problem, a refused call changes nothing (the
 //! instance keeps its values and goes on), and after `fmi2Reset` the instance runs normally.
 //!
-//! The logger is the master's variadic `fmi2CallbackLogger`; Rust cannot define a variadic
-//! function, so the test logger takes the layer's fixed `"%s", message` arguments explicitly.
-//! That relies on the C calling convention passing a variadic call's leading arguments like a
-//! fixed call's, which holds on the x86-64 and AArch64 System V ABIs these tests run on.
+//! The logger and callbacks are those of `hardening_common` (see there for how a Rust function
+//! stands in for the master's variadic `fmi2CallbackLogger`).
 #![cfg(all(
     target_os = "linux",
     any(target_arch = "x86_64", target_arch = "aarch64")
 ))]
 
-use std::cell::RefCell;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use fmi_sys::fmi2::*;
 use fmu::aerostat::vr;
 use fmu::ffi::*;
 
-type Messages = RefCell<Vec<(fmi2Status, String)>>;
-
-unsafe extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    format: fmi2String,
-    arg: *const c_char,
-) {
-    // SAFETY: the layer passes "%s" and one NUL-terminated string; env is our `Messages`.
-    unsafe {
-        assert_eq!(CStr::from_ptr(format).to_str(), Ok("%s"));
-        let text = CStr::from_ptr(arg).to_string_lossy().into_owned();
-        (*env.cast::<Messages>()).borrow_mut().push((status, text));
-    }
-}
-
-extern "C" fn allocate(_n: usize, _size: usize) -> *mut c_void {
-    null_mut() // never called: the layer does not use the master's allocator
-}
-extern "C" fn free(_p: *mut c_void) {}
-
-fn callbacks(messages: &Messages) -> fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: see the module comment on the calling convention.
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: (messages as *const Messages).cast_mut().cast(),
-    }
-}
+mod hardening_common;
+use hardening_common::{callbacks, Log as Messages};
 
 fn guid() -> CString {
     CString::new(fmu::aerostat::description().guid()).unwrap()
@@ -76,7 +25,7 @@ fn guid() -> CString {
 
 /// Logged messages so far, emptied.
 fn take(m: &Messages) -> Vec<(fmi2Status, String)> {
-    std::mem::take(&mut *m.borrow_mut())
+    std::mem::take(&mut *m.0.lock().unwrap())
 }
 
 fn last(m: &Messages) -> String {
@@ -157,7 +106,7 @@ impl Drop for Fmu<'_> {
 }
 
 fn expect_refusal(m: &Messages, status: fmi2Status, got: fmi2Status, words: &str) {
-    assert_eq!(got, status, "messages: {:?}", m.borrow());
+    assert_eq!(got, status, "messages: {:?}", m.0.lock().unwrap());
     let text = last(m);
     assert!(text.contains(words), "`{text}` does not say `{words}`");
 }
