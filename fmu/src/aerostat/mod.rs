@@ -482,16 +482,45 @@ pub fn command(values: &Values) -> Command {
     }
 }
 
+/// Value references of the first propeller's five fault inputs (the others follow each).
+#[derive(Clone, Copy, Debug)]
+pub struct FaultRefs {
+    /// `fault.df[1]`.
+    pub df: u32,
+    /// `fault.dmu[1]`.
+    pub dmu: u32,
+    /// `fault.e[1]`.
+    pub e: u32,
+    /// `fault.stuck[1]` (Boolean).
+    pub stuck: u32,
+    /// `fault.mu_stuck[1]`.
+    pub mu_stuck: u32,
+}
+
+/// This model's fault inputs.
+pub const FAULT_REFS: FaultRefs = FaultRefs {
+    df: vr::FAULT_DF,
+    dmu: vr::FAULT_DMU,
+    e: vr::FAULT_E,
+    stuck: vr::FAULT_STUCK,
+    mu_stuck: vr::FAULT_MU_STUCK,
+};
+
 /// The faults held in `values`.
 pub fn faults(values: &Values) -> Faults {
+    faults_at(values, FAULT_REFS)
+}
+
+/// The faults held in `values` at the fault inputs `refs` (shared with the closed-loop model).
+pub fn faults_at(values: &Values, refs: FaultRefs) -> Faults {
     std::array::from_fn(|i| {
         let i = i as u32;
         PropellerFault {
-            df: values.real(vr::FAULT_DF + i),
-            dmu: values.real(vr::FAULT_DMU + i),
-            e: values.real(vr::FAULT_E + i),
-            stuck: values.boolean(vr::FAULT_STUCK + i),
-            mu_stuck: values.real(vr::FAULT_MU_STUCK + i),
+            df: values.real(refs.df + i),
+            dmu: values.real(refs.dmu + i),
+            e: values.real(refs.e + i),
+            stuck: values.boolean(refs.stuck + i),
+            mu_stuck: values.real(refs.mu_stuck + i),
         }
     })
 }

@@ -18,7 +18,7 @@
 //! No output depends directly on an input.
 
 use control::ClosedLoop;
-use plant::{Faults, PropellerFault, State};
+use plant::{Faults, State};
 
 use crate::aerostat;
 use crate::controller::{setpoint_inputs, table};
@@ -111,16 +111,16 @@ pub fn description() -> ModelDescription {
 }
 
 fn faults(values: &Values) -> Faults {
-    std::array::from_fn(|i| {
-        let i = i as u32;
-        PropellerFault {
-            df: values.real(vr::FAULT_DF + i),
-            dmu: values.real(vr::FAULT_DMU + i),
-            e: values.real(vr::FAULT_E + i),
-            stuck: values.boolean(vr::FAULT_STUCK + i),
-            mu_stuck: values.real(vr::FAULT_MU_STUCK + i),
-        }
-    })
+    aerostat::faults_at(
+        values,
+        aerostat::FaultRefs {
+            df: vr::FAULT_DF,
+            dmu: vr::FAULT_DMU,
+            e: vr::FAULT_E,
+            stuck: vr::FAULT_STUCK,
+            mu_stuck: vr::FAULT_MU_STUCK,
+        },
+    )
 }
 
 fn write_outputs(cl: &ClosedLoop, values: &mut Values) {
