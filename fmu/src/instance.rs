@@ -670,7 +670,7 @@ impl Instance {
             .do_step(&mut self.values, current, step)
             .map_err(|e| Refusal::failure(format!("{e}.")))?;
         self.time = end;
-        self.dirty = false;
+        self.dirty = self.model.outputs_lazy_after_step();
         Ok(())
     }
 

@@ -109,9 +109,18 @@ pub trait Model: Send {
     /// Rewrites the outputs for the current internal state and the current inputs.
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
 
-    /// Advances from `time` by `step` with the inputs of `values` held, then writes the outputs.
-    /// On error the model must leave itself and `values` as they were.
+    /// Advances from `time` by `step` with the inputs of `values` held, then writes the outputs
+    /// (unless [`Model::outputs_lazy_after_step`]). On error the model must leave itself and
+    /// `values` as they were.
     fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError>;
+
+    /// Whether `do_step` leaves the outputs for the layer to compute on the next read (through
+    /// [`Model::update_outputs`]) instead of writing them: for a model whose outputs at the end
+    /// of a step cost as much as a step and are usually replaced by the master's next inputs
+    /// before anyone reads them. Default: false.
+    fn outputs_lazy_after_step(&self) -> bool {
+        false
+    }
 
     /// Internal state not visible in `values` (e.g. integrator memories), as bytes. Models whose
     /// whole state is in their variables return an empty vector.

@@ -16,7 +16,9 @@
 //! set there (direct feedthrough, computed on a copy of the controller, so reading twice
 //! changes nothing); `fmi2DoStep(t, h)` commits that sample (observer, integrators and the
 //! allocator's memory advance), then takes every further grid sample in (t, t + h) with the
-//! inputs held, and finally shows the sample due at t + h for the held inputs. Between grid
+//! inputs held; reading the outputs afterwards shows the sample due at t + h for the inputs
+//! then set (computed at the first read, so a master that sets fresh measurements first pays
+//! for one sample per step, not two). Between grid
 //! points the outputs hold the last sample (zero-order hold, no feedthrough). Masters should
 //! step with h = Ts so that every sample sees fresh measurements.
 
@@ -366,8 +368,13 @@ impl Model for ControllerModel {
         r.samples = samples;
         r.origin = Some(origin);
         r.now = end;
-        // The sample due at the end, for the held inputs (the master may change them first).
-        r.show(values)
+        // The sample due at the end is left to the next read (`outputs_lazy_after_step`): the
+        // master usually sets fresh measurements first, and then it is computed once, for them.
+        Ok(())
+    }
+
+    fn outputs_lazy_after_step(&self) -> bool {
+        true
     }
 
     fn save_internal(&self) -> Vec<u8> {
