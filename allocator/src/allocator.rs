@@ -1,6 +1,6 @@
 //! The allocator: one object, two modes chosen per call.
 
-use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -590,6 +590,33 @@ impl Allocator {
                 // Back to screening for the next call; the same settings were accepted at
                 // setup, so this cannot be refused.
                 let _ = qs.solver.update_settings(qs.screening.clone());
+            }
+        }
+        if result.is_none() {
+            // Stage 3 (rare): the tuned solver did not converge. A fresh solver with Clarabel's
+            // defaults (equilibration, iterative refinement) on the same problem, then the
+            // polish. Rare: seen once in several thousand random faulty demands (a dead
+            // propeller, two stuck with small capacities), which this solves in 4 iterations.
+            let problem = self.problem(health);
+            let settings = DefaultSettings {
+                verbose: false,
+                max_iter: self.settings.max_iter,
+                ..DefaultSettings::default()
+            };
+            if let Ok(mut fresh) = DefaultSolver::new(
+                &problem.P,
+                &problem.q,
+                &problem.A,
+                &problem.b,
+                &problem.cones,
+                settings,
+            ) {
+                fresh.solve();
+                iterations += fresh.solution.iterations;
+                status = fresh.solution.status;
+                if status == SolverStatus::Solved {
+                    result = Some(polish(&fresh.solution.x, &fresh.solution.z));
+                }
             }
         }
         let Some((y, _)) = result else {

@@ -44,7 +44,10 @@ pub struct QpProblem {
 /// and the constraint scaling; measured over 300 random faulty saturated demands (paper's T,
 /// screening tolerance 1e-3): mean iterations 4.19 at 1, 3.45 at 3, 3.15 at 10, 3.34 at 30,
 /// 3.90 at 100 (scaling the cone rows instead moves the optimum along the same ratio). The
-/// fresh default solve, which equilibrates, does not depend on it.
+/// fresh default solve, which equilibrates, does not depend on it. The balance depends on the
+/// cone radii: on an extreme mix (losses up to 1, 30% stuck, demands of 150 N on every axis,
+/// 20 000 problems) 10 takes 4.8 iterations against 4.1 at 1, and a few problems need the
+/// default-settings stage; normalising each cone by its radius would remove the dependence.
 pub const OBJECTIVE_SCALE: f64 = 10.0;
 
 /// Gap and feasibility tolerance of the screening solve. Measured over 1000 random faulty

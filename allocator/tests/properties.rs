@@ -83,6 +83,38 @@ proptest! {
     }
 
     #[test]
+    fn with_floor_cuts_shortcut_and_clarabel_agree_and_no_floored_force_reverses(
+        f0 in demand(), f in demand(), h in proptest::collection::vec(health(5.0), 4)
+    ) {
+        // Positive offsets: each path makes one call (f0), then the call under test (f), whose
+        // floor cuts come from the first call's angles. The first calls agree (same unique
+        // optimum), so both see the same cuts, and the optima of the second agree too. Every
+        // floored propeller stays on its side: d . y >= floor.
+        let t = paper_t();
+        let mut fast = paper_allocator();
+        let mut slow = allocator_with(Settings::builder(4, 4).shortcut(false).build().unwrap());
+        fast.allocate(Mode::Qp, &f0, &h).unwrap();
+        slow.allocate(Mode::Qp, &f0, &h).unwrap();
+        let before = fast.memory().mu_prev;
+        let x = fast.allocate(Mode::Qp, &f, &h).unwrap();
+        let y = slow.allocate(Mode::Qp, &f, &h).unwrap();
+        let jx = objective(&t, &[1.0; 4], DEFAULT_EFFORT, &f, &x.y);
+        let jy = objective(&t, &[1.0; 4], DEFAULT_EFFORT, &f, &y.y);
+        prop_assert!((jx - jy).abs() <= 1e-6 * (1.0 + jx), "{:?} {jx} vs {:?} {jy}", x.status, y.status);
+        for (i, hi) in h.iter().enumerate() {
+            let floor = (1.0 - hi.e) * hi.df;
+            if hi.stuck.is_some() || hi.e >= 1.0 || floor <= allocator::CUT_MIN_FLOOR * 20.0
+                || matches!(x.status, Status::Fallback(_))
+            {
+                continue;
+            }
+            let a = before[i] + hi.dmu;
+            let along = a.sin() * x.y[i][0] - a.cos() * x.y[i][1];
+            prop_assert!(along >= floor * (1.0 - 1e-9), "#{i}: {along} < {floor}");
+        }
+    }
+
+    #[test]
     fn shortcut_and_clarabel_reach_the_same_optimum(f in demand(), h in proptest::collection::vec(health(0.0), 4)) {
         // Both are the unique minimiser of a strictly convex problem; the objective values
         // agree to well within the solver tolerance: 1e-6 relative, plus 1e-6 absolute.

@@ -240,8 +240,9 @@ fn raising_an_axis_weight_lowers_its_error() {
 
 #[test]
 fn fallback_is_feasible_scaled_pinv() {
-    // One Clarabel iteration cannot reach Solved, neither in the screening solve nor in the
-    // accurate one (two iterations in all): the fallback scales pinv's (0, -25) per propeller
+    // One Clarabel iteration cannot reach Solved, neither in the screening solve, nor in the
+    // accurate one, nor in the fresh default-settings solve (three iterations in all): the
+    // fallback scales pinv's (0, -25) per propeller
     // by alpha = 20/25 = 0.8, so achieved Fz = -80 N, direction kept.
     let s = Settings::builder(4, 4)
         .shortcut(false)
@@ -256,7 +257,7 @@ fn fallback_is_feasible_scaled_pinv() {
         Status::Fallback(why) => assert!(why.contains("MaxIterations"), "{why}"),
         other => panic!("expected a fallback, got {other:?}"),
     }
-    assert_eq!(r.iterations, 2);
+    assert_eq!(r.iterations, 3);
     assert!(r.saturated);
     assert_abs_diff_eq!(r.achieved[2], -80.0, epsilon = 1e-9);
     for c in &r.f_cmd {
@@ -326,4 +327,59 @@ fn smoothness_pulls_towards_the_previous_forces() {
     a.reset();
     let r3 = a.allocate(Mode::Qp, &f, &healthy()).unwrap();
     assert_abs_diff_eq!(r3.y[0][1], -5.0, epsilon = 1e-3);
+}
+
+#[test]
+fn a_problem_the_tuned_solver_cannot_finish_is_solved_by_the_default_stage() {
+    // Found by proptest: a dead propeller and two stuck with small capacities. The tuned
+    // solver (no equilibration) runs out of iterations at both tolerances; the fresh
+    // default-settings stage solves it, and the polish makes it the exact optimum, which the
+    // KKT shortcut also finds (unique minimiser of a strictly convex problem).
+    let f = [
+        94.59671329758682,
+        -134.15362078196333,
+        34.50763308089235,
+        -98.47331551487254,
+    ];
+    let h = [
+        Health {
+            e: 0.2992318090380329,
+            df: -4.484290001565339,
+            dmu: 0.0,
+            stuck: None,
+        },
+        Health {
+            e: 1.0,
+            df: 0.0,
+            dmu: 0.0,
+            stuck: None,
+        },
+        Health {
+            e: 0.813123473714064,
+            df: 0.0,
+            dmu: 0.0,
+            stuck: Some(0.875848475312465),
+        },
+        Health {
+            e: 0.8697939524887354,
+            df: 0.0,
+            dmu: 0.0,
+            stuck: Some(-0.4506850424827303),
+        },
+    ];
+    let [mut fast, mut slow] = both_paths();
+    let x = fast.allocate(Mode::Qp, &f, &h).unwrap();
+    let y = slow.allocate(Mode::Qp, &f, &h).unwrap();
+    assert_eq!(x.status, Status::Exact);
+    assert_eq!(y.status, Status::Solved, "{:?}", y.status);
+    for i in 0..4 {
+        for k in 0..2 {
+            assert!(
+                (x.y[i][k] - y.y[i][k]).abs() < 1e-9,
+                "{i}: {:?} vs {:?}",
+                x.y[i],
+                y.y[i]
+            );
+        }
+    }
 }
