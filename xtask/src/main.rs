@@ -8,7 +8,7 @@
 //!   every model, with the modelDescription generated from the model's Rust table (also
 //!   written to `modelDescription/<Model>.xml`, the committed copy).
 //! - `cargo xtask bench-fmu`: doStep throughput and real-time factor through the Rust importer
-//!   and fmpy (not a test).
+//!   and fmpy, and the plant and controller FMUs coupled in-process (not a test).
 //! - `cargo xtask bench-ftc`: real-time factor of the paper's closed-loop scenario, natively
 //!   and through `AerostatFTC.fmu` in fmpy, for pinv and qp (not a test).
 //! - `cargo xtask soak [seconds] [seed]`: the soak run of `AerostatFTC` in-process (release,
@@ -324,6 +324,15 @@ fn bench_fmu() -> Result<(), String> {
             "--",
         ])
         .arg(built.fmu_dir.join("Aerostat.fmu")))?;
+    run(cargo().args([
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "fmu",
+        "--example",
+        "bench_coupled",
+    ]))?;
     let python = venv_python()?;
     run(Command::new(python)
         .arg(root().join("tests").join("bench_fmpy.py"))
