@@ -17,7 +17,7 @@ use crate::{AllocError, Health, Mode, Settings};
 
 /// How an allocation was obtained.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Status {
+pub enum AllocStatus {
     /// `Qp`: optimal, proven by the optimality conditions without calling Clarabel: either the
     /// unconstrained minimiser is feasible, or an active-set solution satisfies every KKT
     /// condition (stationarity, feasibility, multiplier signs; relative tolerance 1e-9).
@@ -37,7 +37,7 @@ pub enum Status {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Allocation {
     /// How it was obtained.
-    pub status: Status,
+    pub status: AllocStatus,
     /// Actual force `(f_iH, f_iV)` of each propeller, N, after clipping, through the health
     /// model (eq 3 with the faults of eq 10 and 12).
     pub y: Vec<[f64; 2]>,
@@ -262,7 +262,7 @@ impl Allocator {
     ) -> Result<Allocation, AllocError> {
         self.check_input(demand, health)?;
         let (target, status, iterations, active) = match mode {
-            Mode::Pinv => (self.pinv_forces(demand), Status::Pinv, 0, false),
+            Mode::Pinv => (self.pinv_forces(demand), AllocStatus::Pinv, 0, false),
             Mode::Qp => self.qp_forces(demand, health)?,
         };
         let r = realise(&target, health, &self.settings.f_max, &self.mu_prev);
@@ -438,7 +438,7 @@ impl Allocator {
         &mut self,
         demand: &[f64],
         health: &[Health],
-    ) -> Result<(Vec<f64>, Status, u32, bool), AllocError> {
+    ) -> Result<(Vec<f64>, AllocStatus, u32, bool), AllocError> {
         let n = self.settings.n_propellers;
         let dead = self.dead_mask(health);
         self.ensure_cache(&dead)?;
@@ -470,7 +470,7 @@ impl Allocator {
                 && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i])
                 && cuts_hold(&y)
             {
-                return Ok((y, Status::Exact, 0, false));
+                return Ok((y, AllocStatus::Exact, 0, false));
             }
             unconstrained = Some(y);
         }
@@ -496,7 +496,7 @@ impl Allocator {
             let guess = (GUESS_UPPER, 0.0);
             if let Some(y) = kkt::solve_cut(&cache.p_u, &q_u, &kinds, &cuts, &y, guess, &zeros) {
                 let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&cuts, &y);
-                return Ok((y, Status::Exact, 0, active));
+                return Ok((y, AllocStatus::Exact, 0, active));
             }
         }
 
@@ -626,7 +626,7 @@ impl Allocator {
             return Ok(out);
         };
         let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&self.cuts, &y);
-        Ok((y, Status::Solved, iterations, active))
+        Ok((y, AllocStatus::Solved, iterations, active))
     }
 
     /// Feasible, direction-preserving fallback: pinv forces, dead propellers zeroed, stuck ones
@@ -640,7 +640,7 @@ impl Allocator {
         dead: &[bool],
         capacity: &[f64],
         why: &str,
-    ) -> (Vec<f64>, Status, u32, bool) {
+    ) -> (Vec<f64>, AllocStatus, u32, bool) {
         let n = self.settings.n_propellers;
         let mut y = self.pinv_forces(demand);
         zero_dead(&mut y, dead);
@@ -658,7 +658,7 @@ impl Allocator {
             }
         }
         y.iter_mut().for_each(|v| *v *= alpha);
-        let status = Status::Fallback(format!("{why}; pinv scaled by {alpha:.6}"));
+        let status = AllocStatus::Fallback(format!("{why}; pinv scaled by {alpha:.6}"));
         (y, status, 0, alpha < 1.0)
     }
 
@@ -667,7 +667,7 @@ impl Allocator {
         &mut self,
         r: Realised,
         demand: &[f64],
-        status: Status,
+        status: AllocStatus,
         iterations: u32,
         active: bool,
     ) -> Result<Allocation, AllocError> {

@@ -14,7 +14,7 @@
 //! propellers. Maths names follow the paper and Clarabel (`T`, `P`, `q`, `A`, `b`).
 //!
 //! ```
-//! use allocator::{Allocator, Health, Mode, Settings, Status};
+//! use allocator::{Allocator, Health, Mode, Settings, AllocStatus};
 //!
 //! let s = std::f64::consts::FRAC_1_SQRT_2;
 //! let rp = 2.81; // Table 1
@@ -30,7 +30,7 @@
 //! health[1].stuck = Some(0.6);
 //! health[2].e = 0.3;
 //! let r = alloc.allocate(Mode::Qp, &[30.0, 10.0, -70.0, 40.0], &health)?;
-//! assert!(r.saturated && matches!(r.status, Status::Exact | Status::Solved));
+//! assert!(r.saturated && matches!(r.status, AllocStatus::Exact | AllocStatus::Solved));
 //! assert!(r.f_cmd.iter().all(|f| (0.0..=20.0).contains(f)));
 //! # Ok::<(), allocator::AllocError>(())
 //! ```
@@ -45,7 +45,7 @@ mod settings;
 
 use serde::{Deserialize, Serialize};
 
-pub use allocator::{Allocation, Allocator, AllocatorMemory, Status, CUT_MIN_FLOOR};
+pub use allocator::{AllocStatus, Allocation, Allocator, AllocatorMemory, CUT_MIN_FLOOR};
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;
 pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};

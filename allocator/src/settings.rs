@@ -80,7 +80,7 @@ impl Settings {
     pub fn f_max(&self) -> &[f64] {
         &self.f_max
     }
-    /// Whether the proven unconstrained shortcut ([`crate::Status::Exact`]) is tried first.
+    /// Whether the proven unconstrained shortcut ([`crate::AllocStatus::Exact`]) is tried first.
     pub fn shortcut(&self) -> bool {
         self.shortcut
     }
@@ -130,7 +130,7 @@ impl SettingsBuilder {
         self.f_max = Some(f_max.to_vec());
         self
     }
-    /// Try the unconstrained minimiser first and return it as [`crate::Status::Exact`] when it
+    /// Try the unconstrained minimiser first and return it as [`crate::AllocStatus::Exact`] when it
     /// is feasible (default true). Turning it off forces every `Qp` call through Clarabel
     /// (useful to test and benchmark the solver path).
     pub fn shortcut(mut self, on: bool) -> Self {

@@ -7,7 +7,7 @@
 
 mod common;
 
-use allocator::{Allocator, Health, Mode, Settings, Status, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Allocator, Health, Mode, Settings, DEFAULT_EFFORT};
 use common::*;
 
 const F_MAX: f64 = 20.0;
@@ -57,7 +57,7 @@ fn floored_propellers_do_not_reverse_and_the_rest_take_over() {
         let c = cuts(&a, &h);
         let r = a.allocate(Mode::Qp, &[0.0, 0.0, 30.0, 0.0], &h).unwrap();
         assert!(
-            matches!(r.status, Status::Exact | Status::Solved),
+            matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
             "{:?}",
             r.status
         );
@@ -104,7 +104,7 @@ fn optimum_with_floor_cuts_matches_projected_gradient() {
             let j_ref = objective(&t, &w, DEFAULT_EFFORT, &second, &reference);
             let r = a.allocate(Mode::Qp, &second, &h).unwrap();
             assert!(
-                matches!(r.status, Status::Exact | Status::Solved),
+                matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
                 "{:?}",
                 r.status
             );
@@ -144,7 +144,11 @@ fn a_floored_force_never_turns_by_a_right_angle_or_more() {
                 150.0 * uniform(),
             ];
             let r = a.allocate(Mode::Qp, &f, &h).unwrap();
-            assert!(!matches!(r.status, Status::Fallback(_)), "{:?}", r.status);
+            assert!(
+                !matches!(r.status, AllocStatus::Fallback(_)),
+                "{:?}",
+                r.status
+            );
             for (i, cut) in c.iter().enumerate() {
                 let Some((d, floor)) = cut else { continue };
                 let along = d[0] * r.y[i][0] + d[1] * r.y[i][1];

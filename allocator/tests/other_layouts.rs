@@ -4,7 +4,7 @@
 
 mod common;
 
-use allocator::{Allocator, Health, Mode, Settings, Status, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Allocator, Health, Mode, Settings, DEFAULT_EFFORT};
 use approx::assert_abs_diff_eq;
 use common::*;
 
@@ -28,7 +28,7 @@ fn single_propeller_projects_the_demand_on_its_disk() {
         assert_abs_diff_eq!(r.y[0][0], 3.0 / (1.0 + DEFAULT_EFFORT), epsilon = 1e-9);
         assert_abs_diff_eq!(r.y[0][1], 4.0 / (1.0 + DEFAULT_EFFORT), epsilon = 1e-9);
         if shortcut {
-            assert_eq!(r.status, Status::Exact);
+            assert_eq!(r.status, AllocStatus::Exact);
         }
     }
 }

@@ -10,7 +10,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, SQRT_2};
 
-use allocator::{Health, Mode, Status};
+use allocator::{AllocStatus, Health, Mode};
 use approx::assert_abs_diff_eq;
 use common::*;
 
@@ -23,7 +23,7 @@ fn forward_push_matches_eq_25_26_by_hand() {
     let r = a
         .allocate(Mode::Pinv, &[8.0, 0.0, 0.0, 0.0], &healthy())
         .unwrap();
-    assert_eq!(r.status, Status::Pinv);
+    assert_eq!(r.status, AllocStatus::Pinv);
     for i in 0..4 {
         assert_abs_diff_eq!(r.f_cmd[i], 2.0 * SQRT_2, epsilon = 1e-12);
     }

@@ -7,7 +7,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use allocator::{Allocation, Health, Mode, Settings, Status, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Allocation, Health, Mode, Settings, DEFAULT_EFFORT};
 use common::*;
 use proptest::prelude::*;
 
@@ -77,7 +77,7 @@ proptest! {
         let p = a.allocate(Mode::Pinv, &f, &h).unwrap();
         let q = a.allocate(Mode::Qp, &f, &h).unwrap();
         let effort: f64 = p.y.iter().map(|y| y[0] * y[0] + y[1] * y[1]).sum();
-        prop_assert!(!matches!(q.status, Status::Fallback(_)), "{:?}", q.status);
+        prop_assert!(!matches!(q.status, AllocStatus::Fallback(_)), "{:?}", q.status);
         prop_assert!(q.error * q.error <= p.error * p.error + DEFAULT_EFFORT * effort + 1e-7,
             "qp {} pinv {}", q.error, p.error);
     }
@@ -104,7 +104,7 @@ proptest! {
         for (i, hi) in h.iter().enumerate() {
             let floor = (1.0 - hi.e) * hi.df;
             if hi.stuck.is_some() || hi.e >= 1.0 || floor <= allocator::CUT_MIN_FLOOR * 20.0
-                || matches!(x.status, Status::Fallback(_))
+                || matches!(x.status, AllocStatus::Fallback(_))
             {
                 continue;
             }

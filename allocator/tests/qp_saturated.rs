@@ -7,7 +7,7 @@ mod common;
 
 use std::f64::consts::FRAC_PI_2;
 
-use allocator::{Allocator, Health, Mode, Settings, Status, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Allocator, Health, Mode, Settings, DEFAULT_EFFORT};
 use approx::assert_abs_diff_eq;
 use common::*;
 
@@ -160,7 +160,7 @@ fn optimum_matches_independent_projected_gradient() {
         for mut a in both_paths() {
             let r = a.allocate(Mode::Qp, &f, &h).unwrap();
             assert!(
-                matches!(r.status, Status::Exact | Status::Solved),
+                matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
                 "{:?}",
                 r.status
             );
@@ -254,7 +254,7 @@ fn fallback_is_feasible_scaled_pinv() {
         .allocate(Mode::Qp, &[0.0, 0.0, -100.0, 0.0], &healthy())
         .unwrap();
     match &r.status {
-        Status::Fallback(why) => assert!(why.contains("MaxIterations"), "{why}"),
+        AllocStatus::Fallback(why) => assert!(why.contains("MaxIterations"), "{why}"),
         other => panic!("expected a fallback, got {other:?}"),
     }
     assert_eq!(r.iterations, 3);
@@ -285,7 +285,7 @@ fn solver_is_rebuilt_only_when_the_stuck_set_changes() {
     h[2].stuck = Some(-1.0); // same set, new angle: update in place
     let r = a.allocate(Mode::Qp, &f, &h).unwrap();
     assert_eq!(a.solver_builds(), 2);
-    assert_eq!(r.status, Status::Solved);
+    assert_eq!(r.status, AllocStatus::Solved);
     let y = r.y[2];
     assert!(((-1.0f64).cos() * y[0] + (-1.0f64).sin() * y[1]).abs() < 1e-12);
 }
@@ -306,7 +306,7 @@ fn clone_gives_the_same_allocation_and_is_send() {
         b.allocate(Mode::Qp, &f, &h).unwrap(),
         a.allocate(Mode::Qp, &f, &h).unwrap()
     );
-    assert_eq!(first.status, Status::Solved);
+    assert_eq!(first.status, AllocStatus::Solved);
 }
 
 #[test]
@@ -370,8 +370,8 @@ fn a_problem_the_tuned_solver_cannot_finish_is_solved_by_the_default_stage() {
     let [mut fast, mut slow] = both_paths();
     let x = fast.allocate(Mode::Qp, &f, &h).unwrap();
     let y = slow.allocate(Mode::Qp, &f, &h).unwrap();
-    assert_eq!(x.status, Status::Exact);
-    assert_eq!(y.status, Status::Solved, "{:?}", y.status);
+    assert_eq!(x.status, AllocStatus::Exact);
+    assert_eq!(y.status, AllocStatus::Solved, "{:?}", y.status);
     for i in 0..4 {
         for k in 0..2 {
             assert!(

@@ -10,7 +10,7 @@
 
 mod common;
 
-use allocator::{Mode, Settings, Status};
+use allocator::{AllocStatus, Mode, Settings};
 use approx::assert_abs_diff_eq;
 use common::*;
 
@@ -28,7 +28,7 @@ fn exact_shortcut_reproduces_pinv() {
     for f in DEMANDS {
         let p = a.allocate(Mode::Pinv, &f, &healthy()).unwrap();
         let q = a.allocate(Mode::Qp, &f, &healthy()).unwrap();
-        assert_eq!(q.status, Status::Exact, "demand {f:?}");
+        assert_eq!(q.status, AllocStatus::Exact, "demand {f:?}");
         assert!(!q.saturated);
         for i in 0..4 {
             assert_abs_diff_eq!(q.f_cmd[i], p.f_cmd[i], epsilon = 2e-3);
@@ -47,7 +47,7 @@ fn clarabel_path_reproduces_pinv() {
     for f in DEMANDS {
         let p = a.allocate(Mode::Pinv, &f, &healthy()).unwrap();
         let q = a.allocate(Mode::Qp, &f, &healthy()).unwrap();
-        assert_eq!(q.status, Status::Solved, "demand {f:?}");
+        assert_eq!(q.status, AllocStatus::Solved, "demand {f:?}");
         assert!(q.iterations > 0);
         for i in 0..4 {
             for k in 0..2 {

@@ -122,23 +122,26 @@ impl ClosedLoop {
     pub fn restore_memory(&mut self, memory: &ClosedLoopMemory) -> Result<(), ControlError> {
         memory.state.validate()?;
         if !memory.time.is_finite() || memory.time < 0.0 {
-            return Err(ControlError::Setting {
+            return Err(ControlError::Memory {
                 field: "time",
-                value: memory.time,
-                reason: "a restored time must be finite and non-negative",
+                reason: "must be finite and non-negative",
             });
         }
-        let mut controller = self.controller.clone();
-        controller.restore_memory(&memory.controller)?;
+        // The controller checks its part before changing anything.
+        self.controller.restore_memory(&memory.controller)?;
+        self.restore_loop(memory);
+        self.last = None;
+        Ok(())
+    }
+
+    /// Restores everything but the controller's memory and the last output.
+    fn restore_loop(&mut self, memory: &ClosedLoopMemory) {
         self.plant.set_state(memory.state);
-        self.controller = controller;
         self.time = memory.time;
         self.samples = memory.samples;
         self.command = memory.command;
         self.actuation = memory.actuation;
         self.wind = memory.wind;
-        self.last = None;
-        Ok(())
     }
 
     /// Simulated time, s.
@@ -197,17 +200,15 @@ impl ClosedLoop {
         dt: f64,
     ) -> Result<(), ControlError> {
         if !dt.is_finite() || dt <= 0.0 {
-            return Err(ControlError::Setting {
-                field: "dt",
-                value: dt,
+            return Err(ControlError::Step {
+                dt,
                 reason: "a step must be finite and positive",
             });
         }
         let ts = self.controller.settings().ts;
         if dt / ts > MAX_SAMPLES_PER_STEP {
-            return Err(ControlError::Setting {
-                field: "dt",
-                value: dt,
+            return Err(ControlError::Step {
+                dt,
                 reason:
                     "a step may hold at most 1e6 controller samples (dt / Ts): use shorter steps",
             });
@@ -215,25 +216,40 @@ impl ClosedLoop {
         for (i, f) in faults.iter().enumerate() {
             f.validate(i)?;
         }
-        let mut work = self.clone();
-        work.run(setpoint, faults, wind, dt)?;
-        *self = work;
-        Ok(())
+        // A refusal part-way (a non-finite state after an absurd input, say) rolls the loop back
+        // to this memory: no clone of the controller, whose allocator keeps its solver.
+        let before = self.memory();
+        match self.run(setpoint, faults, wind, dt) {
+            Ok(last) => {
+                if last.is_some() {
+                    self.last = last;
+                }
+                Ok(())
+            }
+            Err(e) => {
+                self.controller.restore_memory(&before.controller)?;
+                self.restore_loop(&before);
+                Err(e)
+            }
+        }
     }
 
+    /// The samples and plant steps of [`ClosedLoop::advance`]; returns the last controller
+    /// output of the step, if it took a sample.
     fn run(
         &mut self,
         setpoint: &[f64; 4],
         faults: &Faults,
         wind: &[f64; 3],
         dt: f64,
-    ) -> Result<(), ControlError> {
+    ) -> Result<Option<ControlOutput>, ControlError> {
         let ts = self.controller.settings().ts;
         let end = self.time + dt;
         // Sample instants closer than this to the current time count as now (round-off of
         // k * Ts against a sum of steps).
         let slack = 1e-9 * ts;
         let known = known_health(faults);
+        let mut last = None;
         loop {
             // Inputs set at a communication point act from that point on, so a sample due at
             // the end of this step is taken at the start of the next one.
@@ -245,7 +261,7 @@ impl ClosedLoop {
                 let m = self.measurement();
                 let out = self.controller.step(setpoint, &m, &known)?;
                 self.command = out.command;
-                self.last = Some(out);
+                last = Some(out);
                 self.samples += 1;
                 continue;
             }
@@ -262,6 +278,6 @@ impl ClosedLoop {
             self.wind = *wind;
             self.time = t_next;
         }
-        Ok(())
+        Ok(last)
     }
 }

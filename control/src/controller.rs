@@ -221,11 +221,26 @@ impl Controller {
         self.settings.compensation = compensation;
     }
 
-    /// Change the allocation weights between steps.
+    /// Change the allocation weights between steps (refused, changing nothing, if they are
+    /// not valid allocation weights).
     pub fn set_weights(&mut self, weights: [f64; 4]) -> Result<(), ControlError> {
         self.allocator.set_weights(&weights)?;
         self.settings.weights = weights;
         Ok(())
+    }
+
+    /// Change the PID gains between steps, keeping the integrators (refused, changing nothing,
+    /// if a gain is negative or not finite).
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), ControlError> {
+        gains.validate()?;
+        self.settings.gains = gains;
+        Ok(())
+    }
+
+    /// How many times the allocator has built a Clarabel solver (once at its first solver
+    /// call, then only when the constraint structure changes).
+    pub fn solver_builds(&self) -> u64 {
+        self.allocator.solver_builds()
     }
 
     /// What the controller remembers between steps.
@@ -250,7 +265,12 @@ impl Controller {
             numbers.extend(c.f);
             numbers.extend(c.mu);
         }
-        check_finite("memory", &numbers)?;
+        if !numbers.iter().all(|x| x.is_finite()) {
+            return Err(ControlError::Memory {
+                field: "controller",
+                reason: "holds a number that is not finite",
+            });
+        }
         self.allocator.restore_memory(&memory.allocator)?;
         self.observer = memory.observer;
         self.pid = memory.pid;
@@ -270,58 +290,77 @@ impl Controller {
 
     /// One sample: update the observer with the measurement (the effect of the command held
     /// since the last sample), run the PID toward `setpoint = [x_c y_c z_c psi_c]`, compensate
-    /// and allocate. Refuses non-finite inputs without changing any state.
+    /// and allocate. Refuses non-finite or out-of-range inputs without changing any state.
     pub fn step(
         &mut self,
         setpoint: &[f64; 4],
         measurement: &Measurement,
         known: &[KnownHealth; N_PROPELLERS],
     ) -> Result<ControlOutput, ControlError> {
-        check_finite("setpoint", setpoint)?;
-        check_finite("eta", &measurement.state.eta)?;
-        check_finite("nu", &measurement.state.nu)?;
-        check_finite("nu_dot", &measurement.nu_dot)?;
-        check_finite("mu", &measurement.mu)?;
-        let e: [f64; 4] = std::array::from_fn(|i| known[i].e);
-        if let Some(i) = e.iter().position(|e| !(0.0..=1.0).contains(e)) {
-            return Err(ControlError::Setting {
-                field: "known.e",
-                value: e[i],
-                reason: "an efficiency loss must lie in [0, 1]",
-            });
-        }
-        let stuck: Vec<f64> = known.iter().filter_map(|k| k.stuck).collect();
-        check_finite("known.mu_stuck", &stuck)?;
-
+        let e = check_inputs(setpoint, measurement, known)?;
         // Work on copies so that a refusal by the allocator leaves the controller unchanged.
-        let s = &self.settings;
         let mut observer = self.observer;
         let mut pid = self.pid;
-        let ts = s.ts;
-
-        let (update, dmu, D) = match &self.last_command {
-            Some(last) => {
-                let update = observer.update(
-                    &s.observer,
-                    &s.nominal,
-                    ts,
-                    &measurement.state,
-                    &measurement.nu_dot,
-                    last,
-                    &measurement.mu,
-                    &e,
-                );
-                let dmu: [f64; 4] = std::array::from_fn(|i| {
-                    plant::wrap_angle(measurement.mu[i] - plant::wrap_angle(last.mu[i]))
-                });
-                let D = observer.fault_force(&s.nominal, last, &measurement.mu, &e);
-                (Some(update), dmu, D)
-            }
-            None => (None, [0.0; 4], [0.0; 4]),
+        let seen = self.observe(&mut observer, measurement, &e);
+        let U = self.track(&mut pid, setpoint, measurement);
+        let (F_des, health) = self.compensate(&U, &seen, &observer, known, &e);
+        let allocation = self
+            .allocator
+            .allocate(self.settings.allocator, &F_des, &health)?;
+        let command = Command {
+            f: std::array::from_fn(|i| allocation.f_cmd[i]),
+            mu: std::array::from_fn(|i| allocation.mu_cmd[i]),
         };
+        self.observer = observer;
+        self.pid = pid;
+        self.last_command = Some(command);
+        self.last_shortfall = shortfall(&F_des, &allocation.achieved, measurement.state.eta[3]);
+        Ok(ControlOutput {
+            command,
+            d_hat: observer.d_hat,
+            dmu: seen.dmu,
+            D: seen.D,
+            U,
+            F_des,
+            allocation,
+            observer: seen.update,
+        })
+    }
 
-        let eta = &measurement.state.eta;
-        let eta_dot = plant::dynamics::kinematics(eta, &measurement.state.nu);
+    /// Eq (18)-(21): the observer update with the effect of the last command, the measured
+    /// angle offsets and the estimated fault force (nothing before the first command).
+    fn observe(&self, observer: &mut Observer, m: &Measurement, e: &[f64; 4]) -> Observation {
+        let s = &self.settings;
+        let Some(last) = &self.last_command else {
+            return Observation::default();
+        };
+        let update = observer.update(
+            &s.observer,
+            &s.nominal,
+            s.ts,
+            &m.state,
+            &m.nu_dot,
+            last,
+            &m.mu,
+            e,
+        );
+        let dmu =
+            std::array::from_fn(|i| plant::wrap_angle(m.mu[i] - plant::wrap_angle(last.mu[i])));
+        let D = observer.fault_force(&s.nominal, last, &m.mu, e);
+        Observation {
+            update: Some(update),
+            dmu,
+            D,
+        }
+    }
+
+    /// Eq (22)-(23): the PID force in body axes toward `setpoint`, integrating only the axes
+    /// whose last demand the allocation did not miss in the direction the integrator pushes
+    /// (conditional-integration anti-windup).
+    fn track(&self, pid: &mut Pid, setpoint: &[f64; 4], m: &Measurement) -> [f64; 4] {
+        let s = &self.settings;
+        let eta = &m.state.eta;
+        let eta_dot = plant::dynamics::kinematics(eta, &m.state.nu);
         let mut target = *setpoint;
         target[3] = pid.yaw_command(s.yaw, setpoint, eta);
         let integrate: [bool; 4] = std::array::from_fn(|j| {
@@ -333,55 +372,88 @@ impl Controller {
             let short = self.last_shortfall[j];
             !(short.abs() > SHORTFALL_TOL && short * e > 0.0)
         });
-        let a = pid.acceleration(&s.gains, &target, eta, &eta_dot, ts, integrate);
-        let U = body_force(&s.nominal.mass_diag(), eta[3], &a);
+        let a = pid.acceleration(&s.gains, &target, eta, &eta_dot, s.ts, integrate);
+        body_force(&s.nominal.mass_diag(), eta[3], &a)
+    }
 
-        let (F_des, health) = match s.compensation {
-            Compensation::None => (U, [Health::default(); N_PROPELLERS]),
+    /// Eq (24) and its alternatives: the demand handed to the allocator and the propeller
+    /// health it allocates with.
+    fn compensate(
+        &self,
+        U: &[f64; 4],
+        seen: &Observation,
+        observer: &Observer,
+        known: &[KnownHealth; N_PROPELLERS],
+        e: &[f64; 4],
+    ) -> ([f64; 4], [Health; N_PROPELLERS]) {
+        match self.settings.compensation {
+            Compensation::None => (*U, [Health::default(); N_PROPELLERS]),
             Compensation::Force => (
-                std::array::from_fn(|j| U[j] - D[j]),
+                std::array::from_fn(|j| U[j] - seen.D[j]),
                 [Health::default(); N_PROPELLERS],
             ),
             Compensation::Actuator => (
-                U,
+                *U,
                 std::array::from_fn(|i| Health {
                     e: e[i],
                     df: observer.d_hat[i],
                     dmu: if known[i].stuck.is_some() {
                         0.0
                     } else {
-                        dmu[i]
+                        seen.dmu[i]
                     },
                     stuck: known[i].stuck,
                 }),
             ),
-        };
-        let allocation = self.allocator.allocate(s.allocator, &F_des, &health)?;
-        let command = Command {
-            f: std::array::from_fn(|i| allocation.f_cmd[i]),
-            mu: std::array::from_fn(|i| allocation.mu_cmd[i]),
-        };
-
-        self.observer = observer;
-        self.pid = pid;
-        self.last_command = Some(command);
-        let body: [f64; 4] = std::array::from_fn(|j| F_des[j] - allocation.achieved[j]);
-        let (sn, cs) = eta[3].sin_cos();
-        self.last_shortfall = [
-            cs * body[0] - sn * body[1],
-            sn * body[0] + cs * body[1],
-            body[2],
-            body[3],
-        ];
-        Ok(ControlOutput {
-            command,
-            d_hat: observer.d_hat,
-            dmu,
-            D,
-            U,
-            F_des,
-            allocation,
-            observer: update,
-        })
+        }
     }
+}
+
+/// What the observer saw at one sample.
+#[derive(Clone, Copy, Debug, Default)]
+struct Observation {
+    /// The observer update (`None` before the first command has acted).
+    update: Option<ObserverUpdate>,
+    /// Measured angle offsets, rad.
+    dmu: [f64; 4],
+    /// Estimated fault force of the last command (eq 21).
+    D: [f64; 4],
+}
+
+/// Refuses non-finite inputs and efficiency losses outside [0, 1]; returns the losses.
+fn check_inputs(
+    setpoint: &[f64; 4],
+    m: &Measurement,
+    known: &[KnownHealth; N_PROPELLERS],
+) -> Result<[f64; 4], ControlError> {
+    check_finite("setpoint", setpoint)?;
+    check_finite("eta", &m.state.eta)?;
+    check_finite("nu", &m.state.nu)?;
+    check_finite("nu_dot", &m.nu_dot)?;
+    check_finite("mu", &m.mu)?;
+    let e: [f64; 4] = std::array::from_fn(|i| known[i].e);
+    check_finite("known.e", &e)?;
+    if let Some(i) = e.iter().position(|e| !(0.0..=1.0).contains(e)) {
+        return Err(ControlError::InputRange {
+            field: "known.e",
+            index: i + 1,
+            value: e[i],
+            reason: "an efficiency loss must lie in [0, 1]",
+        });
+    }
+    let stuck: Vec<f64> = known.iter().filter_map(|k| k.stuck).collect();
+    check_finite("known.mu_stuck", &stuck)?;
+    Ok(e)
+}
+
+/// Demanded minus achieved force, rotated from body into inertial axes.
+fn shortfall(demand: &[f64; 4], achieved: &[f64], psi: f64) -> [f64; 4] {
+    let body: [f64; 4] = std::array::from_fn(|j| demand[j] - achieved[j]);
+    let (sn, cs) = psi.sin_cos();
+    [
+        cs * body[0] - sn * body[1],
+        sn * body[0] + cs * body[1],
+        body[2],
+        body[3],
+    ]
 }

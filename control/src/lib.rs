@@ -13,7 +13,7 @@ mod error;
 mod observer;
 mod pid;
 
-pub use allocator::{Allocation, Mode, Status};
+pub use allocator::{AllocStatus, Allocation, Mode};
 pub use closed_loop::{
     known_health, paper_faults, ClosedLoop, ClosedLoopMemory, MAX_SAMPLES_PER_STEP, PAPER_DURATION,
     PAPER_TARGET,

@@ -9,8 +9,8 @@
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use fmu::description::{Causality, VarType};
-use fmu::instance::{Instance, LogSink, Status};
+use fmi2_export::description::{Causality, VarType};
+use fmi2_export::instance::{Fmi2Status, Instance, LogSink};
 
 const STOP: f64 = 200.0;
 const STEP: f64 = 0.01;
@@ -19,8 +19,8 @@ const REPEATS: usize = 3;
 struct Quiet;
 
 impl LogSink for Quiet {
-    fn log(&self, status: Status, _category: &str, message: &str) {
-        if status >= Status::Warning {
+    fn log(&self, status: Fmi2Status, _category: &str, message: &str) {
+        if status >= Fmi2Status::Warning {
             eprintln!("FMU: {message}");
         }
     }

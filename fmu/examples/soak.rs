@@ -18,8 +18,8 @@
 use std::f64::consts::PI;
 use std::time::Instant;
 
-use fmu::description::{Causality, VarType};
-use fmu::instance::{Instance, LogSink, Status};
+use fmi2_export::description::{Causality, VarType};
+use fmi2_export::instance::{Fmi2Status, Instance, LogSink};
 
 /// Communication step: the paper's sample period.
 pub const STEP: f64 = 0.01;
@@ -63,8 +63,8 @@ pub struct SoakReport {
 struct Quiet;
 
 impl LogSink for Quiet {
-    fn log(&self, status: Status, _category: &str, message: &str) {
-        if status >= Status::Warning {
+    fn log(&self, status: Fmi2Status, _category: &str, message: &str) {
+        if status >= Fmi2Status::Warning {
             eprintln!("FMU: {message}");
         }
     }
@@ -148,7 +148,7 @@ pub fn soak_with(
 ) -> Result<SoakReport, String> {
     let entry = fmu::model("AerostatFTC").ok_or("no AerostatFTC model")?;
     let mut inst = Instance::new("soak", entry, false, Box::new(Quiet));
-    let fail = |what: &str, e: fmu::instance::Refusal| format!("{what}: {}", e.message);
+    let fail = |what: &str, e: fmi2_export::instance::Refusal| format!("{what}: {}", e.message);
     inst.setup_experiment(0.0, None)
         .map_err(|e| fail("setup", e))?;
     inst.enter_initialization_mode()

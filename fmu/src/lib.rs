@@ -1,29 +1,30 @@
-//! FMI 2.0 co-simulation layer shared by the aerostat FMUs, and the FMUs themselves.
+//! The aerostat FMUs: `Aerostat` (plant, propellers, fault injection), `AerostatController`
+//! (observer, PID, compensation, allocation) and `AerostatFTC` (the closed loop), served by one
+//! shared library through the FMI 2.0 layer of the `fmi2-export` crate.
 //!
-//! One shared library serves every model of the project: `fmi2Instantiate` picks the model by
-//! the GUID the master passes (each model's GUID is a hash of its interface). A model is a
-//! variable table ([`description::ModelDescription`], the single source of the
-//! `modelDescription.xml`) and the few hooks of [`model::Model`]; the layer
-//! ([`instance::Instance`]) owns the values, the FMI state machine, the checks and logging,
-//! and [`ffi`] exports the C API as thin shims. See `fmu/README.md`.
+//! A model is its variable table, declared from the blocks of [`plant_io`] and [`control_io`]
+//! (each group of variables declared once; a model *lists* the blocks it is made of), and the
+//! hooks of [`fmi2_export::Model`] over the `plant` and `control` crates. `fmi2Instantiate`
+//! picks the model by the GUID the master passes. See `fmu/README.md`.
 
 pub mod aerostat;
-pub mod blob;
+pub mod control_io;
 pub mod controller;
-pub mod description;
-pub mod ffi;
+pub mod enums;
 pub mod ftc;
-mod hash;
-pub mod instance;
-pub mod model;
+pub mod plant_io;
+
+use fmi2_export::ModelEntry;
+
+/// `generationTool` of every model description.
+pub const GENERATION_TOOL: &str = "aerostat-ftc fmu crate";
 
 /// Every model this library serves, selected by GUID at `fmi2Instantiate`.
-pub const MODELS: &[model::ModelEntry] = &[aerostat::ENTRY, controller::ENTRY, ftc::ENTRY];
+pub const MODELS: &[ModelEntry] = &[aerostat::ENTRY, controller::ENTRY, ftc::ENTRY];
 
 /// The entry of the model whose `modelIdentifier` is `identifier`.
-pub fn model(identifier: &str) -> Option<model::ModelEntry> {
-    MODELS
-        .iter()
-        .find(|m| (m.description)().model_identifier == identifier)
-        .copied()
+pub fn model(identifier: &str) -> Option<ModelEntry> {
+    fmi2_export::model::find(MODELS, identifier)
 }
+
+fmi2_export::export_fmi2!(crate::MODELS);

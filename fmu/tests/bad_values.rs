@@ -16,15 +16,15 @@
 
 use std::sync::{Arc, Mutex};
 
-use fmu::description::{Causality, Value, VarType, Variability};
-use fmu::instance::{FmiResult, Instance, LogSink, MachineState, Status};
-use fmu::model::ModelEntry;
+use fmi2_export::description::{Causality, Value, VarType, Variability};
+use fmi2_export::instance::{Fmi2Status, FmiResult, Instance, LogSink, MachineState};
+use fmi2_export::ModelEntry;
 
 #[derive(Clone, Default)]
-struct Sink(Arc<Mutex<Vec<(Status, String)>>>);
+struct Sink(Arc<Mutex<Vec<(Fmi2Status, String)>>>);
 
 impl LogSink for Sink {
-    fn log(&self, status: Status, _category: &str, message: &str) {
+    fn log(&self, status: Fmi2Status, _category: &str, message: &str) {
         if let Ok(mut m) = self.0.lock() {
             m.push((status, message.to_owned()));
         }
@@ -39,7 +39,7 @@ struct Fmu {
 }
 
 /// The outcome of a call: its status and, when refused, the logged sentence.
-type Outcome = (Status, String);
+type Outcome = (Fmi2Status, String);
 
 impl Fmu {
     fn new(entry: ModelEntry) -> Self {
@@ -88,9 +88,12 @@ impl Fmu {
 
     fn start(&mut self, stop: Option<f64>) {
         let r = self.inst.setup_experiment(0.0, stop);
-        assert_eq!(self.call("fmi2SetupExperiment", r).0, Status::Ok);
+        assert_eq!(self.call("fmi2SetupExperiment", r).0, Fmi2Status::Ok);
         let r = self.inst.enter_initialization_mode();
-        assert_eq!(self.call("fmi2EnterInitializationMode", r).0, Status::Ok);
+        assert_eq!(
+            self.call("fmi2EnterInitializationMode", r).0,
+            Fmi2Status::Ok
+        );
     }
 
     fn exit_init(&mut self) -> Outcome {
@@ -103,7 +106,7 @@ impl Fmu {
         let mut f = Fmu::new(entry);
         f.start(None);
         let (status, msg) = f.exit_init();
-        assert_eq!(status, Status::Ok, "{}: {msg}", f.model);
+        assert_eq!(status, Fmi2Status::Ok, "{}: {msg}", f.model);
         f.check_outputs("initialisation");
         f
     }
@@ -131,7 +134,7 @@ impl Fmu {
             let mut x = [f64::NAN];
             let r = self.inst.get_real(&[vr], &mut x);
             let (status, msg) = self.call("fmi2GetReal", r);
-            if status != Status::Ok {
+            if status != Fmi2Status::Ok {
                 assert!(
                     msg.contains("finite"),
                     "{}: reading `{name}` after {after}: {msg}",
@@ -151,17 +154,17 @@ impl Fmu {
     /// `fmi2Reset`, then a default initialisation and ten steps of 0.01 s with finite outputs.
     fn recover_by_reset(&mut self) {
         let r = self.inst.reset();
-        assert_eq!(self.call("fmi2Reset", r).0, Status::Ok);
+        assert_eq!(self.call("fmi2Reset", r).0, Fmi2Status::Ok);
         self.start(None);
         let (status, msg) = self.exit_init();
-        assert_eq!(status, Status::Ok, "{} after reset: {msg}", self.model);
+        assert_eq!(status, Fmi2Status::Ok, "{} after reset: {msg}", self.model);
         self.run_checked(10, "reset");
     }
 
     fn run_checked(&mut self, steps: usize, what: &str) {
         for _ in 0..steps {
             let (status, msg) = self.step(0.01);
-            assert_eq!(status, Status::Ok, "{} ({what}): {msg}", self.model);
+            assert_eq!(status, Fmi2Status::Ok, "{} ({what}): {msg}", self.model);
             self.check_outputs(what);
         }
     }
@@ -189,7 +192,7 @@ fn settable_reals(f: &Fmu, causality: Causality) -> Vec<(u32, String, Variabilit
 
 fn assert_refused(model: &str, (status, msg): &Outcome, name: &str, words: &str) {
     assert!(
-        *status == Status::Error || *status == Status::Discard,
+        *status == Fmi2Status::Error || *status == Fmi2Status::Discard,
         "{model}: `{name}` accepted ({status:?})"
     );
     assert!(
@@ -222,7 +225,7 @@ fn non_finite_inputs_and_parameters_are_refused_by_name_and_keep_the_value() {
             }
         }
         let (status, msg) = f.exit_init();
-        assert_eq!(status, Status::Ok, "{model}: {msg}");
+        assert_eq!(status, Fmi2Status::Ok, "{model}: {msg}");
         f.run_checked(3, "refused non-finite values");
         // While running: the inputs and the tunable parameters.
         for (vr, name, variability) in &vars {
@@ -261,13 +264,13 @@ fn try_parameter(entry: ModelEntry, name: &str, x: f64) -> (Verdict, String) {
     let vr = f.vr(name);
     let before = f.get_real(vr);
     let (status, msg) = f.set(name, x);
-    let verdict = if status != Status::Ok {
+    let verdict = if status != Fmi2Status::Ok {
         assert_refused(model, &(status, msg.clone()), name, "outside its range");
         assert_eq!(f.get_real(vr).to_bits(), before.to_bits());
         Verdict::RefusedBySet
     } else {
         let (status, msg) = f.exit_init();
-        if status != Status::Ok {
+        if status != Fmi2Status::Ok {
             // Named, or (an absurd initial state or parameter) the output it would overflow.
             if !msg.contains("finite") {
                 assert_refused(model, &(status, msg.clone()), name, "invalid");
@@ -283,7 +286,7 @@ fn try_parameter(entry: ModelEntry, name: &str, x: f64) -> (Verdict, String) {
         f.check_outputs(&format!("initialisation with `{name}` = {x}"));
         for _ in 0..10 {
             let (status, msg) = f.step(0.01);
-            if status != Status::Ok {
+            if status != Fmi2Status::Ok {
                 assert!(
                     !msg.is_empty(),
                     "{model}: silent step failure with `{name}` = {x}"
@@ -370,8 +373,8 @@ fn efficiency_loss_outside_zero_one_is_refused_in_every_model() {
                 assert_refused(model, &outcome, &name, "outside its range");
             }
             // e = 1 (a dead propeller) is the end of the range and accepted.
-            assert_eq!(f.set(&name, 1.0).0, Status::Ok);
-            assert_eq!(f.set(&name, 0.0).0, Status::Ok);
+            assert_eq!(f.set(&name, 1.0).0, Fmi2Status::Ok);
+            assert_eq!(f.set(&name, 0.0).0, Fmi2Status::Ok);
         }
         f.run_checked(3, "refused efficiency losses");
     }
@@ -394,7 +397,7 @@ fn all_zero_allocation_weights_are_refused_at_init_and_between_steps() {
         let model = f.model;
         f.start(None);
         for j in 1..=4 {
-            assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Status::Ok);
+            assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Fmi2Status::Ok);
         }
         let outcome = f.exit_init();
         assert_refused(model, &outcome, "weights", "all zero");
@@ -405,14 +408,14 @@ fn all_zero_allocation_weights_are_refused_at_init_and_between_steps() {
         f.run_checked(2, "defaults");
         let saved = f.inst.save_state().expect("save");
         for j in 1..=4 {
-            assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Status::Ok);
+            assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Fmi2Status::Ok);
         }
         let outcome = f.step(0.01);
         assert_refused(model, &outcome, "weights", "all zero");
         assert_eq!(f.inst.state(), MachineState::Error);
         f.check_outputs("a failed step");
         let r = f.inst.restore_state(&saved);
-        assert_eq!(f.call("fmi2SetFMUstate", r).0, Status::Ok);
+        assert_eq!(f.call("fmi2SetFMUstate", r).0, Fmi2Status::Ok);
         assert_eq!(f.inst.state(), MachineState::StepComplete);
         f.run_checked(5, "restoring a saved state");
     }
@@ -429,14 +432,14 @@ fn absurd_finite_inputs_are_refused_or_keep_every_output_finite() {
             let saved = f.inst.save_state().expect("save");
             for x in [1e300, -1e300] {
                 let (status, msg) = f.set_vr(vr, Value::Real(x));
-                if status != Status::Ok {
+                if status != Fmi2Status::Ok {
                     assert_refused(model, &(status, msg), &name, "outside its range");
                     continue;
                 }
                 f.check_outputs(&format!("`{name}` = {x}"));
                 for _ in 0..5 {
                     let (status, msg) = f.step(0.01);
-                    if status != Status::Ok {
+                    if status != Fmi2Status::Ok {
                         assert!(!msg.is_empty(), "{model}: silent failure with `{name}`");
                         f.check_outputs(&format!("a failed step with `{name}` = {x}"));
                         break;
@@ -444,7 +447,7 @@ fn absurd_finite_inputs_are_refused_or_keep_every_output_finite() {
                     f.check_outputs(&format!("a step with `{name}` = {x}"));
                 }
                 let r = f.inst.restore_state(&saved);
-                assert_eq!(f.call("fmi2SetFMUstate", r).0, Status::Ok, "{model}");
+                assert_eq!(f.call("fmi2SetFMUstate", r).0, Fmi2Status::Ok, "{model}");
             }
         }
         f.run_checked(3, "absurd inputs");
@@ -457,7 +460,7 @@ fn absurd_communication_steps_are_refused_in_every_model() {
         let mut f = Fmu::new(entry);
         let model = f.model;
         f.start(Some(0.05));
-        assert_eq!(f.exit_init().0, Status::Ok);
+        assert_eq!(f.exit_init().0, Fmi2Status::Ok);
         for h in [0.0, -0.01, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let outcome = f.step(h);
             assert_refused(

@@ -10,8 +10,8 @@
 
 use std::f64::consts::PI;
 
-use fmu::description::{Causality, VarType};
-use fmu::instance::{Instance, LogSink, Status};
+use fmi2_export::description::{Causality, VarType};
+use fmi2_export::instance::{Fmi2Status, Instance, LogSink};
 
 #[allow(dead_code)]
 #[path = "../examples/soak.rs"]
@@ -20,7 +20,7 @@ mod soak;
 struct Quiet;
 
 impl LogSink for Quiet {
-    fn log(&self, _status: Status, _category: &str, _message: &str) {}
+    fn log(&self, _status: Fmi2Status, _category: &str, _message: &str) {}
 }
 
 fn ftc(allocator: i32, compensation: i32) -> Instance {

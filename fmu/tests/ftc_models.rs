@@ -12,9 +12,9 @@
 use std::sync::{Arc, Mutex};
 
 use control::{known_health, ClosedLoop, Controller, ControllerSettings, Measurement, Mode};
-use fmu::description::{Causality, Value, VarType};
-use fmu::instance::{Instance, LogSink, MachineState, Status};
-use fmu::model::ModelEntry;
+use fmi2_export::description::{Causality, Value, VarType};
+use fmi2_export::instance::{Fmi2Status, Instance, LogSink, MachineState};
+use fmi2_export::ModelEntry;
 use plant::{Faults, Params, PropellerFault, State};
 
 const TS: f64 = 0.01;
@@ -23,7 +23,7 @@ const TS: f64 = 0.01;
 struct Sink(Arc<Mutex<Vec<String>>>);
 
 impl LogSink for Sink {
-    fn log(&self, _status: Status, _category: &str, message: &str) {
+    fn log(&self, _status: Fmi2Status, _category: &str, message: &str) {
         if let Ok(mut m) = self.0.lock() {
             m.push(message.to_owned());
         }

@@ -23,7 +23,7 @@ use std::sync::atomic::{AtomicIsize, Ordering};
 
 use std::ffi::CString;
 
-use fmu::description::ModelDescription;
+use fmi2_export::description::ModelDescription;
 use hardening_common::{Fmu, MODELS, OK};
 
 /// The system allocator, counting the bytes currently allocated.
@@ -92,7 +92,7 @@ fn a_thousand_instantiate_free_cycles_leak_nothing() {
     let models: Vec<(ModelDescription, CString)> = MODELS
         .iter()
         .map(|m| {
-            let desc = (fmu::model(m).unwrap().description)();
+            let desc = (fmu::model(m).unwrap().info)().description.clone();
             let guid = CString::new(desc.guid()).unwrap();
             (desc, guid)
         })

@@ -163,7 +163,7 @@ enum Op {
         on: bool,
         categories: Vec<String>,
     },
-    Status(u32),
+    Fmi2Status(u32),
 }
 
 /// Slots of saved states the sequence juggles.
@@ -204,7 +204,7 @@ fn op() -> impl Strategy<Value = Op> {
             .prop_map(|(from, to, m)| Op::Reserialise { from, to, m }),
         1 => (any::<bool>(), proptest::collection::vec(category, 0..3))
             .prop_map(|(on, categories)| Op::DebugLogging { on, categories }),
-        1 => (0..4u32).prop_map(Op::Status),
+        1 => (0..4u32).prop_map(Op::Fmi2Status),
     ]
 }
 
@@ -238,7 +238,7 @@ fn legal(op: &Op, s: Shadow) -> Option<bool> {
         Op::GetReal(_) | Op::GetInteger(_) | Op::GetBoolean(_) | Op::GetString(_) => {
             s != Instantiated
         }
-        Op::Status(_) => matches!(s, StepComplete | Terminated),
+        Op::Fmi2Status(_) => matches!(s, StepComplete | Terminated),
     })
 }
 
@@ -342,7 +342,7 @@ fn run_sequence(model: &str, ops: &[Op]) -> Result<(), TestCaseError> {
                     let p: Vec<fmi2String> = c.iter().map(|s| s.as_ptr()).collect();
                     fmi2SetDebugLogging(f.c, i32::from(*on), p.len(), p.as_ptr())
                 }
-                Op::Status(kind) => {
+                Op::Fmi2Status(kind) => {
                     let mut x = 0.0;
                     fmi2GetRealStatus(f.c, *kind, &mut x)
                 }
@@ -352,7 +352,7 @@ fn run_sequence(model: &str, ops: &[Op]) -> Result<(), TestCaseError> {
         let what = format!("{model}, call {n}: {op:?} in {shadow:?}");
         prop_assert_ne!(status, fmi2Status_fmi2Fatal, "{}: fmi2Fatal", what);
         let allowed = match op {
-            Op::Status(_) => [OK, ERROR, fmi2Status_fmi2Discard].contains(&status),
+            Op::Fmi2Status(_) => [OK, ERROR, fmi2Status_fmi2Discard].contains(&status),
             _ => [OK, ERROR, fmi2Status_fmi2Warning].contains(&status),
         };
         prop_assert!(allowed, "{}: status {}", what, status);

@@ -15,7 +15,7 @@ mod hardening_common;
 use std::path::PathBuf;
 use std::process::Command;
 
-use fmu::description::{Causality, VarType};
+use fmi2_export::description::{Causality, VarType};
 use hardening_common::{rechecksum, reference_run, Fmu, ERROR, MODELS, OK};
 
 /// Steps before the state is saved, and after it (chosen: past the first sample and the first

@@ -12,15 +12,20 @@
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
+use fmi2_export::values::Access as _;
 use fmi_sys::fmi2::*;
-use fmu::aerostat::vr;
 use fmu::ffi::*;
 
 mod hardening_common;
 use hardening_common::{callbacks, Log as Messages};
 
+/// The handles of the `Aerostat` variables (value references from its table).
+fn vr() -> &'static fmu::aerostat::Vars {
+    fmu::aerostat::vars()
+}
+
 fn guid() -> CString {
-    CString::new(fmu::aerostat::description().guid()).unwrap()
+    CString::new(fmu::aerostat::TABLE.info.guid.as_str()).unwrap()
 }
 
 /// Logged messages so far, emptied.
@@ -91,7 +96,7 @@ impl<'a> Fmu<'a> {
     fn usable_after_reset(&self) {
         self.reset();
         self.init();
-        assert_eq!(self.set(vr::F_CMD, 10.0), fmi2Status_fmi2OK);
+        assert_eq!(self.set(vr().commands.f_cmd.vr(0), 10.0), fmi2Status_fmi2OK);
         assert_eq!(self.step(0.0, 0.01), fmi2Status_fmi2OK);
         assert_eq!(self.step(0.01, 0.01), fmi2Status_fmi2OK);
         take(self.m);
@@ -192,7 +197,7 @@ fn calls_out_of_sequence_are_refused_and_change_nothing() {
             "fmi2Terminate: Illegal call sequence.",
         );
         let mut x = 0.0;
-        let v = vr::ETA;
+        let v = vr().outputs.state.vr(0);
         expect_refusal(
             &m,
             fmi2Status_fmi2Error,
@@ -240,7 +245,7 @@ fn bad_value_references_and_unsettable_variables_are_refused() {
             fmi2GetReal(f.c, &bad, 1, &mut x),
             "Unknown value reference 9999",
         );
-        let b = vr::FAULT_STUCK;
+        let b = vr().faults.stuck.vr(0);
         expect_refusal(
             &m,
             fmi2Status_fmi2Error,
@@ -248,10 +253,11 @@ fn bad_value_references_and_unsettable_variables_are_refused() {
             "is not of type Real",
         );
         let mut s: fmi2String = null();
+        let f_cmd_vr = vr().commands.f_cmd.vr(0);
         expect_refusal(
             &m,
             fmi2Status_fmi2Error,
-            fmi2GetString(f.c, &vr::F_CMD, 1, &mut s),
+            fmi2GetString(f.c, &f_cmd_vr, 1, &mut s),
             "is not of type String",
         );
     }
@@ -264,23 +270,23 @@ fn bad_value_references_and_unsettable_variables_are_refused() {
     expect_refusal(
         &m,
         fmi2Status_fmi2Error,
-        f.set(vr::ETA, 1.0),
+        f.set(vr().outputs.state.vr(0), 1.0),
         "is an output",
     );
     expect_refusal(
         &m,
         fmi2Status_fmi2Error,
-        f.set(vr::PARAMS, 80.0),
+        f.set(vr().params.vrs().start, 80.0),
         "fixed parameter",
     );
     expect_refusal(
         &m,
         fmi2Status_fmi2Error,
-        f.set(vr::STATE0, 1.0),
+        f.set(vr().initial.state0.vr(0), 1.0),
         "fixed parameter",
     );
     // The refused calls changed nothing: the mass is still Table 1's and stepping goes on.
-    assert_eq!(f.get(vr::PARAMS), 72.0);
+    assert_eq!(f.get(vr().params.vrs().start), 72.0);
     assert_eq!(f.step(0.0, 0.01), fmi2Status_fmi2OK);
     f.usable_after_reset();
 }
@@ -291,31 +297,31 @@ fn non_finite_and_out_of_range_inputs_keep_the_previous_value() {
     let cb = callbacks(&m);
     let f = Fmu::new(&m, &cb);
     f.init();
-    assert_eq!(f.set(vr::F_CMD, 7.0), fmi2Status_fmi2OK);
+    assert_eq!(f.set(vr().commands.f_cmd.vr(0), 7.0), fmi2Status_fmi2OK);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         expect_refusal(
             &m,
             fmi2Status_fmi2Error,
-            f.set(vr::F_CMD, bad),
+            f.set(vr().commands.f_cmd.vr(0), bad),
             "is not finite",
         );
-        assert_eq!(f.get(vr::F_CMD), 7.0);
+        assert_eq!(f.get(vr().commands.f_cmd.vr(0)), 7.0);
     }
     // fault.e is an efficiency loss in [0, 1] (eq 12).
     expect_refusal(
         &m,
         fmi2Status_fmi2Error,
-        f.set(vr::FAULT_E, 1.5),
+        f.set(vr().faults.e.vr(0), 1.5),
         "outside its range",
     );
-    assert_eq!(f.get(vr::FAULT_E), 0.0);
+    assert_eq!(f.get(vr().faults.e.vr(0)), 0.0);
     // A refused batch stores none of its values, not even the good ones before the bad one.
-    let vrs = [vr::F_CMD + 1, vr::F_CMD + 2];
+    let vrs = [vr().commands.f_cmd.vr(0) + 1, vr().commands.f_cmd.vr(0) + 2];
     let vals = [3.0, f64::NAN];
     // SAFETY: two-element arrays.
     let status = unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 2, vals.as_ptr()) };
     expect_refusal(&m, fmi2Status_fmi2Error, status, "is not finite");
-    assert_eq!(f.get(vr::F_CMD + 1), 0.0);
+    assert_eq!(f.get(vr().commands.f_cmd.vr(0) + 1), 0.0);
     assert_eq!(f.step(0.0, 0.01), fmi2Status_fmi2OK);
     f.usable_after_reset();
 }
@@ -381,7 +387,7 @@ fn invalid_parameters_fail_initialisation_and_reset_recovers() {
     let cb = callbacks(&m);
     let f = Fmu::new(&m, &cb);
     // h_int = 0 passes the FMI min of 0 but the plant needs h_int > 0.
-    assert_eq!(f.set(vr::PARAMS + 17, 0.0), fmi2Status_fmi2OK);
+    assert_eq!(f.set(vr().params.vrs().start + 17, 0.0), fmi2Status_fmi2OK);
     // SAFETY: live instance.
     unsafe {
         assert_eq!(fmi2EnterInitializationMode(f.c), fmi2Status_fmi2OK);
@@ -440,7 +446,7 @@ fn serialised_states_are_checked_before_use() {
     let cb = callbacks(&m);
     let f = Fmu::new(&m, &cb);
     f.init();
-    f.set(vr::F_CMD, 20.0);
+    f.set(vr().commands.f_cmd.vr(0), 20.0);
     f.step(0.0, 0.01);
     let mut state: fmi2FMUstate = null_mut();
     let mut size = 0usize;
@@ -456,7 +462,7 @@ fn serialised_states_are_checked_before_use() {
             fmi2SerializeFMUstate(f.c, state, blob.as_mut_ptr().cast(), size),
             fmi2Status_fmi2OK
         );
-        let x = f.get(vr::ETA);
+        let x = f.get(vr().outputs.state.vr(0));
 
         let mut other: fmi2FMUstate = null_mut();
         let cases: [(Vec<u8>, &str); 4] = [
@@ -492,9 +498,9 @@ fn serialised_states_are_checked_before_use() {
             assert!(other.is_null());
         }
         // The instance was not touched and steps on from where it was.
-        assert_eq!(f.get(vr::ETA), x);
+        assert_eq!(f.get(vr().outputs.state.vr(0)), x);
         assert_eq!(f.step(0.01, 0.01), fmi2Status_fmi2OK);
-        let after_two = f.get(vr::NU);
+        let after_two = f.get(vr().outputs.state.vr(4));
 
         // The good blob restores the state after one step; the second step repeats exactly.
         assert_eq!(
@@ -502,9 +508,12 @@ fn serialised_states_are_checked_before_use() {
             fmi2Status_fmi2OK
         );
         assert_eq!(fmi2SetFMUstate(f.c, other), fmi2Status_fmi2OK);
-        assert_eq!(f.get(vr::ETA), x);
+        assert_eq!(f.get(vr().outputs.state.vr(0)), x);
         assert_eq!(f.step(0.01, 0.01), fmi2Status_fmi2OK);
-        assert_eq!(f.get(vr::NU).to_bits(), after_two.to_bits());
+        assert_eq!(
+            f.get(vr().outputs.state.vr(4)).to_bits(),
+            after_two.to_bits()
+        );
 
         assert_eq!(fmi2FreeFMUstate(f.c, &mut state), fmi2Status_fmi2OK);
         assert_eq!(fmi2FreeFMUstate(f.c, &mut other), fmi2Status_fmi2OK);
@@ -521,14 +530,14 @@ fn outputs_follow_inputs_set_between_steps() {
     assert_eq!(f.step(0.0, 0.01), fmi2Status_fmi2OK);
     // 10 N straight up on propeller 1 (mu = 0): fV = -10 cos 0 = -10 (eq 3), so Fz = -10
     // (eq 4, row 3) and wdot = Fz / (m + m33) = -10 / (72 + 38.9521) at rest (Table 1).
-    f.set(vr::F_CMD, 10.0);
-    assert_eq!(f.get(vr::F_V), -10.0);
-    assert_eq!(f.get(vr::FORCES + 2), -10.0);
-    let wdot = f.get(vr::NU_DOT + 2);
+    f.set(vr().commands.f_cmd.vr(0), 10.0);
+    assert_eq!(f.get(vr().outputs.f_v.vr(0)), -10.0);
+    assert_eq!(f.get(vr().outputs.forces.vr(0) + 2), -10.0);
+    let wdot = f.get(vr().outputs.nu_dot.vr(0) + 2);
     assert!((wdot - -10.0 / (72.0 + 38.9521)).abs() < 1e-12, "{wdot}");
     // Half efficiency (eq 12): 5 N actual, fault force +5 N on fV (actual -5 minus nominal -10).
-    f.set(vr::FAULT_E, 0.5);
-    assert_eq!(f.get(vr::F), 5.0);
-    assert_eq!(f.get(vr::DF_V), 5.0);
-    assert_eq!(f.get(vr::DFORCES + 2), 5.0);
+    f.set(vr().faults.e.vr(0), 0.5);
+    assert_eq!(f.get(vr().outputs.f.vr(0)), 5.0);
+    assert_eq!(f.get(vr().outputs.df_v.vr(0)), 5.0);
+    assert_eq!(f.get(vr().outputs.dforces.vr(0) + 2), 5.0);
 }

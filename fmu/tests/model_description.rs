@@ -8,7 +8,7 @@ use std::path::Path;
 fn committed_model_descriptions_match_the_rust_tables() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription");
     for entry in fmu::MODELS {
-        let desc = (entry.description)();
+        let desc = (entry.info)().description.clone();
         let path = dir.join(format!("{}.xml", desc.model_identifier));
         let committed = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{}: {e}; run `cargo xtask fmu`", path.display()));
@@ -24,14 +24,14 @@ fn committed_model_descriptions_match_the_rust_tables() {
 #[test]
 fn every_table_is_consistent() {
     for entry in fmu::MODELS {
-        let desc = (entry.description)();
+        let desc = (entry.info)().description.clone();
         assert_eq!(desc.validate(), Ok(()), "{}", desc.model_identifier);
     }
 }
 
 #[test]
 fn the_guid_is_in_the_xml_and_changes_with_the_interface() {
-    let desc = (fmu::aerostat::ENTRY.description)();
+    let desc = (fmu::aerostat::ENTRY.info)().description.clone();
     let guid = desc.guid();
     assert!(desc.to_xml().contains(&format!("guid=\"{guid}\"")));
     let mut changed = desc.clone();

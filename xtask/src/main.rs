@@ -277,12 +277,12 @@ fn fmu() -> Result<Built, String> {
         .map_err(|e| format!("cannot create {}: {e}", fmu_dir.display()))?;
     let platform = platform_folder()?;
     for entry in fmu::MODELS {
-        let desc = (entry.description)();
-        let id = desc.model_identifier;
-        let xml = desc.to_xml();
+        let info = (entry.info)();
+        let id = info.description.model_identifier;
+        let xml = &info.xml;
         let committed = root().join("modelDescription").join(format!("{id}.xml"));
         if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
-            std::fs::write(&committed, &xml)
+            std::fs::write(&committed, xml)
                 .map_err(|e| format!("cannot write {}: {e}", committed.display()))?;
             eprintln!("xtask: updated {} (commit it)", committed.display());
         }

@@ -12,8 +12,8 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
+use fmi2_export::description::{Causality, ModelDescription, VarType};
 use fmi_sys::fmi2::*;
-use fmu::description::{Causality, ModelDescription, VarType};
 use fmu::ffi::*;
 
 /// The three models this library serves.
@@ -97,7 +97,9 @@ unsafe impl Send for Fmu {}
 impl Fmu {
     /// A new instance of `model` (a `modelIdentifier`), through `fmi2Instantiate`.
     pub fn new(model: &str) -> Self {
-        let desc = (fmu::model(model).expect("known model").description)();
+        let desc = (fmu::model(model).expect("known model").info)()
+            .description
+            .clone();
         let guid = CString::new(desc.guid()).unwrap();
         Self::with_description(desc, &guid)
     }

@@ -1,59 +1,63 @@
-//! The generic layer with a model of its own, a first-order lag `tau y' = u - y`: tunable
-//! parameters and enumerations pass the layer's checks while running, fixed ones do not, inputs
-//! are held over a step (exact solution `y(h) = u + (y0 - u) exp(-h / tau)`), and the XML
-//! declares the enumeration type.
+//! The generic layer with a model of its own, a first-order lag `tau y' = u - y`, declared
+//! with a block: tunable parameters and enumerations pass the layer's checks while running,
+//! fixed ones do not, inputs are held over a step (exact solution
+//! `y(h) = u + (y0 - u) exp(-h / tau)`), and the XML declares the enumeration type.
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::LazyLock;
 
-use fmu::description::{
-    DefaultExperiment, EnumerationType, ModelDescription, Value, VarType, Variable,
+use fmi2_export::block;
+use fmi2_export::instance::{Fmi2Status, Instance, LogSink, MachineState};
+use fmi2_export::model::{Model, ModelEntry, ModelError};
+use fmi2_export::table::{
+    constant, input, output, parameter, tunable, Enum, Enumeration, Header, Real, Table,
 };
-use fmu::instance::{Instance, LogSink, MachineState, Status};
-use fmu::model::{Model, ModelEntry, ModelError, Values};
+use fmi2_export::Values;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Method {
+    Exact,
+    Euler,
+}
+
+static METHOD: Enumeration<Method> = Enumeration::new(
+    "Method",
+    "Integration method",
+    &[
+        (Method::Exact, "exact", "Exact discretisation"),
+        (Method::Euler, "euler", "One explicit Euler step"),
+    ],
+);
+
+block! {
+    /// The lag's variables.
+    struct Vars {
+        u: Real = input("u", 0.0) => "Input",
+        tau: Real = tunable("tau", 1.0).min(1e-6) => "Time constant",
+        method: Enum<Method> = METHOD.parameter("method", Method::Exact).tunable() => "Method",
+        y0: Real = parameter("y0", 0.0) => "Initial output",
+        y: Real = output("y") => "Output",
+        order: Real = constant("order", 1.0) => "Order of the lag",
+    }
+}
+
+static TABLE: LazyLock<Table<Vars>> = LazyLock::new(|| {
+    let mut header = Header::new("Lag", "First-order lag");
+    header.default_experiment.step_size = 0.1;
+    Table::built(header, |t| {
+        let v: Vars = t.block();
+        t.depends(v.y.vr()..v.y.vr() + 1, &[]);
+        v
+    })
+});
 
 const U: u32 = 0;
 const TAU: u32 = 1;
-const METHOD: u32 = 2;
+const METHOD_VR: u32 = 2;
 const Y0: u32 = 3;
 const Y: u32 = 4;
 const ORDER: u32 = 5;
-
-fn description() -> ModelDescription {
-    ModelDescription {
-        model_name: "Lag",
-        model_identifier: "Lag",
-        description: "First-order lag",
-        units: vec![],
-        enumerations: vec![EnumerationType {
-            name: "Method",
-            description: "Integration method",
-            items: vec![
-                ("exact", "Exact discretisation"),
-                ("euler", "One explicit Euler step"),
-            ],
-        }],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.1,
-        },
-        variables: vec![
-            Variable::input("u", 0.0, "Input"),
-            Variable::tunable("tau", VarType::Real, Value::Real(1.0), "Time constant")
-                .range(Some(1e-6), None),
-            Variable::tunable(
-                "method",
-                VarType::Enumeration("Method"),
-                Value::Integer(1),
-                "Method",
-            ),
-            Variable::parameter("y0", 0.0, "Initial output"),
-            Variable::output("y", "Output").depends_on(vec![]),
-            Variable::constant("order", 1.0, "Order of the lag"),
-        ],
-    }
-}
 
 #[derive(Default)]
 struct Lag {
@@ -62,22 +66,20 @@ struct Lag {
 
 impl Model for Lag {
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.y = values.real(Y0);
-        values.set_real(Y, self.y);
-        Ok(())
+        self.y = values.get(&TABLE.vars.y0)?;
+        Ok(values.set(&TABLE.vars.y, &self.y)?)
     }
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        values.set_real(Y, self.y);
-        Ok(())
+        Ok(values.set(&TABLE.vars.y, &self.y)?)
     }
     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), ModelError> {
-        let (u, tau) = (values.real(U), values.real(TAU));
-        self.y = match values.integer(METHOD) {
-            1 => u + (self.y - u) * (-h / tau).exp(),
-            _ => self.y + h * (u - self.y) / tau,
+        let v = &TABLE.vars;
+        let (u, tau) = (values.get(&v.u)?, values.get(&v.tau)?);
+        self.y = match values.get(&v.method)? {
+            Method::Exact => u + (self.y - u) * (-h / tau).exp(),
+            Method::Euler => self.y + h * (u - self.y) / tau,
         };
-        values.set_real(Y, self.y);
-        Ok(())
+        Ok(values.set(&v.y, &self.y)?)
     }
     fn save_internal(&self) -> Vec<u8> {
         self.y.to_le_bytes().to_vec()
@@ -92,7 +94,7 @@ impl Model for Lag {
 }
 
 const ENTRY: ModelEntry = ModelEntry {
-    description,
+    info: || &TABLE.info,
     create: || Box::new(Lag::default()),
 };
 
@@ -100,7 +102,7 @@ const ENTRY: ModelEntry = ModelEntry {
 struct Collect(Rc<RefCell<Vec<String>>>);
 
 impl LogSink for Collect {
-    fn log(&self, _status: Status, _category: &str, message: &str) {
+    fn log(&self, _status: Fmi2Status, _category: &str, message: &str) {
         self.0.borrow_mut().push(message.to_owned());
     }
 }
@@ -116,9 +118,15 @@ fn running() -> (Instance, Collect) {
 
 #[test]
 fn the_table_is_consistent_and_declares_the_enumeration() {
-    let d = description();
+    let d = &TABLE.info.description;
     assert_eq!(d.validate(), Ok(()));
-    let xml = d.to_xml();
+    let names: Vec<&str> = d.variables.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["u", "tau", "method", "y0", "y", "order"]);
+    assert_eq!(
+        (TABLE.vars.method.vr(), TABLE.vars.order.vr()),
+        (METHOD_VR, ORDER)
+    );
+    let xml = &TABLE.info.xml;
     assert!(xml.contains(r#"<Item name="euler" value="2""#));
     assert!(xml.contains(r#"<Enumeration declaredType="Method" start="1"/>"#));
     assert!(xml.contains(r#"variability="tunable""#));
@@ -166,11 +174,11 @@ fn inputs_are_held_over_a_step_with_the_exact_lag_solution() {
 fn tunable_parameters_and_enumerations_change_while_running_fixed_ones_do_not() {
     let (mut i, log) = running();
     i.set_real(&[TAU], &[0.5]).unwrap();
-    i.set_integer(&[METHOD], &[2]).unwrap();
+    i.set_integer(&[METHOD_VR], &[2]).unwrap();
     let mut m = [0];
-    i.get_integer(&[METHOD], &mut m).unwrap();
+    i.get_integer(&[METHOD_VR], &mut m).unwrap();
     assert_eq!(m, [2]);
-    let r = i.set_integer(&[METHOD], &[3]).unwrap_err();
+    let r = i.set_integer(&[METHOD_VR], &[3]).unwrap_err();
     assert!(
         r.message
             .contains("not an item of enumeration `Method` (1..2)"),
@@ -208,8 +216,9 @@ fn a_saved_state_restores_the_models_internal_bytes() {
     let mut y2 = [0.0];
     i.get_real(&[Y], &mut y2).unwrap();
     assert_eq!(y1[0].to_bits(), y2[0].to_bits());
-    // A blob of another model (the aerostat's) is refused.
-    let other = fmu::blob::encode("{other}", &fmu::blob::decode(&saved, i.guid()).unwrap());
+    // A blob of another model is refused.
+    let blob = fmi2_export::blob::decode(&saved, i.guid()).unwrap();
+    let other = fmi2_export::blob::encode("{other}", &blob);
     let r = i.restore_state(&other).unwrap_err();
     assert!(
         r.message.contains("belongs to model {other}"),

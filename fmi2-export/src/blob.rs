@@ -23,7 +23,6 @@
 use crate::description::Value;
 use crate::hash::fnv1a_64;
 use crate::instance::MachineState;
-use crate::model::Values;
 
 /// Magic bytes at the start of every blob.
 pub const MAGIC: &[u8; 4] = b"AFMU";
@@ -41,8 +40,8 @@ pub struct Snapshot {
     pub state: MachineState,
     /// Whether the outputs were stale.
     pub dirty: bool,
-    /// Every variable's value.
-    pub values: Values,
+    /// Every variable's value, in value-reference order.
+    pub values: Vec<Value>,
     /// The model's internal bytes.
     pub internal: Vec<u8>,
 }
@@ -88,8 +87,8 @@ pub fn encode(guid: &str, s: &Snapshot) -> Vec<u8> {
     payload.extend_from_slice(&s.stop_time.unwrap_or(0.0).to_le_bytes());
     payload.push(s.state.code());
     payload.push(u8::from(s.dirty));
-    payload.extend_from_slice(&(s.values.slots().len() as u32).to_le_bytes());
-    for v in s.values.slots() {
+    payload.extend_from_slice(&(s.values.len() as u32).to_le_bytes());
+    for v in &s.values {
         let (tag, bits) = match *v {
             Value::Real(x) => (0u8, x.to_bits()),
             Value::Integer(k) => (1, k as u32 as u64),
@@ -225,7 +224,7 @@ pub fn decode(bytes: &[u8], guid: &str) -> Result<Snapshot, BlobError> {
         stop_time: (has_stop != 0).then_some(stop),
         state,
         dirty,
-        values: Values::from_slots(slots),
+        values: slots,
         internal,
     })
 }
@@ -240,11 +239,7 @@ mod tests {
             stop_time: Some(200.0),
             state: MachineState::StepComplete,
             dirty: false,
-            values: Values::from_slots(vec![
-                Value::Real(-0.1),
-                Value::Integer(-7),
-                Value::Boolean(true),
-            ]),
+            values: vec![Value::Real(-0.1), Value::Integer(-7), Value::Boolean(true)],
             internal: vec![1, 2, 3],
         }
     }

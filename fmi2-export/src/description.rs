@@ -1,7 +1,7 @@
 //! The interface of a model as data: its variables, units and enumeration types, from which
-//! `modelDescription.xml` is written and the model's GUID derived. This table is the single
-//! source of truth for value references, start values and the checks the layer makes before a
-//! model sees a value.
+//! `modelDescription.xml` is written and the model's GUID derived. It is the single source of
+//! truth for value references, start values and the checks the layer makes before a model sees
+//! a value. Models usually build it with [`crate::table`] rather than by hand.
 
 use std::fmt::Write as _;
 
@@ -347,6 +347,8 @@ pub struct ModelDescription {
     pub model_identifier: &'static str,
     /// One paragraph.
     pub description: &'static str,
+    /// `generationTool`: what wrote the description (the model crate, say).
+    pub generation_tool: &'static str,
     /// Units used by the variables.
     pub units: Vec<Unit>,
     /// Enumeration types used by the variables.
@@ -444,10 +446,11 @@ impl ModelDescription {
         let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let _ = writeln!(
             x,
-            r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
             esc(self.model_name),
             esc(guid),
-            esc(self.description)
+            esc(self.description),
+            esc(self.generation_tool)
         );
         let _ = writeln!(
             x,

@@ -1,9 +1,13 @@
-//! The exported FMI 2.0 co-simulation C API: thin shims that null-check pointers, turn them
-//! into slices and strings, and forward to [`Instance`]. Each is wrapped in `catch_unwind`: a
-//! panic is logged and returned as `fmi2Fatal`, and never unwinds into the master.
+//! The FMI 2.0 co-simulation C API: thin shims that null-check pointers, turn them into slices
+//! and strings, and forward to [`Instance`]. Each is wrapped in `catch_unwind`: a panic is
+//! logged and returned as `fmi2Fatal`, and never unwinds into the master.
 //!
-//! The signatures use the C types of `fmi-sys` and are checked against the header's function
-//! types at compile time (`const _: fmi2DoStepTYPE = Some(fmi2DoStep)` etc., at the end).
+//! The functions here carry the FMI names and C signatures but are not exported themselves: a
+//! model crate (a `cdylib`) invokes [`crate::export_fmi2!`] once with its models, which emits
+//! the `#[no_mangle]` symbols forwarding here, [`instantiate`] choosing the model by GUID among
+//! them. The signatures use the C types of `fmi-sys`; the macro checks every exported symbol
+//! against the header's function types at compile time (`const _: fmi2DoStepTYPE =
+//! Some(fmi2DoStep)` etc.).
 //!
 //! Model-exchange functions are not exported: the FMUs declare co-simulation only, and
 //! `fmi2Instantiate` refuses `fmi2ModelExchange`.
@@ -15,8 +19,11 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 
-use crate::instance::{Call, Instance, LogSink, Refusal, Status};
-use crate::MODELS;
+use crate::instance::{Call, Fmi2Status, Instance, LogSink, Refusal};
+use crate::model::ModelEntry;
+
+/// The FMI 2.0 C types (`fmi-sys`), for the signatures [`crate::export_fmi2!`] emits.
+pub use fmi_sys::fmi2 as sys;
 
 /// Forwards layer messages to the master's `fmi2CallbackLogger`.
 struct CLogger {
@@ -38,7 +45,7 @@ fn c_text(s: &str) -> CString {
 }
 
 impl LogSink for CLogger {
-    fn log(&self, status: Status, category: &str, message: &str) {
+    fn log(&self, status: Fmi2Status, category: &str, message: &str) {
         let category = c_text(category);
         let message = c_text(message);
         // SAFETY: the master guarantees the logger stays callable for the instance's lifetime;
@@ -56,13 +63,13 @@ impl LogSink for CLogger {
     }
 }
 
-fn to_c(s: Status) -> fmi2Status {
+fn to_c(s: Fmi2Status) -> fmi2Status {
     match s {
-        Status::Ok => fmi2Status_fmi2OK,
-        Status::Warning => fmi2Status_fmi2Warning,
-        Status::Discard => fmi2Status_fmi2Discard,
-        Status::Error => fmi2Status_fmi2Error,
-        Status::Fatal => fmi2Status_fmi2Fatal,
+        Fmi2Status::Ok => fmi2Status_fmi2OK,
+        Fmi2Status::Warning => fmi2Status_fmi2Warning,
+        Fmi2Status::Discard => fmi2Status_fmi2Discard,
+        Fmi2Status::Error => fmi2Status_fmi2Error,
+        Fmi2Status::Fatal => fmi2Status_fmi2Fatal,
     }
 }
 
@@ -99,7 +106,7 @@ unsafe fn with_instance(
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 instance.poison();
                 instance.log(
-                    Status::Fatal,
+                    Fmi2Status::Fatal,
                     "logStatusFatal",
                     &format!(
                         "{function}: internal error ({text}); the instance can only be freed."
@@ -154,13 +161,11 @@ unsafe fn string_arg<'a>(s: fmi2String) -> Option<&'a str> {
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetTypesPlatform`.
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     fmi2TypesPlatform.as_ptr().cast()
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetVersion`.
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     fmi2Version.as_ptr().cast()
@@ -170,7 +175,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 fn refuse_instantiation(logger: Option<&CLogger>, message: &str) -> fmi2Component {
     if let Some(l) = logger {
         l.log(
-            Status::Error,
+            Fmi2Status::Error,
             "logStatusError",
             &format!("fmi2Instantiate: {message}"),
         );
@@ -178,12 +183,13 @@ fn refuse_instantiation(logger: Option<&CLogger>, message: &str) -> fmi2Componen
     std::ptr::null_mut()
 }
 
-#[unsafe(no_mangle)]
-/// `fmi2Instantiate`: selects the model by GUID among those this library serves.
+/// `fmi2Instantiate`: selects the model by GUID among `models`, those this library serves.
 ///
 /// # Safety
 /// Pointer arguments are null or valid as the FMI 2.0 standard requires.
-pub unsafe extern "C" fn fmi2Instantiate(
+#[allow(clippy::too_many_arguments)] // the FMI signature, plus the models
+pub unsafe fn instantiate(
+    models: &[ModelEntry],
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -227,20 +233,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: null or NUL-terminated, per the standard.
         let guid = unsafe { string_arg(fmuGUID) }.unwrap_or("");
-        let found = MODELS
-            .iter()
-            .map(|m| {
-                let d = (m.description)();
-                let g = d.guid();
-                (m, d, g)
-            })
-            .find(|(_, _, g)| g == guid);
-        let Some((entry, desc, guid)) = found else {
-            let known: Vec<String> = MODELS
+        let Some(entry) = models.iter().find(|m| (m.info)().guid == guid) else {
+            let known: Vec<String> = models
                 .iter()
                 .map(|m| {
-                    let d = (m.description)();
-                    format!("{} {}", d.model_identifier, d.guid())
+                    let info = (m.info)();
+                    format!("{} {}", info.description.model_identifier, info.guid)
                 })
                 .collect();
             return refuse_instantiation(
@@ -251,18 +249,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 ),
             );
         };
-        let instance =
-            Instance::with_description(name, *entry, desc, guid, loggingOn != 0, Box::new(clog));
+        let instance = Instance::new(name, *entry, loggingOn != 0, Box::new(clog));
         Box::into_raw(Box::new(instance)).cast::<c_void>()
     }));
     outcome.unwrap_or(std::ptr::null_mut())
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2FreeInstance`.
 ///
 /// # Safety
-/// `c` is null or an instance from [`fmi2Instantiate`], freed only once.
+/// `c` is null or an instance from `fmi2Instantiate` ([`instantiate`]), freed only once.
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if c.is_null() {
         return;
@@ -272,7 +268,6 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
@@ -298,7 +293,6 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
@@ -322,11 +316,10 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 
 macro_rules! simple_call {
     ($(#[$doc:meta])* $name:ident, $method:ident) => {
-        #[unsafe(no_mangle)]
-        $(#[$doc])*
+                $(#[$doc])*
         ///
         /// # Safety
-        /// `c` is null or a live instance from [`fmi2Instantiate`].
+        /// `c` is null or a live instance from `fmi2Instantiate` ([`instantiate`]).
         pub unsafe extern "C" fn $name(c: fmi2Component) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe { with_instance(c, stringify!($name), |i| i.$method()) }
@@ -355,7 +348,6 @@ simple_call!(
     reset
 );
 
-#[unsafe(no_mangle)]
 /// `fmi2GetReal`.
 ///
 /// # Safety
@@ -376,7 +368,6 @@ pub unsafe extern "C" fn fmi2GetReal(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetInteger`.
 ///
 /// # Safety
@@ -397,7 +388,6 @@ pub unsafe extern "C" fn fmi2GetInteger(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetBoolean`.
 ///
 /// # Safety
@@ -423,7 +413,6 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetString` (no String variables: any value reference is refused).
 ///
 /// # Safety
@@ -443,7 +432,6 @@ pub unsafe extern "C" fn fmi2GetString(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetReal`.
 ///
 /// # Safety
@@ -464,7 +452,6 @@ pub unsafe extern "C" fn fmi2SetReal(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetInteger`.
 ///
 /// # Safety
@@ -485,7 +472,6 @@ pub unsafe extern "C" fn fmi2SetInteger(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetBoolean`.
 ///
 /// # Safety
@@ -507,7 +493,6 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetString` (no String variables: any value reference is refused).
 ///
 /// # Safety
@@ -569,7 +554,6 @@ unsafe fn store(slot: &mut fmi2FMUstate, blob: Vec<u8>) -> Result<(), Refusal> {
     Ok(())
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetFMUstate`: saves the instance (a new state if `*FMUstate` is null, else overwrites it).
 ///
 /// # Safety
@@ -588,7 +572,6 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
@@ -603,7 +586,6 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to null.
 ///
 /// # Safety
@@ -630,7 +612,6 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SerializedFMUstateSize`.
 ///
 /// # Safety
@@ -651,7 +632,6 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SerializeFMUstate`: copies the state's blob into `serializedState`.
 ///
 /// # Safety
@@ -680,7 +660,6 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2DeSerializeFMUstate`: checks the bytes fully and only then makes a state of them.
 ///
 /// # Safety
@@ -704,7 +683,6 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
 ///
 /// # Safety
@@ -728,7 +706,6 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`).
 ///
 /// # Safety
@@ -750,7 +727,6 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
 ///
 /// # Safety
@@ -772,7 +748,6 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2DoStep`.
 ///
 /// # Safety
@@ -791,7 +766,6 @@ pub unsafe extern "C" fn fmi2DoStep(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
 ///
 /// # Safety
@@ -809,7 +783,6 @@ fn no_pending() -> Refusal {
     Refusal::discard("Steps are synchronous: no asynchronous step status is available.")
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetStatus`: there is never a pending step, so `fmi2Discard`.
 ///
 /// # Safety
@@ -828,7 +801,6 @@ pub unsafe extern "C" fn fmi2GetStatus(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the instance's time.
 ///
 /// # Safety
@@ -851,7 +823,6 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetIntegerStatus`: no integer status is defined for co-simulation.
 ///
 /// # Safety
@@ -870,7 +841,6 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` is false (the models never ask to stop).
 ///
 /// # Safety
@@ -893,7 +863,6 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     }
 }
 
-#[unsafe(no_mangle)]
 /// `fmi2GetStringStatus`: there is never a pending step.
 ///
 /// # Safety
@@ -909,86 +878,5 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
             i.check(Call::GetStatus)?;
             Err(no_pending())
         })
-    }
-}
-
-// Compile-time check of every exported signature against the FMI 2.0 header's function types.
-const _: fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-const _: fmi2GetVersionTYPE = Some(fmi2GetVersion);
-const _: fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-const _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
-const _: fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-const _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-const _: fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-const _: fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-const _: fmi2TerminateTYPE = Some(fmi2Terminate);
-const _: fmi2ResetTYPE = Some(fmi2Reset);
-const _: fmi2GetRealTYPE = Some(fmi2GetReal);
-const _: fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-const _: fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-const _: fmi2GetStringTYPE = Some(fmi2GetString);
-const _: fmi2SetRealTYPE = Some(fmi2SetReal);
-const _: fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-const _: fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-const _: fmi2SetStringTYPE = Some(fmi2SetString);
-const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-const _: fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-const _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-const _: fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-const _: fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-const _: fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-const _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-const _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-const _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-const _: fmi2DoStepTYPE = Some(fmi2DoStep);
-const _: fmi2CancelStepTYPE = Some(fmi2CancelStep);
-const _: fmi2GetStatusTYPE = Some(fmi2GetStatus);
-const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
-
-#[cfg(test)]
-mod tests {
-    //! The panic guard: a panic inside a call is caught, logged, returned as `fmi2Fatal`, and
-    //! leaves the instance Fatal (every later call but `fmi2FreeInstance` refused).
-
-    use super::*;
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    #[derive(Clone, Default)]
-    struct Collect(Rc<RefCell<Vec<(Status, String)>>>);
-
-    impl LogSink for Collect {
-        fn log(&self, status: Status, _category: &str, message: &str) {
-            self.0.borrow_mut().push((status, message.to_owned()));
-        }
-    }
-
-    #[test]
-    fn a_panic_becomes_fmi2fatal_and_poisons_the_instance() {
-        let log = Collect::default();
-        let inst = Instance::new("p", crate::aerostat::ENTRY, false, Box::new(log.clone()));
-        let c: fmi2Component = Box::into_raw(Box::new(inst)).cast();
-        // Silence the default hook's report of the deliberate panic.
-        let hook = std::panic::take_hook();
-        std::panic::set_hook(Box::new(|_| {}));
-        // SAFETY: `c` is a live instance made above, freed once at the end.
-        let status = unsafe { with_instance(c, "fmi2DoStep", |_| panic!("deliberate")) };
-        std::panic::set_hook(hook);
-        assert_eq!(status, fmi2Status_fmi2Fatal);
-        let (s, text) = log.0.borrow().last().cloned().unwrap();
-        assert_eq!(s, Status::Fatal);
-        assert!(
-            text.contains("fmi2DoStep: internal error (deliberate)"),
-            "{text}"
-        );
-        // SAFETY: as above.
-        unsafe {
-            assert_eq!(fmi2Reset(c), fmi2Status_fmi2Fatal);
-            assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2Fatal);
-            fmi2FreeInstance(c);
-        }
     }
 }

@@ -3,12 +3,16 @@
 //! shims in [`crate::ffi`] only convert pointers and forward here.
 
 use crate::blob;
-use crate::description::{Causality, ModelDescription, Phase, Value, VarType, LOG_CATEGORIES};
-use crate::model::{Model, ModelEntry, Values};
+use crate::description::{
+    Causality, ModelDescription, Phase, Value, VarType, Variability, Variable, LOG_CATEGORIES,
+};
+use crate::model::{Model, ModelEntry};
+use crate::table::TableInfo;
+use crate::values::Values;
 
 /// FMI status of a call (the values of `fmi2Status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
+pub enum Fmi2Status {
     /// `fmi2OK`.
     Ok,
     /// `fmi2Warning`.
@@ -66,8 +70,8 @@ impl MachineState {
 /// A refused call: the status to return and the sentence to log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refusal {
-    /// Status returned to the master.
-    pub status: Status,
+    /// Fmi2Status returned to the master.
+    pub status: Fmi2Status,
     /// One sentence, logged prefixed with the function name.
     pub message: String,
     /// Whether the instance enters the Error state (a failure of the model, not a refused
@@ -79,7 +83,7 @@ impl Refusal {
     /// A refusal with `fmi2Error`.
     pub fn error(message: impl Into<String>) -> Self {
         Self {
-            status: Status::Error,
+            status: Fmi2Status::Error,
             message: message.into(),
             enters_error: false,
         }
@@ -89,7 +93,7 @@ impl Refusal {
     /// from which `fmi2Reset` or `fmi2SetFMUstate` recover).
     pub fn failure(message: impl Into<String>) -> Self {
         Self {
-            status: Status::Error,
+            status: Fmi2Status::Error,
             message: message.into(),
             enters_error: true,
         }
@@ -98,7 +102,7 @@ impl Refusal {
     /// A refusal with `fmi2Discard`.
     pub fn discard(message: impl Into<String>) -> Self {
         Self {
-            status: Status::Discard,
+            status: Fmi2Status::Discard,
             message: message.into(),
             enters_error: false,
         }
@@ -111,7 +115,7 @@ pub type FmiResult<T> = Result<T, Refusal>;
 /// Where log messages go (the master's `fmi2CallbackLogger`, or a test's collector).
 pub trait LogSink {
     /// Delivers one message.
-    fn log(&self, status: Status, category: &str, message: &str);
+    fn log(&self, status: Fmi2Status, category: &str, message: &str);
 }
 
 /// Requested logging: off, or on for a subset of [`LOG_CATEGORIES`].
@@ -131,8 +135,8 @@ impl LogFilter {
 
     /// Errors and fatal errors always reach the master, so that no refusal is silent; other
     /// messages only with logging on and their category enabled.
-    fn passes(&self, status: Status, category: &str) -> bool {
-        if status >= Status::Error {
+    fn passes(&self, status: Fmi2Status, category: &str) -> bool {
+        if status >= Fmi2Status::Error {
             return true;
         }
         self.on
@@ -143,13 +147,13 @@ impl LogFilter {
     }
 }
 
-fn category_of(status: Status) -> &'static str {
+fn category_of(status: Fmi2Status) -> &'static str {
     match status {
-        Status::Ok => "logEvents",
-        Status::Warning => "logStatusWarning",
-        Status::Discard => "logStatusDiscard",
-        Status::Error => "logStatusError",
-        Status::Fatal => "logStatusFatal",
+        Fmi2Status::Ok => "logEvents",
+        Fmi2Status::Warning => "logStatusWarning",
+        Fmi2Status::Discard => "logStatusDiscard",
+        Fmi2Status::Error => "logStatusError",
+        Fmi2Status::Fatal => "logStatusFatal",
     }
 }
 
@@ -226,8 +230,7 @@ const TIME_TOLERANCE: f64 = 1e-9;
 pub struct Instance {
     name: String,
     entry: ModelEntry,
-    desc: ModelDescription,
-    guid: String,
+    info: &'static TableInfo,
     model: Box<dyn Model>,
     values: Values,
     state: MachineState,
@@ -242,30 +245,13 @@ pub struct Instance {
 impl Instance {
     /// A new instance of `entry` in state Instantiated, with the start values.
     pub fn new(name: &str, entry: ModelEntry, logging_on: bool, sink: Box<dyn LogSink>) -> Self {
-        let desc = (entry.description)();
-        let guid = desc.guid();
-        Self::with_description(name, entry, desc, guid, logging_on, sink)
-    }
-
-    /// [`Instance::new`] with the description of `entry` and its GUID already built (by
-    /// `fmi2Instantiate`, which needs them to find the model; building them is most of the
-    /// cost of an instantiation).
-    pub(crate) fn with_description(
-        name: &str,
-        entry: ModelEntry,
-        desc: ModelDescription,
-        guid: String,
-        logging_on: bool,
-        sink: Box<dyn LogSink>,
-    ) -> Self {
-        let values = Values::start(&desc);
+        let info = (entry.info)();
         let instance = Self {
             name: name.to_owned(),
             entry,
             model: (entry.create)(),
-            values,
-            guid,
-            desc,
+            values: Values::start(&info.description, info.id),
+            info,
             state: MachineState::Instantiated,
             time: 0.0,
             stop_time: None,
@@ -274,11 +260,11 @@ impl Instance {
             sink,
         };
         instance.log(
-            Status::Ok,
+            Fmi2Status::Ok,
             "logEvents",
             &format!(
                 "fmi2Instantiate: instance `{name}` of {} created.",
-                instance.desc.model_name
+                info.description.model_name
             ),
         );
         instance
@@ -290,13 +276,13 @@ impl Instance {
     }
 
     /// The model's description.
-    pub fn description(&self) -> &ModelDescription {
-        &self.desc
+    pub fn description(&self) -> &'static ModelDescription {
+        &self.info.description
     }
 
     /// The model's GUID.
-    pub fn guid(&self) -> &str {
-        &self.guid
+    pub fn guid(&self) -> &'static str {
+        &self.info.guid
     }
 
     /// Current state of the state machine.
@@ -310,7 +296,7 @@ impl Instance {
     }
 
     /// Logs `message` if the filter lets it through.
-    pub fn log(&self, status: Status, category: &str, message: &str) {
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
         if self.logging.passes(status, category) {
             self.sink.log(status, category, message);
         }
@@ -323,16 +309,16 @@ impl Instance {
     /// ([`Refusal::failure`]: invalid parameters at initialisation, a failed step) moves it to
     /// the Error state, from which only reading, `fmi2Reset`, `fmi2SetFMUstate` and freeing
     /// lead on.
-    pub fn finish(&mut self, function: &str, result: FmiResult<()>) -> Status {
+    pub fn finish(&mut self, function: &str, result: FmiResult<()>) -> Fmi2Status {
         match result {
-            Ok(()) => Status::Ok,
+            Ok(()) => Fmi2Status::Ok,
             Err(r) => {
                 let text = format!("{function}: {}", r.message);
                 self.log(r.status, category_of(r.status), &text);
                 if r.enters_error && self.state != MachineState::Fatal {
                     self.state = MachineState::Error;
                 }
-                if r.status == Status::Fatal {
+                if r.status == Fmi2Status::Fatal {
                     self.state = MachineState::Fatal;
                 }
                 r.status
@@ -351,7 +337,7 @@ impl Instance {
             Ok(())
         } else if self.state == MachineState::Fatal {
             Err(Refusal {
-                status: Status::Fatal,
+                status: Fmi2Status::Fatal,
                 message: "The instance had a fatal error and can only be freed.".into(),
                 enters_error: false,
             })
@@ -404,7 +390,7 @@ impl Instance {
         self.state = MachineState::InitializationMode;
         self.dirty = true;
         self.log(
-            Status::Ok,
+            Fmi2Status::Ok,
             "logEvents",
             "fmi2EnterInitializationMode: entered.",
         );
@@ -421,7 +407,7 @@ impl Instance {
         self.dirty = false;
         self.state = MachineState::StepComplete;
         self.log(
-            Status::Ok,
+            Fmi2Status::Ok,
             "logEvents",
             "fmi2ExitInitializationMode: initialised.",
         );
@@ -432,7 +418,7 @@ impl Instance {
     pub fn terminate(&mut self) -> FmiResult<()> {
         self.check(Call::Terminate)?;
         self.state = MachineState::Terminated;
-        self.log(Status::Ok, "logEvents", "fmi2Terminate: terminated.");
+        self.log(Fmi2Status::Ok, "logEvents", "fmi2Terminate: terminated.");
         Ok(())
     }
 
@@ -440,13 +426,13 @@ impl Instance {
     pub fn reset(&mut self) -> FmiResult<()> {
         self.check(Call::Reset)?;
         self.model = (self.entry.create)();
-        self.values = Values::start(&self.desc);
+        self.values = Values::start(&self.info.description, self.info.id);
         self.state = MachineState::Instantiated;
         self.time = 0.0;
         self.stop_time = None;
         self.dirty = true;
         self.log(
-            Status::Ok,
+            Fmi2Status::Ok,
             "logEvents",
             "fmi2Reset: back to the start values.",
         );
@@ -470,10 +456,10 @@ impl Instance {
     }
 
     fn variable_checked(&self, vr: u32, wanted: &[VarType], type_name: &str) -> FmiResult<usize> {
-        let Some(v) = self.desc.variables.get(vr as usize) else {
+        let Some(v) = self.info.description.variables.get(vr as usize) else {
             return Err(Refusal::error(format!(
                 "Unknown value reference {vr} (the model has {} variables).",
-                self.desc.variables.len()
+                self.info.description.variables.len()
             )));
         };
         let ok = wanted.iter().any(|w| match (w, v.kind) {
@@ -545,7 +531,7 @@ impl Instance {
 
     /// Checks a value for variable `v` (value reference `vr`) as the setters do: a Real is
     /// finite and inside `[min, max]`, an enumeration value is one of its items.
-    fn check_value(&self, v: &crate::description::Variable, value: &Value) -> FmiResult<()> {
+    fn check_value(&self, v: &Variable, value: &Value) -> FmiResult<()> {
         if let Value::Real(x) = value {
             if !x.is_finite() {
                 return Err(Refusal::error(format!(
@@ -564,7 +550,8 @@ impl Instance {
         }
         if let (VarType::Enumeration(t), Value::Integer(k)) = (v.kind, value) {
             let n = self
-                .desc
+                .info
+                .description
                 .enumerations
                 .iter()
                 .find(|e| e.name == t)
@@ -596,12 +583,12 @@ impl Instance {
         };
         for (&vr, value) in vrs.iter().zip(values) {
             let i = self.variable_checked(vr, wanted, type_name)?;
-            let v = &self.desc.variables[i];
+            let v = &self.info.description.variables[i];
             if !v.settable(phase) {
                 let what = match (v.causality, v.variability) {
-                    (_, crate::description::Variability::Constant) => "a constant",
+                    (_, Variability::Constant) => "a constant",
                     (Causality::Output, _) => "an output",
-                    (Causality::Parameter, crate::description::Variability::Fixed) => {
+                    (Causality::Parameter, Variability::Fixed) => {
                         "a fixed parameter, which cannot change after initialisation mode"
                     }
                     (Causality::CalculatedParameter, _) => "a calculated parameter",
@@ -615,7 +602,8 @@ impl Instance {
             self.check_value(v, value)?;
         }
         for (&vr, value) in vrs.iter().zip(values) {
-            self.values.set(vr, *value);
+            // The types were checked against the table above.
+            let _ = self.values.put(vr, *value);
         }
         if !vrs.is_empty() {
             self.dirty = true;
@@ -684,13 +672,13 @@ impl Instance {
     pub fn save_state(&self) -> FmiResult<Vec<u8>> {
         self.check(Call::FmuState)?;
         Ok(blob::encode(
-            &self.guid,
+            &self.info.guid,
             &blob::Snapshot {
                 time: self.time,
                 stop_time: self.stop_time,
                 state: self.state,
                 dirty: self.dirty,
-                values: self.values.clone(),
+                values: self.values.slots().to_vec(),
                 internal: self.model.save_internal(),
             },
         ))
@@ -699,18 +687,19 @@ impl Instance {
     /// Checks a blob fully (format, model, checksum, every value against the table, the model's
     /// internal part) before touching the instance; a refused blob leaves it as it was.
     pub fn validate_state(&self, bytes: &[u8]) -> FmiResult<blob::Snapshot> {
-        self.checked_state(bytes).map(|(snap, _)| snap)
+        self.checked_state(bytes).map(|(snap, _, _)| snap)
     }
 
     /// [`Instance::validate_state`], also returning the model restored from the blob.
-    fn checked_state(&self, bytes: &[u8]) -> FmiResult<(blob::Snapshot, Box<dyn Model>)> {
-        let snap = blob::decode(bytes, &self.guid).map_err(|e| Refusal::error(format!("{e}.")))?;
-        if snap.values.slots().len() != self.desc.variables.len() {
+    fn checked_state(&self, bytes: &[u8]) -> FmiResult<(blob::Snapshot, Values, Box<dyn Model>)> {
+        let snap =
+            blob::decode(bytes, &self.info.guid).map_err(|e| Refusal::error(format!("{e}.")))?;
+        if snap.values.len() != self.info.description.variables.len() {
             return Err(Refusal::error(
                 "The saved state has the wrong number of variables.",
             ));
         }
-        for (v, value) in self.desc.variables.iter().zip(snap.values.slots()) {
+        for (v, value) in self.info.description.variables.iter().zip(&snap.values) {
             let ok = matches!(
                 (v.kind, value),
                 (VarType::Real, Value::Real(_))
@@ -746,19 +735,20 @@ impl Instance {
             ));
         }
         // The model's internal part must restore too, so that fmi2SetFMUstate cannot fail later.
+        let values = Values::from_slots(snap.values.clone(), self.info.id);
         let mut model = (self.entry.create)();
         model
-            .restore_internal(&snap.values, &snap.internal)
+            .restore_internal(&values, &snap.internal)
             .map_err(|e| Refusal::error(format!("The saved state is refused: {e}.")))?;
-        Ok((snap, model))
+        Ok((snap, values, model))
     }
 
     /// Restores a blob made by [`Instance::save_state`] of an instance of the same model.
     pub fn restore_state(&mut self, bytes: &[u8]) -> FmiResult<()> {
         self.check(Call::FmuState)?;
-        let (snap, model) = self.checked_state(bytes)?;
+        let (snap, values, model) = self.checked_state(bytes)?;
         self.model = model;
-        self.values = snap.values;
+        self.values = values;
         self.time = snap.time;
         self.stop_time = snap.stop_time;
         self.state = snap.state;

@@ -1,0 +1,82 @@
+//! The one safe trait a model implements. The layer owns the variable values (one slot per
+//! value reference, typed and range-checked against the table before a model sees them) and
+//! the FMI state machine; a model only computes.
+
+use crate::table::TableInfo;
+use crate::values::{Values, VarError};
+
+/// Why a model refused to go on. The message is logged as one sentence by the layer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// A parameter combination the model cannot accept (detected at initialisation).
+    #[error("invalid parameters: {0}")]
+    InvalidParameters(String),
+    /// A step the model could not complete; the instance keeps its previous state.
+    #[error("step failed: {0}")]
+    StepFailed(String),
+    /// A saved internal state that does not decode.
+    #[error("invalid model state: {0}")]
+    InvalidState(String),
+    /// A read or write through a variable handle failed (a bug of the model).
+    #[error("variable access: {0}")]
+    Variable(#[from] VarError),
+}
+
+/// A model behind the FMI layer.
+///
+/// The layer calls, in order: [`Model::initialize`] when the master leaves initialisation mode
+/// (and whenever outputs are read during initialisation), [`Model::update_outputs`] when inputs
+/// or tunable parameters changed since the last computation and outputs are read, and
+/// [`Model::do_step`] for each communication step. Inputs are held constant over a step.
+pub trait Model: Send {
+    /// (Re)builds the model from the parameter and start values and writes every output.
+    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError>;
+
+    /// Rewrites the outputs for the current internal state and the current inputs.
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
+
+    /// Advances from `time` by `step` with the inputs of `values` held, then writes the outputs
+    /// (unless [`Model::outputs_lazy_after_step`]). On error the model must leave itself and
+    /// `values` as they were.
+    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError>;
+
+    /// Whether `do_step` leaves the outputs for the layer to compute on the next read (through
+    /// [`Model::update_outputs`]) instead of writing them: for a model whose outputs at the end
+    /// of a step cost as much as a step and are usually replaced by the master's next inputs
+    /// before anyone reads them. Default: false.
+    fn outputs_lazy_after_step(&self) -> bool {
+        false
+    }
+
+    /// Internal state not visible in `values` (e.g. integrator memories), as bytes. Models whose
+    /// whole state is in their variables return an empty vector.
+    fn save_internal(&self) -> Vec<u8>;
+
+    /// Restores what [`Model::save_internal`] wrote, after `values` has been restored. Must not
+    /// change `self` when it returns an error.
+    fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError>;
+}
+
+/// A model the shared library serves: its table and a constructor.
+#[derive(Clone, Copy)]
+pub struct ModelEntry {
+    /// The table's description, XML and GUID (built once per process).
+    pub info: fn() -> &'static TableInfo,
+    /// A fresh model (before initialisation).
+    pub create: fn() -> Box<dyn Model>,
+}
+
+impl ModelEntry {
+    /// The model's `modelIdentifier`.
+    pub fn identifier(&self) -> &'static str {
+        (self.info)().description.model_identifier
+    }
+}
+
+/// The entry among `models` whose `modelIdentifier` is `identifier`.
+pub fn find(models: &[ModelEntry], identifier: &str) -> Option<ModelEntry> {
+    models
+        .iter()
+        .find(|m| m.identifier() == identifier)
+        .copied()
+}

@@ -1,0 +1,187 @@
+//! The `Aerostat` FMU: the plant crate's 4-DOF aerostat with its four vectored propellers and
+//! their faults (Chen et al., 2022, eq 1-13), stepped with RK4 at `h_int` under held inputs.
+//!
+//! Interface (the blocks of [`crate::plant_io`], in this order): inputs `f_cmd[i] mu_cmd[i]`,
+//! `fault.df[i] fault.dmu[i] fault.e[i] fault.stuck[i] fault.mu_stuck[i]`, `wind_x wind_y
+//! wind_z`; fixed parameters (Table 1, the plant's documented defaults, `h_int`), the initial
+//! state `x0 ... r0`; outputs `x y z psi u v w r`, `udot vdot wdot rdot`, `f[i] mu[i] fH[i]
+//! fV[i]`, `Fx Fy Fz Mpsi`, `dfH[i] dfV[i]`, `dFx dFy dFz dMpsi`.
+//!
+//! Output timing: after `fmi2DoStep` the outputs describe the end of the step: the new state,
+//! the actuation of the held inputs, and the acceleration at the new state under that
+//! actuation. After an input is set between steps, reading an output re-evaluates actuation,
+//! fault forces and acceleration for the new inputs at the current state (the state itself
+//! only changes by stepping), so outputs are always consistent with the inputs set.
+
+use std::sync::LazyLock;
+
+use fmi2_export::prelude::*;
+use plant::{actuate, Aerostat, Params};
+
+use crate::plant_io::{self, Commands, FaultInputs, InitialState, PlantOutputs, Wind};
+
+/// The variables of `Aerostat`.
+#[derive(Debug, Clone)]
+pub struct Vars {
+    /// `f_cmd`, `mu_cmd`.
+    pub commands: Commands,
+    /// `fault.*`.
+    pub faults: FaultInputs,
+    /// `wind_*`.
+    pub wind: Wind,
+    /// The plant parameters.
+    pub params: Fields<Params>,
+    /// `x0 ... r0`.
+    pub initial: InitialState,
+    /// Everything the plant reports.
+    pub outputs: PlantOutputs,
+}
+
+fn declare(t: &mut TableBuilder) -> Vars {
+    let v = Vars {
+        commands: t.block(),
+        faults: t.block(),
+        wind: t.block(),
+        params: t.add(plant_io::plant_parameters()),
+        initial: t.block(),
+        outputs: t.block(),
+    };
+    let o = &v.outputs;
+    // States have no direct feedthrough; the accelerations depend on every input, the
+    // actuation of a propeller on that propeller's inputs, the direct forces on the actuators.
+    t.depends(o.state.vrs(), &[]);
+    let all_inputs: Vec<u32> = (0..v.params.vrs().start).collect();
+    t.depends(o.nu_dot.vrs(), &all_inputs);
+    for i in 0..4 {
+        let inputs = v.faults.of_propeller(&v.commands, i);
+        for h in [&o.f, &o.mu, &o.f_h, &o.f_v, &o.df_h, &o.df_v] {
+            t.depends(h.vr(i)..h.vr(i) + 1, &inputs);
+        }
+    }
+    let actuators: Vec<u32> = (0..v.wind.wind.vr(0)).collect();
+    t.depends(o.forces.vrs(), &actuators);
+    t.depends(o.dforces.vrs(), &actuators);
+    v
+}
+
+/// The table of `Aerostat`, built once.
+pub static TABLE: LazyLock<Table<Vars>> = LazyLock::new(|| {
+    let header = Header {
+        model_name: "Aerostat",
+        model_identifier: "Aerostat",
+        description: "Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four \
+                      vectored propellers and their actuator faults, RK4 inside each step",
+        generation_tool: crate::GENERATION_TOOL,
+        units: plant_io::units(),
+        // The paper's tracking scenario: 200 s at 0.01 s steps.
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 200.0,
+            step_size: 0.01,
+        },
+    };
+    Table::built(header, declare)
+});
+
+/// The handles of `Aerostat`'s variables.
+pub fn vars() -> &'static Vars {
+    &TABLE.vars
+}
+
+/// The `Aerostat` model: `None` until initialised.
+#[derive(Default)]
+pub struct AerostatModel {
+    plant: Option<Aerostat>,
+}
+
+fn not_initialised() -> ModelError {
+    ModelError::StepFailed("the model is not initialised".into())
+}
+
+impl AerostatModel {
+    /// Writes the outputs for the current state and the inputs of `values`, after checking
+    /// that every one is finite: absurd but finite inputs or parameters (a 1e300 m/s initial
+    /// speed, a 1e300 m/s wind) overflow the drag terms, and such outputs are refused, naming
+    /// the first one, with `values` unchanged. `invalid` makes the error of the caller.
+    fn write_outputs(
+        &self,
+        values: &mut Values,
+        invalid: fn(String) -> ModelError,
+    ) -> Result<(), ModelError> {
+        let v = vars();
+        let plant = self.plant.as_ref().ok_or_else(not_initialised)?;
+        let act = actuate(
+            &v.commands.read(values)?,
+            &v.faults.read(values)?,
+            plant.params(),
+        );
+        let accel = plant.acceleration(&act, &values.get(&v.wind.wind)?);
+        let state = plant.state();
+        if let Some((vr, x)) = v.outputs.first_non_finite(state, &accel, &act) {
+            let name = &TABLE.info.description.variables[vr as usize].name;
+            return Err(invalid(format!(
+                "output `{name}` would be {x}, not finite, for these inputs and parameters"
+            )));
+        }
+        Ok(v.outputs.write(values, state, &accel, &act)?)
+    }
+
+    fn build(values: &Values, state: &Reals<8>) -> Result<Aerostat, ModelError> {
+        let params = values.get(&vars().params)?;
+        let state = plant_io::state_of(values.get(state)?);
+        Aerostat::new(params, state).map_err(|e| ModelError::InvalidParameters(e.to_string()))
+    }
+}
+
+impl Model for AerostatModel {
+    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        self.plant = Some(Self::build(values, &vars().initial.state0)?);
+        self.write_outputs(values, ModelError::InvalidParameters)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        self.write_outputs(values, ModelError::StepFailed)
+    }
+
+    fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
+        let v = vars();
+        let (cmd, f) = (v.commands.read(values)?, v.faults.read(values)?);
+        let w = values.get(&v.wind.wind)?;
+        let plant = self.plant.as_mut().ok_or_else(not_initialised)?;
+        // `step` leaves the plant unchanged when it refuses.
+        plant
+            .step(&cmd, &f, &w, step)
+            .map_err(|e| ModelError::StepFailed(e.to_string()))?;
+        self.write_outputs(values, ModelError::StepFailed)
+    }
+
+    fn save_internal(&self) -> Vec<u8> {
+        // The plant's whole state is in the outputs x..r and its parameters in the parameter
+        // variables; only whether it exists is internal.
+        vec![u8::from(self.plant.is_some())]
+    }
+
+    fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
+        match bytes {
+            [0] => {
+                self.plant = None;
+                Ok(())
+            }
+            [1] => {
+                let plant = Self::build(values, &vars().outputs.state)
+                    .map_err(|e| ModelError::InvalidState(e.to_string()))?;
+                self.plant = Some(plant);
+                Ok(())
+            }
+            _ => Err(ModelError::InvalidState(
+                "the Aerostat part of the state is not one flag byte".into(),
+            )),
+        }
+    }
+}
+
+/// The registry entry of the `Aerostat` FMU.
+pub const ENTRY: ModelEntry = ModelEntry {
+    info: || &TABLE.info,
+    create: || Box::new(AerostatModel::default()),
+};

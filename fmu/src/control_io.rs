@@ -1,0 +1,332 @@
+//! The controller's variable blocks, declared once and shared by `AerostatController` and
+//! `AerostatFTC`: the setpoint, the measurements and what the controller is told of the faults
+//! (controller only), the controller parameters and the controller outputs.
+//!
+//! Names are the contract (`docs/architecture.md`); i = 1..4 is a propeller, j = 1..4 an axis
+//! (x/u, y/v, z/w, psi/r for gains; Fx, Fy, Fz, Mpsi for forces).
+
+use control::{
+    Compensation, ControlOutput, Controller, ControllerSettings, Gains, KnownHealth, Measurement,
+    Mode, ObserverSettings, YawMode,
+};
+use fmi2_export::block;
+use fmi2_export::description::DefaultExperiment;
+use fmi2_export::prelude::*;
+use fmi2_export::values::VarError;
+use plant::Params;
+
+use crate::enums::{ALLOCATOR, COMPENSATION, YAW_MODE};
+use crate::plant_io::{self, ACCELERATIONS, ACCELERATION_DOC, DIRECT, MU_DOC, STATE};
+
+/// The paper's tracking scenario (section 4.2.3): 200 s at the 0.01 s sample period.
+pub const PAPER_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+    start_time: 0.0,
+    stop_time: control::PAPER_DURATION,
+    step_size: 0.01,
+};
+
+/// `alloc_status` before the first sample (only `AerostatFTC` can show it: the controller FMU
+/// computes a sample at its first communication point).
+pub const STATUS_NO_SAMPLE: i32 = -1;
+
+/// `alloc_status` code of an allocation status: 0 exact, 1 solved, 2 fallback, 3 pinv.
+pub fn status_code(status: &control::AllocStatus) -> i32 {
+    use control::AllocStatus as S;
+    match status {
+        S::Exact => 0,
+        S::Solved => 1,
+        S::Fallback(_) => 2,
+        S::Pinv => 3,
+    }
+}
+
+/// The units of the plant plus those of the gains.
+pub fn units() -> Vec<Unit> {
+    let mut units = plant_io::units();
+    units.extend([
+        Unit::si("1/s", 0, 0, -1, 0),
+        Unit::si("1/s2", 0, 0, -2, 0),
+        Unit::si("1/s3", 0, 0, -3, 0),
+    ]);
+    units
+}
+
+/// The controlled coordinates of index j, as named in descriptions.
+const AXES: [&str; 4] = ["x/u", "y/v", "z/w", "psi/r"];
+
+fn per_axis(template: &str) -> [String; 4] {
+    AXES.map(|a| template.replace("{a}", a))
+}
+
+fn per_force_axis(template: &str) -> [String; 4] {
+    DIRECT.map(|(a, _)| template.replace("{a}", a))
+}
+
+fn defaults() -> ControllerSettings {
+    ControllerSettings::default()
+}
+
+block! {
+    /// The setpoint, starting at the paper's target `P_c(-20, -10, 30, 0)` so that the default
+    /// experiment is the paper's tracking run (section 4.2.3).
+    pub struct Setpoint {
+        setpoint: Reals<4> = input("x_c", 0.0).names(["x_c", "y_c", "z_c", "psi_c"]).starts(&control::PAPER_TARGET)
+            .units(&["m", "m", "m", "rad"])
+            .docs(["Target north position x_c (eq 22; paper: -20 m)", "Target east position y_c (eq 22; paper: -10 m)",
+                   "Target down position z_c (eq 22; paper: 30 m)", "Target yaw psi_c (eq 22; paper: 0)"])
+            => "The setpoint x_c y_c z_c psi_c",
+    }
+}
+
+block! {
+    /// What the controller measures: the plant's outputs of the same names, as inputs.
+    pub struct Measurements {
+        state: Reals<8> = input("x", 0.0).names(STATE.map(|s| s.0)).units(&STATE.map(|s| s.1))
+            .docs(STATE.map(|s| format!("Measured (plant output `{}`): {}", s.0, s.2)))
+            => "Measured state x ... r",
+        nu_dot: Reals<4> = input("udot", 0.0).names(ACCELERATIONS.map(|a| a.0)).units(&ACCELERATIONS.map(|a| a.1))
+            .docs(ACCELERATIONS.map(|a| format!("Measured (plant output `{}`): {}", a.0, ACCELERATION_DOC.replace("{name}", a.0))))
+            => "Measured body accelerations udot ... rdot",
+        mu: Reals<4> = input("mu", 0.0).unit("rad").doc(format!("Measured (plant output `mu[{{i}}]`): {MU_DOC}"))
+            => "Measured propeller angles mu[i]",
+    }
+}
+
+block! {
+    /// What the controller is told of the faults, named like the plant's fault inputs.
+    pub struct KnownFaults {
+        e: Reals<4> = input("fault.e", 0.0).range(0.0, 1.0) => "Known efficiency loss of propeller {i} (fault detection and isolation): its thrust cone shrinks and the observer scales by 1 - e",
+        stuck: Booleans<4> = input("fault.stuck", false) => "Propeller {i} is known to be stuck at fault.mu_stuck[{i}]",
+        mu_stuck: Reals<4> = input("fault.mu_stuck", 0.0).unit("rad") => "Known stuck angle of propeller {i} (used while fault.stuck[{i}])",
+    }
+}
+
+block! {
+    /// The controller parameters, with the control crate's defaults (the paper's gains of
+    /// section 4.2.3, P = 0.1, pinv allocation, force compensation, Ts = 0.01 s).
+    pub struct ControlParams {
+        allocator: Enum<Mode> = ALLOCATOR.parameter("allocator", defaults().allocator).tunable() => "Allocation method; may be switched between steps",
+        compensation: Enum<Compensation> = COMPENSATION.parameter("compensation", defaults().compensation).tunable() => "Fault compensation; may be switched between steps",
+        yaw_mode: Enum<YawMode> = YAW_MODE.parameter("yaw_mode", defaults().yaw) => "Yaw command mode",
+        kp: Reals<4> = tunable("kp", 0.0).starts(&defaults().gains.kp).unit("1/s2").min(0.0)
+            .docs(per_axis("Proportional gain of eq (22) for {a} (paper, section 4.2.3); tunable")) => "Proportional gains",
+        ki: Reals<4> = tunable("ki", 0.0).starts(&defaults().gains.ki).unit("1/s3").min(0.0)
+            .docs(per_axis("Integral gain of eq (22) for {a} (paper, section 4.2.3); tunable")) => "Integral gains",
+        kd: Reals<4> = tunable("kd", 0.0).starts(&defaults().gains.kd).unit("1/s").min(0.0)
+            .docs(per_axis("Derivative gain of eq (22) for {a} (paper, section 4.2.3); tunable")) => "Derivative gains",
+        p: Reals<4> = parameter("P", 0.0).starts(&defaults().observer.p).unit("1/s").min(0.0)
+            => "Observer gain P of eq (18) for the thrust offset of propeller {i} (paper: 0.1)",
+        threshold: Real = parameter("observer_threshold", defaults().observer.threshold).min(0.0)
+            => "Singular-value threshold of the observer's solve: directions of T S_f below it are frozen",
+        w_alloc: Reals<4> = tunable("w_alloc", 0.0).starts(&defaults().weights).min(0.0)
+            .docs(per_force_axis("Allocation weight W of axis {a}; tunable, not all zero")) => "Allocation weights",
+        ts: Real = parameter("Ts", defaults().ts).unit("s").min(0.0)
+            => "Controller sample period; masters should step the controller with h = Ts",
+    }
+}
+
+block! {
+    /// The controller's outputs.
+    pub struct ControlOutputs {
+        f_cmd: Reals<4> = output("f_cmd").unit("N") => "Thrust command of propeller {i} (eq 26 or the qp allocator), in [0, f_max]",
+        mu_cmd: Reals<4> = output("mu_cmd").unit("rad") => "Vectoring-angle command of propeller {i} (eq 26), in (-pi, pi]",
+        d_hat: Reals<4> = output("d_hat").unit("N") => "Thrust-offset estimate of propeller {i} after this sample's observer update (eq 20)",
+        fault_force: Reals<4> = output("D").units(&DIRECT.map(|d| d.1))
+            .docs(per_force_axis("Estimated fault force of axis {a} (eq 21), with the measured angles")) => "Estimated fault force D (eq 21)",
+        pid_force: Reals<4> = output("U").units(&DIRECT.map(|d| d.1))
+            .docs(per_force_axis("PID force of axis {a} in body axes (eq 23)")) => "PID force U (eq 23)",
+        demand: Reals<4> = output("F_des").units(&DIRECT.map(|d| d.1))
+            .docs(per_force_axis("Demanded force of axis {a} handed to the allocator (eq 24: U - D with compensation = force)"))
+            => "Demanded force F_des (eq 24)",
+        alloc_error: Real = output("alloc_error") => "Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command",
+        alloc_status: Integer = output("alloc_status")
+            => "How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet",
+        alloc_iterations: Integer = output("alloc_iterations") => "Clarabel iterations of the allocation (0 for exact and pinv)",
+        saturated: Boolean = output("saturated") => "A thrust limit binds: a command was clipped or a thrust cone is active",
+        dmu_meas: Reals<4> = output("dmu_meas").unit("rad")
+            => "Measured angle offset of propeller {i}: mu[{i}] minus the last angle command, wrapped (0 at the first sample)",
+        sigma_min: Real = output("observer_sigma_min")
+            => "Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)",
+    }
+}
+
+/// The plant parameters as the controller's nominal model (all but the integration step
+/// `h_int`, which a controller has no use for).
+pub fn nominal_parameters() -> fmi2_export::table::FieldsSpec<Params> {
+    plant_io::plant_parameters()
+        .without(&["h_int"])
+        .note("the controller's nominal model")
+}
+
+impl Setpoint {
+    /// The setpoint `[x_c y_c z_c psi_c]`.
+    pub fn read(&self, values: &Values) -> Result<[f64; 4], VarError> {
+        values.get(&self.setpoint)
+    }
+}
+
+impl Measurements {
+    /// The measurement held in `values`.
+    pub fn read(&self, values: &Values) -> Result<Measurement, VarError> {
+        Ok(Measurement {
+            state: plant_io::state_of(values.get(&self.state)?),
+            nu_dot: values.get(&self.nu_dot)?,
+            mu: values.get(&self.mu)?,
+        })
+    }
+}
+
+impl KnownFaults {
+    /// What the controller is told.
+    pub fn read(&self, values: &Values) -> Result<[KnownHealth; 4], VarError> {
+        let (e, stuck, mu) = (
+            values.get(&self.e)?,
+            values.get(&self.stuck)?,
+            values.get(&self.mu_stuck)?,
+        );
+        Ok(std::array::from_fn(|i| KnownHealth {
+            e: e[i],
+            stuck: stuck[i].then_some(mu[i]),
+        }))
+    }
+}
+
+/// The parameters that may change between steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tunables {
+    /// `allocator`.
+    pub mode: Mode,
+    /// `compensation`.
+    pub compensation: Compensation,
+    /// `kp ki kd`.
+    pub gains: Gains,
+    /// `w_alloc`.
+    pub weights: [f64; 4],
+}
+
+impl Tunables {
+    /// The tunables `controller` runs with.
+    pub fn of(controller: &Controller) -> Self {
+        let s = controller.settings();
+        Self {
+            mode: s.allocator,
+            compensation: s.compensation,
+            gains: s.gains,
+            weights: s.weights,
+        }
+    }
+
+    /// Whether `controller` runs with other settings.
+    pub fn differ(&self, controller: &Controller) -> bool {
+        let s = controller.settings();
+        s.allocator != self.mode
+            || s.compensation != self.compensation
+            || s.gains != self.gains
+            || s.weights != self.weights
+    }
+
+    /// Brings `controller` to these settings, keeping its memory and its allocator (so its
+    /// Clarabel solver); settings already in force are not touched. On error `controller` is
+    /// unchanged.
+    pub fn apply(&self, controller: &mut Controller) -> Result<(), ModelError> {
+        if !self.differ(controller) {
+            return Ok(());
+        }
+        let invalid = |e: control::ControlError| ModelError::InvalidParameters(e.to_string());
+        self.gains.validate().map_err(invalid)?;
+        if controller.settings().weights != self.weights {
+            controller.set_weights(self.weights).map_err(invalid)?;
+        }
+        controller.set_gains(self.gains).map_err(invalid)?;
+        controller.set_mode(self.mode);
+        controller.set_compensation(self.compensation);
+        Ok(())
+    }
+}
+
+impl ControlParams {
+    /// The tunable parameters.
+    pub fn tunables(&self, values: &Values) -> Result<Tunables, VarError> {
+        Ok(Tunables {
+            mode: values.get(&self.allocator)?,
+            compensation: values.get(&self.compensation)?,
+            gains: Gains {
+                kp: values.get(&self.kp)?,
+                ki: values.get(&self.ki)?,
+                kd: values.get(&self.kd)?,
+            },
+            weights: values.get(&self.w_alloc)?,
+        })
+    }
+
+    /// The controller settings with the nominal model `nominal`, checked.
+    pub fn settings(
+        &self,
+        values: &Values,
+        nominal: Params,
+    ) -> Result<ControllerSettings, ModelError> {
+        let t = self.tunables(values)?;
+        let settings = ControllerSettings {
+            nominal,
+            gains: t.gains,
+            observer: ObserverSettings {
+                p: values.get(&self.p)?,
+                threshold: values.get(&self.threshold)?,
+            },
+            allocator: t.mode,
+            compensation: t.compensation,
+            weights: t.weights,
+            ts: values.get(&self.ts)?,
+            yaw: values.get(&self.yaw_mode)?,
+        };
+        settings
+            .validate()
+            .map_err(|e| ModelError::InvalidParameters(e.to_string()))?;
+        Ok(settings)
+    }
+}
+
+impl ControlOutputs {
+    /// Writes a controller output (`None`: before the first sample, all zero and
+    /// `alloc_status` = [`STATUS_NO_SAMPLE`]).
+    pub fn write(
+        &self,
+        values: &mut Values,
+        output: Option<&ControlOutput>,
+    ) -> Result<(), VarError> {
+        let Some(o) = output else {
+            for h in [
+                &self.f_cmd,
+                &self.mu_cmd,
+                &self.d_hat,
+                &self.fault_force,
+                &self.pid_force,
+                &self.demand,
+                &self.dmu_meas,
+            ] {
+                values.set(h, &[0.0; 4])?;
+            }
+            values.set(&self.alloc_error, &0.0)?;
+            values.set(&self.alloc_status, &STATUS_NO_SAMPLE)?;
+            values.set(&self.alloc_iterations, &0)?;
+            values.set(&self.saturated, &false)?;
+            return values.set(&self.sigma_min, &0.0);
+        };
+        let a = &o.allocation;
+        values.set(&self.f_cmd, &o.command.f)?;
+        values.set(&self.mu_cmd, &o.command.mu)?;
+        values.set(&self.d_hat, &o.d_hat)?;
+        values.set(&self.fault_force, &o.D)?;
+        values.set(&self.pid_force, &o.U)?;
+        values.set(&self.demand, &o.F_des)?;
+        values.set(&self.alloc_error, &a.error)?;
+        values.set(&self.alloc_status, &status_code(&a.status))?;
+        values.set(
+            &self.alloc_iterations,
+            &i32::try_from(a.iterations).unwrap_or(i32::MAX),
+        )?;
+        values.set(&self.saturated, &a.saturated)?;
+        values.set(&self.dmu_meas, &o.dmu)?;
+        values.set(&self.sigma_min, &o.observer.map_or(0.0, |u| u.sigma_min))
+    }
+}
