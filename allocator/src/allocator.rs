@@ -261,12 +261,17 @@ impl Allocator {
         health: &[Health],
     ) -> Result<Allocation, AllocError> {
         self.check_input(demand, health)?;
-        let (target, status, iterations, active) = match mode {
-            Mode::Pinv => (self.pinv_forces(demand), AllocStatus::Pinv, 0, false),
+        let out = match mode {
+            Mode::Pinv => QpOutcome {
+                y: self.pinv_forces(demand),
+                status: AllocStatus::Pinv,
+                iterations: 0,
+                active: false,
+            },
             Mode::Qp => self.qp_forces(demand, health)?,
         };
-        let r = realise(&target, health, &self.settings.f_max, &self.mu_prev);
-        self.finish(r, demand, status, iterations, active)
+        let r = realise(&out.y, health, &self.settings.f_max, &self.mu_prev);
+        self.finish(r, demand, out)
     }
 
     /// The `Qp` problem for this demand and health in Clarabel's data format, exactly as the
@@ -432,13 +437,17 @@ impl Allocator {
         }
     }
 
-    /// The `Qp` forces (column order of T), how they were found, the iteration count, and
-    /// whether a thrust cone is active.
-    fn qp_forces(
-        &mut self,
-        demand: &[f64],
-        health: &[Health],
-    ) -> Result<(Vec<f64>, AllocStatus, u32, bool), AllocError> {
+    /// The `Qp` forces: the proven shortcuts first, then the reused Clarabel solver.
+    fn qp_forces(&mut self, demand: &[f64], health: &[Health]) -> Result<QpOutcome, AllocError> {
+        let call = self.qp_call(demand, health)?;
+        if let Some(done) = self.shortcuts(&call, demand) {
+            return Ok(done);
+        }
+        self.clarabel_forces(&call, demand, health)
+    }
+
+    /// What every stage of one `Qp` call needs.
+    fn qp_call(&mut self, demand: &[f64], health: &[Health]) -> Result<QpCall, AllocError> {
         let n = self.settings.n_propellers;
         let dead = self.dead_mask(health);
         self.ensure_cache(&dead)?;
@@ -450,31 +459,6 @@ impl Allocator {
             .zip(&self.settings.f_max)
             .map(|(h, &fm)| h.capacity(fm))
             .collect();
-        let alive_stuck = (0..n).any(|i| health[i].stuck.is_some() && !dead[i]);
-        let cuts = self.floor_cuts(health, &dead);
-        let cuts_hold = |y: &[f64]| {
-            cuts.iter()
-                .all(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] >= c.floor)
-        };
-
-        let mut unconstrained = None;
-        if self.settings.shortcut {
-            // Convex problem: a feasible unconstrained minimiser is the constrained optimum.
-            let mut y = &cache.gain_f * DVector::from_column_slice(demand);
-            if self.settings.smoothness > 0.0 {
-                y += &cache.gain_prev * self.masked_prev(&dead);
-            }
-            let mut y = y.as_slice().to_vec();
-            zero_dead(&mut y, &dead);
-            if !alive_stuck
-                && (0..n).all(|i| dead[i] || y[i].hypot(y[n + i]) <= capacity[i])
-                && cuts_hold(&y)
-            {
-                return Ok((y, AllocStatus::Exact, 0, false));
-            }
-            unconstrained = Some(y);
-        }
-
         let kinds: Vec<Kind> = (0..n)
             .map(|i| match (dead[i], health[i].stuck) {
                 (true, _) => Kind::Dead,
@@ -487,43 +471,100 @@ impl Allocator {
         if self.settings.smoothness > 0.0 {
             lin += self.masked_prev(&dead) * self.settings.smoothness;
         }
-        let q_u: Vec<f64> = lin.iter().map(|v| -v).collect();
+        let cuts = self.floor_cuts(health, &dead);
+        Ok(QpCall {
+            alive_stuck: (0..n).any(|i| health[i].stuck.is_some() && !dead[i]),
+            q_u: lin.iter().map(|v| -v).collect(),
+            dead,
+            capacity,
+            kinds,
+            cuts,
+        })
+    }
 
-        if let Some(y) = unconstrained {
-            // Guess the active set from the constraints the minimiser violates and prove (or
-            // refute) optimality through the KKT conditions.
-            let zeros = vec![0.0; n];
-            let guess = (GUESS_UPPER, 0.0);
-            if let Some(y) = kkt::solve_cut(&cache.p_u, &q_u, &kinds, &cuts, &y, guess, &zeros) {
-                let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&cuts, &y);
-                return Ok((y, AllocStatus::Exact, 0, active));
-            }
+    /// The proven shortcuts: the unconstrained minimiser when it is feasible (convex problem:
+    /// then it is the constrained optimum), else an active-set solution guessed from the
+    /// constraints it violates and verified through the KKT conditions.
+    fn shortcuts(&self, call: &QpCall, demand: &[f64]) -> Option<QpOutcome> {
+        if !self.settings.shortcut {
+            return None;
         }
+        let cache = self.cache.as_ref()?;
+        let n = self.settings.n_propellers;
+        let mut y = &cache.gain_f * DVector::from_column_slice(demand);
+        if self.settings.smoothness > 0.0 {
+            y += &cache.gain_prev * self.masked_prev(&call.dead);
+        }
+        let mut y = y.as_slice().to_vec();
+        zero_dead(&mut y, &call.dead);
+        let within = (0..n).all(|i| call.dead[i] || y[i].hypot(y[n + i]) <= call.capacity[i]);
+        if !call.alive_stuck && within && cuts_hold(&call.cuts, &y) {
+            return Some(QpOutcome::exact(y, false));
+        }
+        let guess = (GUESS_UPPER, 0.0);
+        let zeros = vec![0.0; n];
+        let y = kkt::solve_cut(
+            &cache.p_u,
+            &call.q_u,
+            &call.kinds,
+            &call.cuts,
+            &y,
+            guess,
+            &zeros,
+        )?;
+        let active = upper_active(&call.kinds, &y, SATURATION_TOL) || floor_active(&call.cuts, &y);
+        Some(QpOutcome::exact(y, active))
+    }
 
-        let version = cache.version;
-        let shape = structure(health, &cuts);
-        let offset = cone_offset(&shape);
-        self.cuts = cuts;
+    /// The reused Clarabel solver (built when the constraint structure changes), in up to three
+    /// stages, each polished to the exact KKT point; the fallback if none converges.
+    fn clarabel_forces(
+        &mut self,
+        call: &QpCall,
+        demand: &[f64],
+        health: &[Health],
+    ) -> Result<QpOutcome, AllocError> {
+        self.cuts = call.cuts.clone();
         self.fill_qp_data(demand, health);
-        let rebuild = self.solver.0.as_ref().is_none_or(|s| s.structure != shape);
-        if rebuild {
-            self.solver.0 = None;
-            let problem = self.problem(health);
-            match QpSolver::new(&problem, shape, version, &self.settings) {
-                Ok(s) => {
-                    self.solver.0 = Some(s);
-                    self.builds += 1;
-                }
-                Err(e) => {
-                    return Ok(self.fallback(demand, health, &dead, &capacity, &e.to_string()))
-                }
-            }
+        let shape = structure(health, &call.cuts);
+        if let Err(why) = self.load_solver(health, shape) {
+            return Ok(self.fallback(demand, health, call, &why));
         }
-        let Some(qs) = self.solver.0.as_mut() else {
-            return Err(AllocError::Solver("internal: solver missing".into()));
+        let (mut result, mut iterations, mut status) = self.solve_tuned(call)?;
+        if result.is_none() {
+            // Stage 3 (rare): the tuned solver did not converge. A fresh solver with Clarabel's
+            // defaults (equilibration, iterative refinement) on the same problem, then the
+            // polish. Rare: seen once in several thousand random faulty demands (a dead
+            // propeller, two stuck with small capacities), which this solves in 4 iterations.
+            let (fresh, more, last) = self.solve_fresh(call, health);
+            (result, status) = (fresh, last.unwrap_or(status));
+            iterations += more;
+        }
+        let Some(y) = result else {
+            let why = format!("clarabel status {status:?} after {iterations} iterations");
+            let mut out = self.fallback(demand, health, call, &why);
+            out.iterations = iterations;
+            return Ok(out);
         };
-        if !rebuild {
+        let active = upper_active(&call.kinds, &y, SATURATION_TOL) || floor_active(&call.cuts, &y);
+        Ok(QpOutcome {
+            y,
+            status: AllocStatus::Solved,
+            iterations,
+            active,
+        })
+    }
+
+    /// Makes the solver current for this call's data: rebuilt when the constraint structure
+    /// changed (or it refuses an update), else updated in place.
+    fn load_solver(&mut self, health: &[Health], shape: Vec<u8>) -> Result<(), String> {
+        let version = self.cache.as_ref().map_or(0, |c| c.version);
+        let reuse = self.solver.0.as_ref().is_some_and(|s| s.structure == shape);
+        if reuse {
             let p_vals = self.cache.as_ref().map_or(&[][..], |c| &c.p_vals[..]);
+            let Some(qs) = self.solver.0.as_mut() else {
+                return Err("internal: solver missing".into());
+            };
             let updated = (if qs.p_version != version {
                 qs.solver.update_P(&p_vals.to_vec())
             } else {
@@ -532,115 +573,137 @@ impl Allocator {
             .and_then(|_| qs.solver.update_q(&self.q))
             .and_then(|_| qs.solver.update_A(&self.a_vals))
             .and_then(|_| qs.solver.update_b(&self.b));
-            if let Err(e) = updated {
-                self.solver.0 = None;
-                let why = format!("clarabel data update refused: {e}");
-                return Ok(self.fallback(demand, health, &dead, &capacity, &why));
-            }
             qs.p_version = version;
+            return updated.map_err(|e| {
+                self.solver.0 = None;
+                format!("clarabel data update refused: {e}")
+            });
         }
-        // Stage 1, screening: a loose tolerance is enough to identify the active set, and the
-        // polish then makes the answer exact. Stage 2 (rare): if that does not verify, solve
-        // again at the configured tolerance.
-        let scale = self.scale;
-        let cache = self.cache.as_ref();
-        let cuts = &self.cuts;
-        let polish = |x: &[f64], z: &[f64]| -> (Vec<f64>, bool) {
-            let mut y: Vec<f64> = x.iter().map(|v| v * scale).collect();
-            zero_dead(&mut y, &dead);
-            // Clarabel's active set, solved exactly and verified through the KKT conditions;
-            // this pins down the directions where the objective is nearly flat (only eps
-            // penalises them), which an interior-point tolerance does not.
-            let guess = (POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
-            // Cone duals give the multipliers: stationarity of the scaled problem puts
-            // (z_1, z_2) of cone i equal to the scaled gradient c s grad_i = c s nu_i |y_i|
-            // in norm, so nu_i = |(z_1, z_2)| / (c s |y_i|): Newton starts next to its root.
-            let c = cache.map_or(1.0, |c| c.c);
-            let nu0: Vec<f64> = (0..n)
-                .map(|i| {
-                    let base = offset + 3 * i;
-                    let norm = y[i].hypot(y[n + i]);
-                    if norm > 0.0 {
-                        z[base + 1].hypot(z[base + 2]) / (c * scale * norm)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
-            match cache.and_then(|c| kkt::solve_cut(&c.p_u, &q_u, &kinds, cuts, &y, guess, &nu0)) {
-                Some(p) => (p, true),
-                None => (y, false),
-            }
+        self.solver.0 = None;
+        let problem = self.problem(health);
+        let built =
+            QpSolver::new(&problem, shape, version, &self.settings).map_err(|e| e.to_string())?;
+        self.solver.0 = Some(built);
+        self.builds += 1;
+        Ok(())
+    }
+
+    /// Stage 1, screening: a loose tolerance is enough to identify the active set, and the
+    /// polish then makes the answer exact. Stage 2 (rare): if that does not verify, solve again
+    /// at the configured tolerance. Returns the polished forces (if Clarabel solved), the
+    /// iterations and the last status.
+    fn solve_tuned(&mut self, call: &QpCall) -> Result<Solved, AllocError> {
+        let Some(qs) = self.solver.0.as_mut() else {
+            return Err(AllocError::Solver("internal: solver missing".into()));
         };
+        let offset = cone_offset(&qs.structure);
         let two_stage = qs.screening.tol_gap_abs > qs.accurate.tol_gap_abs;
         qs.solver.solve();
         let mut iterations = qs.solver.solution.iterations;
         let mut status = qs.solver.solution.status;
-        let mut result = (status == SolverStatus::Solved)
-            .then(|| polish(&qs.solver.solution.x, &qs.solver.solution.z));
+        let mut raw = (status == SolverStatus::Solved)
+            .then(|| (qs.solver.solution.x.clone(), qs.solver.solution.z.clone()));
+        let mut result = raw.take().map(|(x, z)| self.polish(call, &x, &z, offset));
         if two_stage && !result.as_ref().is_some_and(|r| r.1) {
-            let switched = qs.solver.update_settings(qs.accurate.clone()).is_ok();
-            if switched {
+            let Some(qs) = self.solver.0.as_mut() else {
+                return Err(AllocError::Solver("internal: solver missing".into()));
+            };
+            if qs.solver.update_settings(qs.accurate.clone()).is_ok() {
                 qs.solver.solve();
                 iterations += qs.solver.solution.iterations;
                 status = qs.solver.solution.status;
-                if status == SolverStatus::Solved {
-                    result = Some(polish(&qs.solver.solution.x, &qs.solver.solution.z));
-                }
+                raw = (status == SolverStatus::Solved)
+                    .then(|| (qs.solver.solution.x.clone(), qs.solver.solution.z.clone()));
                 // Back to screening for the next call; the same settings were accepted at
                 // setup, so this cannot be refused.
                 let _ = qs.solver.update_settings(qs.screening.clone());
-            }
-        }
-        if result.is_none() {
-            // Stage 3 (rare): the tuned solver did not converge. A fresh solver with Clarabel's
-            // defaults (equilibration, iterative refinement) on the same problem, then the
-            // polish. Rare: seen once in several thousand random faulty demands (a dead
-            // propeller, two stuck with small capacities), which this solves in 4 iterations.
-            let problem = self.problem(health);
-            let settings = DefaultSettings {
-                verbose: false,
-                max_iter: self.settings.max_iter,
-                ..DefaultSettings::default()
-            };
-            if let Ok(mut fresh) = DefaultSolver::new(
-                &problem.P,
-                &problem.q,
-                &problem.A,
-                &problem.b,
-                &problem.cones,
-                settings,
-            ) {
-                fresh.solve();
-                iterations += fresh.solution.iterations;
-                status = fresh.solution.status;
-                if status == SolverStatus::Solved {
-                    result = Some(polish(&fresh.solution.x, &fresh.solution.z));
+                if let Some((x, z)) = raw {
+                    result = Some(self.polish(call, &x, &z, offset));
                 }
             }
         }
-        let Some((y, _)) = result else {
-            let why = format!("clarabel status {status:?} after {iterations} iterations");
-            let mut out = self.fallback(demand, health, &dead, &capacity, &why);
-            out.2 = iterations;
-            return Ok(out);
+        Ok((result.map(|r| r.0), iterations, status))
+    }
+
+    /// Stage 3: a fresh solver with Clarabel's default settings on the same problem.
+    fn solve_fresh(
+        &self,
+        call: &QpCall,
+        health: &[Health],
+    ) -> (Option<Vec<f64>>, u32, Option<SolverStatus>) {
+        let problem = self.problem(health);
+        let settings = DefaultSettings {
+            verbose: false,
+            max_iter: self.settings.max_iter,
+            ..DefaultSettings::default()
         };
-        let active = upper_active(&kinds, &y, SATURATION_TOL) || floor_active(&self.cuts, &y);
-        Ok((y, AllocStatus::Solved, iterations, active))
+        let Ok(mut fresh) = DefaultSolver::new(
+            &problem.P,
+            &problem.q,
+            &problem.A,
+            &problem.b,
+            &problem.cones,
+            settings,
+        ) else {
+            return (None, 0, None);
+        };
+        fresh.solve();
+        let status = fresh.solution.status;
+        let offset = cone_offset(&structure(health, &call.cuts));
+        let y = (status == SolverStatus::Solved).then(|| {
+            self.polish(call, &fresh.solution.x, &fresh.solution.z, offset)
+                .0
+        });
+        (y, fresh.solution.iterations, Some(status))
+    }
+
+    /// Clarabel's solution (primal `x`, cone duals `z`) polished: its active set solved exactly
+    /// and verified through the KKT conditions, which pins down the directions where the
+    /// objective is nearly flat (only eps penalises them), which an interior-point tolerance
+    /// does not. Returns the forces and whether the polish verified.
+    fn polish(&self, call: &QpCall, x: &[f64], z: &[f64], offset: usize) -> (Vec<f64>, bool) {
+        let n = self.settings.n_propellers;
+        let scale = self.scale;
+        let mut y: Vec<f64> = x.iter().map(|v| v * scale).collect();
+        zero_dead(&mut y, &call.dead);
+        let Some(cache) = self.cache.as_ref() else {
+            return (y, false);
+        };
+        let guess = (POLISH_ACTIVE_TOL, POLISH_ACTIVE_TOL);
+        // Cone duals give the multipliers: stationarity of the scaled problem puts
+        // (z_1, z_2) of cone i equal to the scaled gradient c s grad_i = c s nu_i |y_i|
+        // in norm, so nu_i = |(z_1, z_2)| / (c s |y_i|): Newton starts next to its root.
+        let nu0: Vec<f64> = (0..n)
+            .map(|i| {
+                let base = offset + 3 * i;
+                let norm = y[i].hypot(y[n + i]);
+                if norm > 0.0 {
+                    z[base + 1].hypot(z[base + 2]) / (cache.c * scale * norm)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        match kkt::solve_cut(
+            &cache.p_u,
+            &call.q_u,
+            &call.kinds,
+            &call.cuts,
+            &y,
+            guess,
+            &nu0,
+        ) {
+            Some(p) => (p, true),
+            None => (y, false),
+        }
     }
 
     /// Feasible, direction-preserving fallback: pinv forces, dead propellers zeroed, stuck ones
     /// projected on their half-lines, then all scaled by the largest alpha in (0, 1] that puts
     /// every propeller within its capacity. Without dead or stuck propellers the achieved force
     /// is alpha F (for F in the range of T): the direction of the demand is kept.
-    fn fallback(
-        &self,
-        demand: &[f64],
-        health: &[Health],
-        dead: &[bool],
-        capacity: &[f64],
-        why: &str,
-    ) -> (Vec<f64>, AllocStatus, u32, bool) {
+    fn fallback(&self, demand: &[f64], health: &[Health], call: &QpCall, why: &str) -> QpOutcome {
+        let (dead, capacity) = (&call.dead, &call.capacity);
         let n = self.settings.n_propellers;
         let mut y = self.pinv_forces(demand);
         zero_dead(&mut y, dead);
@@ -658,8 +721,12 @@ impl Allocator {
             }
         }
         y.iter_mut().for_each(|v| *v *= alpha);
-        let status = AllocStatus::Fallback(format!("{why}; pinv scaled by {alpha:.6}"));
-        (y, status, 0, alpha < 1.0)
+        QpOutcome {
+            y,
+            status: AllocStatus::Fallback(format!("{why}; pinv scaled by {alpha:.6}")),
+            iterations: 0,
+            active: alpha < 1.0,
+        }
     }
 
     /// Achieved force, error, finiteness check, memory for the next call.
@@ -667,10 +734,14 @@ impl Allocator {
         &mut self,
         r: Realised,
         demand: &[f64],
-        status: AllocStatus,
-        iterations: u32,
-        active: bool,
+        out: QpOutcome,
     ) -> Result<Allocation, AllocError> {
+        let QpOutcome {
+            status,
+            iterations,
+            active,
+            ..
+        } = out;
         let n = self.settings.n_propellers;
         let achieved: Vec<f64> = (0..self.settings.n_axes)
             .map(|a| {
@@ -731,6 +802,54 @@ const POLISH_ACTIVE_TOL: f64 = 1e-2;
 /// floor's size reversing every call) is negligible, and cutting them would only restrict the
 /// optimum and add solver rebuilds as an estimated offset wanders around zero.
 pub const CUT_MIN_FLOOR: f64 = 1e-3;
+
+/// The forces of one allocation (column order of T), how they were found, the Clarabel
+/// iterations, and whether a thrust limit is active.
+#[derive(Debug)]
+struct QpOutcome {
+    y: Vec<f64>,
+    status: AllocStatus,
+    iterations: u32,
+    active: bool,
+}
+
+impl QpOutcome {
+    fn exact(y: Vec<f64>, active: bool) -> Self {
+        Self {
+            y,
+            status: AllocStatus::Exact,
+            iterations: 0,
+            active,
+        }
+    }
+}
+
+/// What the stages of one `Qp` call share.
+#[derive(Debug)]
+struct QpCall {
+    /// Propellers with no capacity.
+    dead: Vec<bool>,
+    /// Largest actual thrust of each propeller, N.
+    capacity: Vec<f64>,
+    /// The constraint of each propeller.
+    kinds: Vec<Kind>,
+    /// The floor cuts.
+    cuts: Vec<Cut>,
+    /// Unscaled linear term `-(T_a' W F + lambda y_prev)`.
+    q_u: Vec<f64>,
+    /// Some live propeller is stuck (the unconstrained minimiser cannot be feasible).
+    alive_stuck: bool,
+}
+
+/// Polished forces if Clarabel solved, iterations, last status.
+type Solved = (Option<Vec<f64>>, u32, SolverStatus);
+
+/// Whether every floor cut holds at `y`.
+fn cuts_hold(cuts: &[Cut], y: &[f64]) -> bool {
+    let n = y.len() / 2;
+    cuts.iter()
+        .all(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] >= c.floor)
+}
 
 /// Whether some propeller is at (within `tol` of) its upper thrust limit.
 fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {

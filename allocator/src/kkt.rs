@@ -404,7 +404,9 @@ fn dense_solve(a: &mut [f64], b: &mut [f64], s: usize) -> bool {
     true
 }
 
-/// Solve the equality-constrained problem of one active-set guess.
+/// Solve the equality-constrained problem of one active-set guess: the reduced problem in the
+/// free coordinates, with the active disks' secular equations solved by Newton on their
+/// multipliers (started at `nu0`).
 fn solve_active(
     p: &DMatrix<f64>,
     q: &[f64],
@@ -412,12 +414,29 @@ fn solve_active(
     act: &[Act],
     nu0: &[f64],
 ) -> Option<Point> {
-    let n = kinds.len();
-    let Layout { basis, y0, first } = layout(kinds, act);
+    let lay = layout(kinds, act);
+    let (h, g) = reduced(p, q, &lay);
+    // Active disks: (propeller, reduced column of its H coordinate, radius).
+    let disks: Vec<(usize, usize, f64)> = lay
+        .first
+        .iter()
+        .filter_map(|&(i, c)| match (kinds[i], act[i]) {
+            (Kind::Disk { r }, Act::Upper) => Some((i, c, r)),
+            _ => None,
+        })
+        .collect();
+    let nu: Vec<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
+    let (x, nu) = Secular::new(&h, &g, &disks).solve(nu)?;
+    Some(assemble(lay, &x, &disks, &nu, kinds.len()))
+}
+
+/// The reduced Hessian `h = B' P B` (row-major) and gradient `g = B' (P y0 + q)`.
+fn reduced(p: &DMatrix<f64>, q: &[f64], lay: &Layout) -> (Vec<f64>, Vec<f64>) {
+    let (basis, y0) = (&lay.basis, &lay.y0);
+    let nv = y0.len();
     let k = basis.len();
-    // Reduced Hessian h = B' P B and gradient g = B' (P y0 + q).
-    let py0: Vec<f64> = (0..2 * n)
-        .map(|r| q[r] + (0..2 * n).map(|c| p[(r, c)] * y0[c]).sum::<f64>())
+    let py0: Vec<f64> = (0..nv)
+        .map(|r| q[r] + (0..nv).map(|c| p[(r, c)] * y0[c]).sum::<f64>())
         .collect();
     let mut h = vec![0.0; k * k];
     for (a, ca) in basis.iter().enumerate() {
@@ -432,108 +451,17 @@ fn solve_active(
                 .sum();
         }
     }
-    let g: Vec<f64> = basis
+    let g = basis
         .iter()
         .map(|c| c.iter().map(|&(i, v)| v * py0[i]).sum())
         .collect();
-    // Active disks: (propeller, reduced column of its H coordinate, radius).
-    let disks: Vec<(usize, usize, f64)> = first
-        .iter()
-        .filter_map(|&(i, c)| match (kinds[i], act[i]) {
-            (Kind::Disk { r }, Act::Upper) => Some((i, c, r)),
-            _ => None,
-        })
-        .collect();
-    let s = disks.len();
-    let mut nu: Vec<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
-    // A multiplier that Newton pushes below 0 twice in a row is frozen at 0: its disk is then
-    // inactive at the solution (checked below), and Newton continues on the others.
-    let mut frozen = vec![false; s];
-    let mut clamps = vec![0u8; s];
-    let mut x = vec![0.0; k];
-    let mut l = vec![0.0; k * k];
-    // Scratch reused by every Newton step: live disks, their norms and secular residuals, the
-    // right-hand sides E_b x (k x live, row-major) and the Jacobian.
-    let mut live: Vec<usize> = Vec::with_capacity(s);
-    let mut norms = vec![0.0; s];
-    let mut phi: Vec<f64> = Vec::with_capacity(s);
-    let mut e: Vec<f64> = Vec::with_capacity(k * s);
-    let mut jac: Vec<f64> = Vec::with_capacity(s * s);
-    for step in 0..=NEWTON_STEPS {
-        l.copy_from_slice(&h);
-        for (j, &(_, c, _)) in disks.iter().enumerate() {
-            l[c * k + c] += nu[j];
-            l[(c + 1) * k + c + 1] += nu[j];
-        }
-        if !cholesky(&mut l, k) {
-            return None;
-        }
-        for (xi, gi) in x.iter_mut().zip(&g) {
-            *xi = -gi;
-        }
-        cholesky_solve(&l, k, &mut x);
-        live.clear();
-        live.extend((0..s).filter(|&j| !frozen[j]));
-        if live.is_empty() {
-            break;
-        }
-        for (nrm, &(_, c, _)) in norms.iter_mut().zip(&disks) {
-            *nrm = x[c].hypot(x[c + 1]);
-        }
-        if live.iter().any(|&j| norms[j] == 0.0) {
-            return None;
-        }
-        // Secular equations 1/|x_j| - 1/r_j = 0 of the live disks.
-        phi.clear();
-        phi.extend(live.iter().map(|&j| 1.0 / norms[j] - 1.0 / disks[j].2));
-        let converged = live
-            .iter()
-            .zip(&phi)
-            .all(|(&j, &f)| (f * disks[j].2).abs() <= NEWTON_TOL);
-        if converged {
-            break;
-        }
-        if step == NEWTON_STEPS {
-            return None;
-        }
-        // J_ab = d(1/|x_a|)/d nu_b = (1/|x_a|^3) x_a' (M^-1 E_b x)_a over the live disks, with
-        // all M^-1 E_b x from one multi-right-hand-side solve.
-        let sl = live.len();
-        e.clear();
-        e.resize(k * sl, 0.0);
-        for (bi, &jb) in live.iter().enumerate() {
-            let cb = disks[jb].1;
-            e[cb * sl + bi] = x[cb];
-            e[(cb + 1) * sl + bi] = x[cb + 1];
-        }
-        cholesky_solve_many(&l, k, &mut e, sl);
-        jac.clear();
-        for &ja in &live {
-            let ca = disks[ja].1;
-            let cube = norms[ja].powi(3);
-            jac.extend(
-                (0..sl)
-                    .map(|bi| (x[ca] * e[ca * sl + bi] + x[ca + 1] * e[(ca + 1) * sl + bi]) / cube),
-            );
-        }
-        // Newton step: J delta = -phi, solved in place (phi becomes delta).
-        phi.iter_mut().for_each(|v| *v = -*v);
-        if !dense_solve(&mut jac, &mut phi, sl) {
-            return None;
-        }
-        for (&j, dn) in live.iter().zip(&phi) {
-            if nu[j] + dn < 0.0 {
-                nu[j] = 0.0;
-                clamps[j] += 1;
-                frozen[j] = clamps[j] >= 2;
-            } else {
-                nu[j] += dn;
-                clamps[j] = 0;
-            }
-        }
-    }
-    let mut y = y0;
-    for (c, col) in basis.iter().enumerate() {
+    (h, g)
+}
+
+/// `y = B x + y0`, active disks put on their circles exactly, multipliers per propeller.
+fn assemble(lay: Layout, x: &[f64], disks: &[(usize, usize, f64)], nu: &[f64], n: usize) -> Point {
+    let mut y = lay.y0;
+    for (c, col) in lay.basis.iter().enumerate() {
         for &(i, v) in col {
             y[i] += v * x[c];
         }
@@ -551,7 +479,151 @@ fn solve_active(
             y[n + i] *= r / nrm;
         }
     }
-    Some(Point { y, nu: nu_full })
+    Point { y, nu: nu_full }
+}
+
+/// Newton on the secular equations `1/|x_j(nu)| - 1/r_j = 0` of the active disks, where
+/// `x(nu)` solves `(h + sum nu_j E_j) x = -g`, with its scratch reused by every step.
+struct Secular<'a> {
+    h: &'a [f64],
+    g: &'a [f64],
+    disks: &'a [(usize, usize, f64)],
+    k: usize,
+    /// Cholesky factor of the current matrix.
+    l: Vec<f64>,
+    /// The current solution.
+    x: Vec<f64>,
+    /// Disks whose multiplier is not frozen.
+    live: Vec<usize>,
+    /// |x_j| of every disk.
+    norms: Vec<f64>,
+    /// Residuals of the live disks, then the Newton step.
+    phi: Vec<f64>,
+    /// Right-hand sides `E_b x` (k x live, row-major), then `M^-1 E_b x`.
+    e: Vec<f64>,
+    /// The Jacobian over the live disks.
+    jac: Vec<f64>,
+}
+
+impl<'a> Secular<'a> {
+    fn new(h: &'a [f64], g: &'a [f64], disks: &'a [(usize, usize, f64)]) -> Self {
+        let (k, s) = (g.len(), disks.len());
+        Self {
+            h,
+            g,
+            disks,
+            k,
+            l: vec![0.0; k * k],
+            x: vec![0.0; k],
+            live: Vec::with_capacity(s),
+            norms: vec![0.0; s],
+            phi: Vec::with_capacity(s),
+            e: Vec::with_capacity(k * s),
+            jac: Vec::with_capacity(s * s),
+        }
+    }
+
+    /// Solves for the multipliers from `nu`; returns the solution and the multipliers.
+    fn solve(mut self, mut nu: Vec<f64>) -> Option<(Vec<f64>, Vec<f64>)> {
+        let s = self.disks.len();
+        // A multiplier that Newton pushes below 0 twice in a row is frozen at 0: its disk is
+        // then inactive at the solution (checked by the caller), and Newton continues on the
+        // others.
+        let mut frozen = vec![false; s];
+        let mut clamps = vec![0u8; s];
+        for step in 0..=NEWTON_STEPS {
+            if !self.solve_at(&nu) {
+                return None;
+            }
+            self.live.clear();
+            self.live.extend((0..s).filter(|&j| !frozen[j]));
+            if self.live.is_empty() || self.residuals()? {
+                break;
+            }
+            if step == NEWTON_STEPS || !self.newton_step() {
+                return None;
+            }
+            for (&j, dn) in self.live.iter().zip(&self.phi) {
+                if nu[j] + dn < 0.0 {
+                    nu[j] = 0.0;
+                    clamps[j] += 1;
+                    frozen[j] = clamps[j] >= 2;
+                } else {
+                    nu[j] += dn;
+                    clamps[j] = 0;
+                }
+            }
+        }
+        Some((self.x, nu))
+    }
+
+    /// Factors `h + sum nu_j E_j` and solves for x; false unless positive definite.
+    fn solve_at(&mut self, nu: &[f64]) -> bool {
+        let k = self.k;
+        self.l.copy_from_slice(self.h);
+        for (j, &(_, c, _)) in self.disks.iter().enumerate() {
+            self.l[c * k + c] += nu[j];
+            self.l[(c + 1) * k + c + 1] += nu[j];
+        }
+        if !cholesky(&mut self.l, k) {
+            return false;
+        }
+        for (xi, gi) in self.x.iter_mut().zip(self.g) {
+            *xi = -gi;
+        }
+        cholesky_solve(&self.l, k, &mut self.x);
+        true
+    }
+
+    /// The secular residuals of the live disks; whether they all vanish (None if some live
+    /// disk's point is at the origin, where the equation has no solution).
+    fn residuals(&mut self) -> Option<bool> {
+        let x = &self.x;
+        for (nrm, &(_, c, _)) in self.norms.iter_mut().zip(self.disks) {
+            *nrm = x[c].hypot(x[c + 1]);
+        }
+        if self.live.iter().any(|&j| self.norms[j] == 0.0) {
+            return None;
+        }
+        let (norms, disks) = (&self.norms, self.disks);
+        self.phi.clear();
+        self.phi
+            .extend(self.live.iter().map(|&j| 1.0 / norms[j] - 1.0 / disks[j].2));
+        Some(
+            self.live
+                .iter()
+                .zip(&self.phi)
+                .all(|(&j, &f)| (f * disks[j].2).abs() <= NEWTON_TOL),
+        )
+    }
+
+    /// One Newton step: `J delta = -phi` solved in place (phi becomes delta), with
+    /// `J_ab = d(1/|x_a|)/d nu_b = (1/|x_a|^3) x_a' (M^-1 E_b x)_a` over the live disks, all
+    /// `M^-1 E_b x` from one multi-right-hand-side solve. False if J is singular.
+    fn newton_step(&mut self) -> bool {
+        let (k, x, disks) = (self.k, &self.x, self.disks);
+        let sl = self.live.len();
+        self.e.clear();
+        self.e.resize(k * sl, 0.0);
+        for (bi, &jb) in self.live.iter().enumerate() {
+            let cb = disks[jb].1;
+            self.e[cb * sl + bi] = x[cb];
+            self.e[(cb + 1) * sl + bi] = x[cb + 1];
+        }
+        cholesky_solve_many(&self.l, k, &mut self.e, sl);
+        self.jac.clear();
+        for &ja in &self.live {
+            let ca = disks[ja].1;
+            let cube = self.norms[ja].powi(3);
+            let e = &self.e;
+            self.jac
+                .extend((0..sl).map(|bi| {
+                    (x[ca] * e[ca * sl + bi] + x[ca + 1] * e[(ca + 1) * sl + bi]) / cube
+                }));
+        }
+        self.phi.iter_mut().for_each(|v| *v = -*v);
+        dense_solve(&mut self.jac, &mut self.phi, sl)
+    }
 }
 
 /// Verify the KKT conditions at `pt`; otherwise say which constraint to add or release.
