@@ -24,6 +24,7 @@ Usage: paper_scenario.py --fmu target/fmu/AerostatFTC.fmu --out out/
 """
 
 import argparse
+import csv
 import json
 import math
 import pathlib
@@ -41,12 +42,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 N = 4
 IDX = range(1, N + 1)
 
-# Section 4.2.3: thrust offsets (N) and angle offsets (rad) stepping at 50 s and 100 s.
-PAPER_PHASES = [
-    (0.0, [3.0, 1.0, -5.0, -4.0], [0.0, 0.0, 0.0, 0.0]),
-    (50.0, [0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2]),
-    (100.0, [2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1]),
-]
+# Section 4.2.3: thrust offsets (N) and angle offsets (rad) stepping at 50 s and 100 s, from the
+# one copy of the schedule that the Rust code reads too (`control::paper_faults`).
+PAPER_CSV = pathlib.Path(__file__).resolve().parent.parent / "control" / "data" / "paper_faults.csv"
+
+
+def read_phases(path):
+    """[(start time, [df_1..4], [dmu_1..4]), ...] of a phase table."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    pick = lambda r, name: [float(r[f"{name}[{i}]"]) for i in range(1, 5)]  # noqa: E731
+    return [(float(r["time"]), pick(r, "fault.df"), pick(r, "fault.dmu")) for r in rows]
+
+
+PAPER_PHASES = read_phases(PAPER_CSV)
 PAPER_TARGET = (-20.0, -10.0, 30.0, 0.0)
 F_MAX = 20.0  # N, section 2.3; the FMU's default f_max
 

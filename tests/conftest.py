@@ -5,9 +5,14 @@ without them fails (it does not skip), so the harness cannot pass without testin
 """
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
+
+# The study script (examples/paper_scenario.py) holds what the harness shares with the main
+# job: the paper's schedule, read from control/data/paper_faults.csv.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))
 
 
 def _env_path(name: str) -> Path:

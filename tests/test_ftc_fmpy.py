@@ -16,17 +16,15 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 from conftest import _env_path
+from paper_scenario import PAPER_PHASES
 from test_aerostat_fmpy import schedule
 
 TS = 0.01
 TARGET = (-20.0, -10.0, 30.0)  # the paper's P_c, z down
 
-# Section 4.2.3: thrust offsets df (N) and angle offsets dmu (rad), stepping at 50 s and 100 s.
-PAPER_FAULTS = [
-    (0.0, [3.0, 1.0, -5.0, -4.0], [0.0, 0.0, 0.0, 0.0]),
-    (50.0, [0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2]),
-    (100.0, [2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1]),
-]
+# Section 4.2.3: thrust offsets df (N) and angle offsets dmu (rad), stepping at 50 s and 100 s,
+# read from the one copy of the schedule (`control/data/paper_faults.csv`) by the study script.
+PAPER_FAULTS = PAPER_PHASES
 
 
 def fault_values(t):

@@ -1,7 +1,7 @@
 //! The closed loop of Fig. 8: the plant with its faulty actuators and the controller sampled
-//! every `Ts`, and the paper's tracking scenario (section 4.2.3).
+//! every `Ts`.
 
-use plant::{actuate, Actuation, Aerostat, Command, Faults, Params, PropellerFault, State};
+use plant::{actuate, Actuation, Aerostat, Command, Faults, Params, State};
 
 use serde::{Deserialize, Serialize};
 
@@ -14,29 +14,6 @@ use crate::error::ControlError;
 /// minute of computation at the slowest (qp) rate measured here, 100 simulated minutes at the
 /// default Ts; it keeps an absurd step (or a tiny Ts) from hanging the caller.
 pub const MAX_SAMPLES_PER_STEP: f64 = 1e6;
-
-/// The paper's target `P_c(-20, -10, 30, 0)` (section 4.2.3): m, m, m (z down), rad.
-pub const PAPER_TARGET: [f64; 4] = [-20.0, -10.0, 30.0, 0.0];
-
-/// Duration of the paper's scenario, s (Fig. 9-13).
-pub const PAPER_DURATION: f64 = 200.0;
-
-/// The three-phase fault schedule of section 4.2.3: thrust offsets `df` (N) and angle offsets
-/// `dmu` (rad) that step at 50 s and 100 s.
-pub fn paper_faults(t: f64) -> Faults {
-    let (df, dmu) = if t < 50.0 {
-        ([3.0, 1.0, -5.0, -4.0], [0.0; 4])
-    } else if t < 100.0 {
-        ([0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2])
-    } else {
-        ([2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1])
-    };
-    std::array::from_fn(|i| PropellerFault {
-        df: df[i],
-        dmu: dmu[i],
-        ..PropellerFault::default()
-    })
-}
 
 /// What the controller is told of a fault set: its efficiency losses and stuck angles (the
 /// thrust offsets it estimates, the angle offsets it measures).

@@ -12,12 +12,10 @@ mod controller;
 mod error;
 mod observer;
 mod pid;
+pub mod scenario;
 
 pub use allocator::{AllocStatus, Allocation, Mode};
-pub use closed_loop::{
-    known_health, paper_faults, ClosedLoop, ClosedLoopMemory, MAX_SAMPLES_PER_STEP, PAPER_DURATION,
-    PAPER_TARGET,
-};
+pub use closed_loop::{known_health, ClosedLoop, ClosedLoopMemory, MAX_SAMPLES_PER_STEP};
 pub use controller::{
     Compensation, ControlOutput, Controller, ControllerMemory, ControllerSettings, KnownHealth,
     Measurement,
@@ -25,3 +23,4 @@ pub use controller::{
 pub use error::ControlError;
 pub use observer::{Observer, ObserverSettings, ObserverUpdate, DEFAULT_P, DEFAULT_THRESHOLD};
 pub use pid::{body_force, Gains, Pid, YawMode, DEFAULT_YAW_RADIUS};
+pub use scenario::{paper_faults, PAPER_DURATION, PAPER_TARGET};

@@ -588,6 +588,11 @@ macro_rules! scalar_handle {
             pub fn vr(&self) -> u32 {
                 self.vr
             }
+
+            /// Its value reference, as a range.
+            pub fn vrs(&self) -> Range<u32> {
+                self.vr..self.vr + 1
+            }
         }
 
         impl Declare for $name {
@@ -631,6 +636,11 @@ macro_rules! array_handle {
             /// The value reference of element `i` (0-based).
             pub fn vr(&self, i: usize) -> u32 {
                 self.first + i as u32
+            }
+
+            /// The value references of the group.
+            pub fn vrs(&self) -> Range<u32> {
+                self.first..self.first + N as u32
             }
         }
 
@@ -789,6 +799,11 @@ pub struct Fields<S: 'static> {
 }
 
 impl<S: 'static> Fields<S> {
+    /// The value references of the group.
+    pub fn vrs(&self) -> Range<u32> {
+        self.first..self.first + self.fields.len() as u32
+    }
+
     /// The value reference of the field called `name`, if declared.
     pub fn vr_of(&self, name: &str) -> Option<u32> {
         let k = self.fields.iter().position(|f| f.name == name)?;

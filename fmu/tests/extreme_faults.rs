@@ -4,18 +4,13 @@
 //! beyond f_max (df = +30 N and -30 N), for both allocators and every compensation, every step
 //! succeeds, every Real output stays finite and the commands stay within [0, f_max] x (-pi, pi];
 //! an offset the propellers cannot cancel (+30 N: at least 30 N whatever the command, eq 10)
-//! is reported as `saturated`; and a short soak (the `soak` example: seeded fault schedule,
-//! wind, moving setpoints, qp) keeps every output finite, every command within its limits and
-//! the resident set bounded.
+//! is reported as `saturated`. (The soak, a long run under a changing schedule, is
+//! `tools/tests/soak.rs`.)
 
 use std::f64::consts::PI;
 
 use fmi2_export::description::{Causality, VarType};
 use fmi2_export::instance::{Fmi2Status, Instance, LogSink};
-
-#[allow(dead_code)]
-#[path = "../examples/soak.rs"]
-mod soak;
 
 struct Quiet;
 
@@ -138,17 +133,4 @@ fn extreme_faults_keep_the_fmu_closed_loop_finite_and_feasible() {
             }
         }
     }
-}
-
-#[test]
-fn a_short_soak_keeps_outputs_finite_commands_feasible_and_memory_bounded() {
-    // 400 s (about 20 s in a debug build): fault sets at 0, 180 and 360 s, one setpoint change
-    // (at 300 s), memory sampled every 40 s; `soak` itself returns an error on the first
-    // violated check. `cargo xtask soak` runs 24 h in release.
-    let report = soak::soak(400.0, 7, 40.0).unwrap_or_else(|e| panic!("soak: {e}"));
-    soak::print_report(&report);
-    assert_eq!(report.fault_changes, 3);
-    assert_eq!(report.setpoint_changes, 1);
-    assert_eq!(report.rss.len(), 10);
-    assert!(report.max_error.is_finite() && report.rms_settled_error.is_finite());
 }

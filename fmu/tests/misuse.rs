@@ -12,7 +12,6 @@
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
-use fmi2_export::values::Access as _;
 use fmi_sys::fmi2::*;
 use fmu::ffi::*;
 

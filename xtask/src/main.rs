@@ -150,14 +150,14 @@ fn valgrind() -> Result<(), String> {
     valgrind_run(&built)
 }
 
-/// Runs `fmu/examples/valgrind_scenario.rs` (the three FMUs loaded by the `fmi` importer, the
+/// Runs `tools/src/bin/valgrind_scenario.rs` (the three FMUs loaded by the `fmi` importer, the
 /// full paper scenario, 200 s at 0.01 s) under valgrind memcheck; any memory error or definite
 /// leak fails. About 45 s on the 2-core development machine.
 fn valgrind_run(built: &Built) -> Result<(), String> {
     if Command::new("valgrind").arg("--version").output().is_err() {
         return Err("valgrind is not installed (run `bash .ci/deps`)".into());
     }
-    let exe = build_release(&["--example", "valgrind_scenario"], "example")?;
+    let exe = build_release("tools", &["--bin", "valgrind_scenario"], "bin")?;
     let t0 = std::time::Instant::now();
     run(Command::new("valgrind")
         .args([
@@ -200,15 +200,15 @@ fn target_dir() -> Result<PathBuf, String> {
         .ok_or_else(|| "cargo metadata has no target_directory".into())
 }
 
-/// Builds release artifacts of the fmu package, returning the paths of the given kinds
-/// (`cdylib`, `example`) as cargo reports them.
-fn build_release(args: &[&str], kind: &str) -> Result<PathBuf, String> {
+/// Builds release artifacts of `package`, returning the path of the given kind (`cdylib`,
+/// `bin`) as cargo reports it.
+fn build_release(package: &str, args: &[&str], kind: &str) -> Result<PathBuf, String> {
     let mut cmd = cargo();
     cmd.args([
         "build",
         "--release",
         "-p",
-        "fmu",
+        package,
         "--message-format=json-render-diagnostics",
     ])
     .args(args)
@@ -238,7 +238,7 @@ fn build_release(args: &[&str], kind: &str) -> Result<PathBuf, String> {
         if kind == "cdylib" && msg["target"]["name"] != "fmu" {
             continue;
         }
-        let path = if kind == "example" {
+        let path = if kind == "bin" {
             msg["executable"].as_str()
         } else {
             msg["filenames"].as_array().and_then(|f| {
@@ -268,8 +268,8 @@ fn platform_folder() -> Result<&'static str, String> {
 fn fmu() -> Result<Built, String> {
     use std::io::Write as _;
 
-    let library = build_release(&["--lib"], "cdylib")?;
-    let plant_trajectory = build_release(&["--example", "plant_trajectory"], "example")?;
+    let library = build_release("fmu", &["--lib"], "cdylib")?;
+    let plant_trajectory = build_release("tools", &["--bin", "plant_trajectory"], "bin")?;
     let binary =
         std::fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     let fmu_dir = target_dir()?.join("fmu");
@@ -311,31 +311,26 @@ fn fmu() -> Result<Built, String> {
     })
 }
 
+/// `cargo bench -p bench --bench <name>` with `FMU_DIR` set.
+fn bench(name: &str, fmu_dir: Option<&Path>) -> Result<(), String> {
+    let mut cmd = cargo();
+    cmd.args(["bench", "-p", "bench", "--bench", name]);
+    if let Some(dir) = fmu_dir {
+        cmd.env("FMU_DIR", dir);
+    }
+    run(&mut cmd)
+}
+
+/// doStep throughput of `Aerostat.fmu` (Rust importer, fmpy), the plant and controller FMUs
+/// coupled in-process, and `AerostatFTC.fmu` through a native C-ABI master.
 fn bench_fmu() -> Result<(), String> {
     let built = fmu()?;
-    run(cargo()
-        .args([
-            "run",
-            "--release",
-            "-p",
-            "fmu",
-            "--example",
-            "bench_import",
-            "--",
-        ])
-        .arg(built.fmu_dir.join("Aerostat.fmu")))?;
-    run(cargo().args([
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "fmu",
-        "--example",
-        "bench_coupled",
-    ]))?;
+    bench("fmu_import", Some(&built.fmu_dir))?;
+    bench("coupled", None)?;
+    bench("native_master", Some(&built.fmu_dir))?;
     let python = venv_python()?;
     run(Command::new(python)
-        .arg(root().join("tests").join("bench_fmpy.py"))
+        .arg(root().join("bench").join("fmpy_aerostat.py"))
         .arg(built.fmu_dir.join("Aerostat.fmu")))?;
     Ok(())
 }
@@ -343,25 +338,17 @@ fn bench_fmu() -> Result<(), String> {
 /// Real-time factor of the paper's closed-loop scenario: natively (`control::ClosedLoop`) and
 /// through `AerostatFTC.fmu` in fmpy, for each allocator (not a test).
 fn bench_ftc() -> Result<(), String> {
-    run(cargo().args([
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "control",
-        "--example",
-        "bench_scenario",
-    ]))?;
+    bench("closed_loop", None)?;
     let built = fmu()?;
     let python = venv_python()?;
     run(Command::new(python)
-        .arg(root().join("examples").join("bench_ftc_fmpy.py"))
+        .arg(root().join("bench").join("fmpy_ftc.py"))
         .arg(built.fmu_dir.join("AerostatFTC.fmu")))?;
     Ok(())
 }
 
-/// The soak run (`fmu/examples/soak.rs`) in release; extra arguments (simulated seconds, seed)
-/// are passed on.
+/// The soak run (`tools/src/soak.rs`) in release; extra arguments (simulated seconds, seed,
+/// wind factor, stuck and loss probabilities, compensation) are passed on.
 fn soak(extra: &[String]) -> Result<(), String> {
     let mut cmd = cargo();
     cmd.args([
@@ -369,8 +356,8 @@ fn soak(extra: &[String]) -> Result<(), String> {
         "--release",
         "--quiet",
         "-p",
-        "fmu",
-        "--example",
+        "tools",
+        "--bin",
         "soak",
         "--",
     ]);

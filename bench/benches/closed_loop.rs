@@ -3,7 +3,7 @@
 //! RK4 at 1 ms) run natively through `control::ClosedLoop`, for each allocator and
 //! compensation, best of `REPEATS` runs, with the run's final and RMS position error.
 //!
-//! `cargo run --release -p control --example bench_scenario`
+//! `cargo bench -p bench --bench closed_loop` (`cargo xtask bench-ftc`).
 
 use std::time::Instant;
 

@@ -4,7 +4,7 @@
 //! allocator, compensation `force`. Prints the wall time per communication step, split into the
 //! controller's share (set inputs, read outputs, step) and the plant's.
 //!
-//! Usage: `cargo run --release -p fmu --example bench_coupled` (`cargo xtask bench-fmu`).
+//! Usage: `cargo bench -p bench --bench coupled` (`cargo xtask bench-fmu`).
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -59,15 +59,10 @@ fn connect(source: &Instance, sink: &Instance) -> (Vec<u32>, Vec<u32>) {
         .unzip()
 }
 
-/// The paper's thrust and angle offsets (section 4.2.3), stepping at 50 s and 100 s.
+/// The paper's thrust and angle offsets (section 4.2.3; `control::paper_faults`).
 fn faults(t: f64) -> ([f64; 4], [f64; 4]) {
-    if t < 50.0 {
-        ([3.0, 1.0, -5.0, -4.0], [0.0; 4])
-    } else if t < 100.0 {
-        ([0.0, -2.0, -2.0, 3.0], [0.3, 0.0, 0.2, -0.2])
-    } else {
-        ([2.0, 0.0, 0.0, 1.0], [0.1, -0.2, -0.1, -0.1])
-    }
+    let f = control::paper_faults(t);
+    (f.map(|p| p.df), f.map(|p| p.dmu))
 }
 
 struct Run {

@@ -5,7 +5,7 @@
 //! solver over a fresh default-settings Clarabel solve of the same problem, both as the
 //! allocator's whole Clarabel-path call (screening solve plus exact polish) and as Clarabel
 //! alone; then the same ratios as medians over a seeded set of 200 saturated faulty demands.
-//! Run: `cargo bench -p allocator --bench allocate`.
+//! Run: `cargo bench -p bench --bench allocate`.
 
 // `criterion_group!` generates an undocumented public function.
 #![allow(missing_docs)]

@@ -1,7 +1,8 @@
 //! Benchmark (not a test): `fmi2DoStep` throughput of `Aerostat.fmu` through the Rust `fmi`
 //! importer, and the real-time factor of the paper's scenario, 200 s at 0.01 s steps.
 //!
-//! Usage: `bench_import path/to/Aerostat.fmu` (run by `cargo xtask bench-fmu`).
+//! Usage: `cargo bench -p bench --bench fmu_import` with `FMU_DIR` set to the folder of the
+//! built FMUs (run by `cargo xtask bench-fmu`).
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -60,14 +61,17 @@ fn run(path: &str) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let Some(path) = std::env::args().nth(1) else {
-        eprintln!("usage: bench_import path/to/Aerostat.fmu");
+    let Some(dir) = std::env::var_os("FMU_DIR") else {
+        eprintln!(
+            "fmu_import: set FMU_DIR to the folder of the built FMUs (`cargo xtask bench-fmu`)"
+        );
         return ExitCode::FAILURE;
     };
-    match run(&path) {
+    let path = std::path::Path::new(&dir).join("Aerostat.fmu");
+    match run(&path.to_string_lossy()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("bench_import: {e}");
+            eprintln!("fmu_import: {e}");
             ExitCode::FAILURE
         }
     }

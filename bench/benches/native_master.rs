@@ -1,0 +1,318 @@
+//! Benchmark (run on purpose, not a test): the FMU's own cost per `fmi2DoStep`, measured by a
+//! minimal native master that `dlopen`s the FMU's shared library (libloading) and calls the
+//! FMI 2.0 C functions directly: no Python, no importer crate, value references read from the
+//! FMU's own `modelDescription.xml`.
+//!
+//! Scenario: `AerostatFTC`, 20 000 doSteps of 0.01 s toward the paper's target with the paper's
+//! first-phase thrust offsets (3, 1, -5, -4 N) held constant, for `pinv` and for `qp` with
+//! `actuator` compensation (and `qp` with `force`); each step the master reads the position,
+//! the commands and `saturated`, as a master recording a result would. Best of `REPEATS`
+//! runs, each on a fresh instance. Prints microseconds per step and the real-time factor.
+//!
+//! `cargo bench -p bench --bench native_master` with `FMU_DIR` set to the folder of the built
+//! FMUs (`cargo xtask bench-fmu` does both).
+
+use std::collections::HashMap;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use fmi_sys::fmi2::*;
+use libloading::Library;
+
+const STEPS: u32 = 20_000;
+const STEP: f64 = 0.01;
+const REPEATS: usize = 5;
+
+/// The master's logger. `fmi2CallbackLogger` is variadic, which Rust cannot define; this one
+/// takes the FMU's fixed `"%s", message` arguments explicitly (the x86-64 and AArch64 System V
+/// ABIs pass a variadic call's leading arguments like a fixed call's) and is cast to the
+/// variadic type.
+unsafe extern "C" fn logger(
+    _env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: fmi2String,
+) {
+    if status != fmi2Status_fmi2OK && !message.is_null() {
+        // SAFETY: the FMU passes a NUL-terminated message.
+        eprintln!(
+            "FMU: {}",
+            unsafe { CStr::from_ptr(message) }.to_string_lossy()
+        );
+    }
+}
+
+type Fixed = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    fmi2String,
+);
+type Variadic = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
+    // SAFETY: plain calloc.
+    unsafe { libc_calloc(n, size) }
+}
+
+unsafe extern "C" fn free(p: *mut c_void) {
+    // SAFETY: p came from calloc.
+    unsafe { libc_free(p) }
+}
+
+unsafe extern "C" {
+    #[link_name = "calloc"]
+    fn libc_calloc(n: usize, size: usize) -> *mut c_void;
+    #[link_name = "free"]
+    fn libc_free(p: *mut c_void);
+}
+
+/// The FMI functions the master calls.
+struct Api {
+    _lib: Library,
+    instantiate: fmi2InstantiateTYPE,
+    free: fmi2FreeInstanceTYPE,
+    setup: fmi2SetupExperimentTYPE,
+    enter: fmi2EnterInitializationModeTYPE,
+    exit: fmi2ExitInitializationModeTYPE,
+    set_real: fmi2SetRealTYPE,
+    set_integer: fmi2SetIntegerTYPE,
+    get_real: fmi2GetRealTYPE,
+    get_boolean: fmi2GetBooleanTYPE,
+    do_step: fmi2DoStepTYPE,
+}
+
+fn load(path: &Path) -> Result<Api, String> {
+    // SAFETY: loading the FMU's library runs no initialisers of ours; the symbols have the
+    // FMI 2.0 signatures (the FMU checks its own at compile time).
+    unsafe {
+        let lib = Library::new(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        macro_rules! sym {
+            ($name:literal) => {
+                Some(
+                    *lib.get(concat!($name, "\0").as_bytes())
+                        .map_err(|e| format!("{}: {e}", $name))?,
+                )
+            };
+        }
+        Ok(Api {
+            instantiate: sym!("fmi2Instantiate"),
+            free: sym!("fmi2FreeInstance"),
+            setup: sym!("fmi2SetupExperiment"),
+            enter: sym!("fmi2EnterInitializationMode"),
+            exit: sym!("fmi2ExitInitializationMode"),
+            set_real: sym!("fmi2SetReal"),
+            set_integer: sym!("fmi2SetInteger"),
+            get_real: sym!("fmi2GetReal"),
+            get_boolean: sym!("fmi2GetBoolean"),
+            do_step: sym!("fmi2DoStep"),
+            _lib: lib,
+        })
+    }
+}
+
+/// The value references and the GUID of a `modelDescription.xml` (a scan of its attributes,
+/// enough for the project's own files).
+struct Description {
+    guid: String,
+    vrs: HashMap<String, u32>,
+    items: HashMap<String, i32>,
+}
+
+fn attribute<'a>(element: &'a str, name: &str) -> Option<&'a str> {
+    let start = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    let len = element[start..].find('"')?;
+    Some(&element[start..start + len])
+}
+
+fn describe(xml: &str) -> Result<Description, String> {
+    let guid = attribute(xml, "guid").ok_or("no guid")?.to_owned();
+    let mut vrs = HashMap::new();
+    for element in xml.split("<ScalarVariable").skip(1) {
+        let head = &element[..element.find('>').unwrap_or(element.len())];
+        if let (Some(n), Some(v)) = (attribute(head, "name"), attribute(head, "valueReference")) {
+            vrs.insert(n.to_owned(), v.parse().map_err(|_| "bad valueReference")?);
+        }
+    }
+    let mut items = HashMap::new();
+    for element in xml.split("<Item").skip(1) {
+        if let (Some(n), Some(v)) = (attribute(element, "name"), attribute(element, "value")) {
+            items.insert(n.to_owned(), v.parse().map_err(|_| "bad item value")?);
+        }
+    }
+    Ok(Description { guid, vrs, items })
+}
+
+fn check(status: fmi2Status, what: &str) -> Result<(), String> {
+    if status == fmi2Status_fmi2OK {
+        Ok(())
+    } else {
+        Err(format!("{what} returned status {status}"))
+    }
+}
+
+/// One run: microseconds per doStep and the final position.
+fn run(
+    api: &Api,
+    d: &Description,
+    allocator: &str,
+    compensation: &str,
+) -> Result<(f64, [f64; 3]), String> {
+    let vr = |n: &str| d.vrs.get(n).copied().ok_or(format!("no variable `{n}`"));
+    let item = |n: &str| d.items.get(n).copied().ok_or(format!("no item `{n}`"));
+    // SAFETY: see `logger`.
+    let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
+    let callbacks = fmi2CallbackFunctions {
+        logger: Some(variadic),
+        allocateMemory: Some(allocate),
+        freeMemory: Some(free),
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let (name, guid) = (
+        CString::new("bench").unwrap_or_default(),
+        CString::new(d.guid.as_str()).map_err(|e| e.to_string())?,
+    );
+    let resources: *const c_char = c"file:///tmp".as_ptr();
+    let (Some(instantiate), Some(setup), Some(enter), Some(exit)) =
+        (api.instantiate, api.setup, api.enter, api.exit)
+    else {
+        return Err("missing symbol".into());
+    };
+    let (Some(set_real), Some(set_integer), Some(get_real), Some(get_boolean)) =
+        (api.set_real, api.set_integer, api.get_real, api.get_boolean)
+    else {
+        return Err("missing symbol".into());
+    };
+    let (Some(do_step), Some(free_instance)) = (api.do_step, api.free) else {
+        return Err("missing symbol".into());
+    };
+    // SAFETY: the calls follow the FMI 2.0 sequence with valid pointers and lengths.
+    unsafe {
+        let c = instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            resources,
+            &callbacks,
+            0,
+            0,
+        );
+        if c.is_null() {
+            return Err("fmi2Instantiate failed".into());
+        }
+        check(
+            setup(c, 0, 0.0, 0.0, 1, STEPS as f64 * STEP),
+            "fmi2SetupExperiment",
+        )?;
+        check(enter(c), "fmi2EnterInitializationMode")?;
+        let switches = [vr("allocator")?, vr("compensation")?];
+        check(
+            set_integer(
+                c,
+                switches.as_ptr(),
+                2,
+                [item(allocator)?, item(compensation)?].as_ptr(),
+            ),
+            "fmi2SetInteger",
+        )?;
+        check(exit(c), "fmi2ExitInitializationMode")?;
+        // The paper's first-phase thrust offsets, held constant.
+        let df: Vec<u32> = (1..=4)
+            .map(|i| vr(&format!("fault.df[{i}]")))
+            .collect::<Result<_, _>>()?;
+        check(
+            set_real(c, df.as_ptr(), 4, [3.0, 1.0, -5.0, -4.0].as_ptr()),
+            "fmi2SetReal",
+        )?;
+        let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
+        names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
+        names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
+        let outputs: Vec<u32> = names.iter().map(|n| vr(n)).collect::<Result<_, _>>()?;
+        let saturated = [vr("saturated")?];
+        let mut values = vec![0.0; outputs.len()];
+        let mut sat: fmi2Boolean = 0;
+        let t0 = Instant::now();
+        for k in 0..STEPS {
+            let t = f64::from(k) * STEP;
+            check(do_step(c, t, STEP, 1), "fmi2DoStep")?;
+            check(
+                get_real(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()),
+                "fmi2GetReal",
+            )?;
+            check(
+                get_boolean(c, saturated.as_ptr(), 1, &mut sat),
+                "fmi2GetBoolean",
+            )?;
+        }
+        let per_step = t0.elapsed().as_secs_f64() / f64::from(STEPS) * 1e6;
+        free_instance(c);
+        Ok((per_step, [values[0], values[1], values[2]]))
+    }
+}
+
+/// Unzips `<dir>/AerostatFTC.fmu` into a temporary folder: (library, modelDescription.xml).
+fn unpack(dir: &Path) -> Result<(PathBuf, String), String> {
+    let fmu = dir.join("AerostatFTC.fmu");
+    let file = std::fs::File::open(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
+    let out = std::env::temp_dir().join(format!("native-master-{}", std::process::id()));
+    zip.extract(&out).map_err(|e| e.to_string())?;
+    let xml =
+        std::fs::read_to_string(out.join("modelDescription.xml")).map_err(|e| e.to_string())?;
+    let lib = out.join("binaries/linux64/AerostatFTC.so");
+    Ok((lib, xml))
+}
+
+fn main() -> ExitCode {
+    let Some(dir) = std::env::var_os("FMU_DIR") else {
+        eprintln!(
+            "native_master: set FMU_DIR to the folder of the built FMUs (`cargo xtask bench-fmu`)"
+        );
+        return ExitCode::FAILURE;
+    };
+    let outcome = (|| -> Result<(), String> {
+        let (lib, xml) = unpack(Path::new(&dir))?;
+        let d = describe(&xml)?;
+        let api = load(&lib)?;
+        println!("native C-ABI master, AerostatFTC.fmu: {STEPS} doSteps of {STEP} s, paper target, first-phase offsets held; best of {REPEATS}");
+        for (allocator, compensation) in [("pinv", "force"), ("qp", "force"), ("qp", "actuator")] {
+            let mut best = f64::INFINITY;
+            let mut last = [0.0; 3];
+            for _ in 0..REPEATS {
+                let (us, p) = run(&api, &d, allocator, compensation)?;
+                best = best.min(us);
+                last = p;
+            }
+            println!(
+                "  {allocator:>4} + {compensation:<8}: {best:6.2} us per step, real-time factor {:5.0}x (x, y, z at {} s: {:.3}, {:.3}, {:.3})",
+                STEP / (best * 1e-6),
+                f64::from(STEPS) * STEP,
+                last[0],
+                last[1],
+                last[2]
+            );
+        }
+        Ok(())
+    })();
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("native_master: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
