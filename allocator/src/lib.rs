@@ -37,6 +37,7 @@
 #![allow(non_snake_case)]
 
 mod allocator;
+mod attainable;
 mod command;
 mod error;
 mod kkt;
@@ -46,6 +47,11 @@ mod settings;
 use serde::{Deserialize, Serialize};
 
 pub use allocator::{Allocation, Allocator, AllocatorMemory, Status, CUT_MIN_FLOOR};
+pub use attainable::{
+    Attainable, HeadingChoice, HeadingChooser, HeadingError, HeadingOptions, Margin, MarginStatus,
+    BNB_MAX_SOLVES, LOCAL_MAX_AGE, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS, PEAK_BAND,
+    SOLVER_CACHE,
+};
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;
 pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};

@@ -1,0 +1,333 @@
+//! Tracking a margin solution as the demand direction moves: Newton's method on the optimality
+//! conditions with the active set (roles) of a previous solution, then checks that do not
+//! trust the Newton iteration (so a wrong guess costs time, never a wrong answer).
+//!
+//! At a (local) optimum of `max rho` subject to `T y = rho u` and `y_i` in `Y_i`, with normal
+//! `c` (`c . u = 1`) and `g_i = T_i' c`, each propeller's force is stationary for `g_i . y`
+//! on its set (module docs of [`crate::attainable`]). With the roles of a previous solution:
+//! - `Sat`: a free propeller with `g_i != 0`: `y_i = r_i g_i / |g_i|` (full thrust along g_i);
+//! - `Free`: `g_i = 0` (free propeller: 2 equations; stuck: `d . g_i = 0`, 1 equation), its
+//!   force (or stuck thrust) an unknown;
+//! - `End(t)`: a stuck propeller at one end `t` of its segment;
+//! - `Floor`: a floored propeller at its floor, `y_i = l (sin th, -cos th)` with `th` an
+//!   unknown and `g_i` parallel to `y_i` (1 equation; `g_i . y_i <= 0` at a maximum: the floor
+//!   pushes against the demand, which is why the propeller stays as low as it can);
+//!
+//! the unknowns `(c, rho, free forces, floor angles)` solve the square system
+//! `sum_i T_i y_i - rho u = 0`, `c . u = 1` and the role equations. Newton steps use the
+//! minimum-norm solution of the linearised system (SVD): when several free propellers can
+//! trade force (the aerostat's vertical columns are all equal), the split stays where the
+//! previous solution had it, which keeps floored propellers above their floors.
+//!
+//! The caller accepts the result only after checking it like a solve: every force in its set
+//! (and above its floor), `T y = rho u`, the multiplier signs, and the bounds.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::socp::Kind;
+
+/// Role of one propeller in a solution (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Role {
+    Sat,
+    Free,
+    /// Stuck at this thrust (an end of its segment), N.
+    End(f64),
+    /// At its floor (free, floored).
+    Floor,
+    Dead,
+}
+
+/// A solution to start the next call from: roles, forces (N) and normal.
+#[derive(Clone, Debug)]
+pub(crate) struct Warm {
+    pub kinds: Vec<Kind>,
+    pub roles: Vec<Role>,
+    pub y: Vec<[f64; 2]>,
+    pub c: Vec<f64>,
+    pub rho: f64,
+    /// Normal of the last relaxed solve for these kinds: `phi(c_relaxed) / (c_relaxed . u)`
+    /// bounds every later direction too, and stays tight while the direction moves slowly.
+    pub c_relaxed: Vec<f64>,
+    /// Calls tracked since the last certified solution.
+    pub age: u32,
+    /// It descends from a solution proven globally optimal (by its certificate or by the
+    /// branch and bound).
+    pub certified: bool,
+}
+
+/// `|g_i|` below this fraction of `|c| |T_i|` counts as zero when roles are read from a
+/// solution (Clarabel's multipliers are accurate to about its tolerance, 1e-8; a wrong role
+/// only makes the next tracking attempt fail).
+const ROLE_TOL: f64 = 1e-5;
+
+/// A floored force within this fraction of its floor counts as on it, when roles are read.
+const FLOOR_ROLE_TOL: f64 = 1e-5;
+
+/// Newton iterations at most, and the residual (units of max f_max) that ends them.
+const NEWTON_MAX: usize = 8;
+const NEWTON_TOL: f64 = 1e-12;
+
+/// Singular values below this fraction of the largest are treated as zero (minimum-norm step).
+const SVD_EPS: f64 = 1e-10;
+
+/// `g_i = T_i' c` for propeller i.
+pub(crate) fn g_of(t: &DMatrix<f64>, c: &[f64], i: usize) -> [f64; 2] {
+    let n = t.ncols() / 2;
+    [0, 1].map(|p| (0..c.len()).map(|r| t[(r, p * n + i)] * c[r]).sum())
+}
+
+/// Unit direction of a propeller at angle th (eq 3).
+pub(crate) fn angle_dir(th: f64) -> [f64; 2] {
+    [th.sin(), -th.cos()]
+}
+
+/// Roles read from a solution (forces `y`, normal `c`).
+pub(crate) fn roles(
+    t: &DMatrix<f64>,
+    block_norm: &[f64],
+    kinds: &[Kind],
+    y: &[[f64; 2]],
+    c: &[f64],
+) -> Vec<Role> {
+    let cn = c.iter().map(|v| v * v).sum::<f64>().sqrt();
+    kinds
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let g = g_of(t, c, i);
+            let tiny = ROLE_TOL * cn * block_norm[i];
+            let a = y[i][0].hypot(y[i][1]);
+            match *k {
+                Kind::Dead => Role::Dead,
+                Kind::Floored { floor, .. }
+                    if a <= floor * (1.0 + FLOOR_ROLE_TOL)
+                        && g[0] * y[i][0] + g[1] * y[i][1] < 0.0 =>
+                {
+                    Role::Floor
+                }
+                Kind::Disk { .. } | Kind::Floored { .. } => {
+                    if g[0].hypot(g[1]) > tiny {
+                        Role::Sat
+                    } else {
+                        Role::Free
+                    }
+                }
+                Kind::Stuck { mu, lo, r } => {
+                    let gd = g[0] * mu.sin() - g[1] * mu.cos();
+                    if gd > tiny {
+                        Role::End(r)
+                    } else if gd < -tiny {
+                        Role::End(lo)
+                    } else {
+                        Role::Free
+                    }
+                }
+            }
+        })
+        .collect()
+}
+
+/// Newton's method from `warm` for the unit direction `u`; forces in N. Returns the new
+/// solution (not yet checked: the caller checks it like a solve).
+#[allow(clippy::needless_range_loop)] // propeller i indexes roles, kinds, forces and unknowns
+pub(crate) fn track(t: &DMatrix<f64>, scale: f64, warm: &Warm, u: &[f64]) -> Option<Warm> {
+    let (m, n) = (t.nrows(), warm.kinds.len());
+    // Unknowns: c (m), rho / S, then per free propeller its force / S (2) or thrust / S (1),
+    // per floor propeller its angle (1).
+    let mut at = vec![usize::MAX; n];
+    let mut nz = m + 1;
+    for i in 0..n {
+        let width = match (warm.roles[i], warm.kinds[i]) {
+            (Role::Free, Kind::Stuck { .. }) | (Role::Floor, _) => 1,
+            (Role::Free, _) => 2,
+            _ => 0,
+        };
+        if width > 0 {
+            at[i] = nz;
+            nz += width;
+        }
+    }
+    let mut z = DVector::zeros(nz);
+    for r in 0..m {
+        z[r] = warm.c[r];
+    }
+    z[m] = warm.rho / scale;
+    for i in 0..n {
+        let y = warm.y[i];
+        match (warm.roles[i], warm.kinds[i]) {
+            (Role::Free, Kind::Stuck { mu, .. }) => {
+                let d = angle_dir(mu);
+                z[at[i]] = (y[0] * d[0] + y[1] * d[1]) / scale;
+            }
+            (Role::Free, _) => {
+                z[at[i]] = y[0] / scale;
+                z[at[i] + 1] = y[1] / scale;
+            }
+            (Role::Floor, _) => z[at[i]] = y[0].atan2(-y[1]),
+            _ => {}
+        }
+    }
+    let col = |i: usize, p: usize, r: usize| t[(r, p * n + i)];
+    let mut jac = DMatrix::zeros(nz, nz);
+    let mut res = DVector::zeros(nz);
+    for _ in 0..NEWTON_MAX {
+        jac.fill(0.0);
+        res.fill(0.0);
+        let c: Vec<f64> = (0..m).map(|r| z[r]).collect();
+        // Force rows: sum_i T_i x_i - sigma u.
+        for r in 0..m {
+            res[r] = -z[m] * u[r];
+            jac[(r, m)] = -u[r];
+        }
+        let mut row = m + 1;
+        for i in 0..n {
+            let g = g_of(t, &c, i);
+            match (warm.roles[i], warm.kinds[i]) {
+                (Role::Dead, _) => {}
+                (Role::Sat, k) => {
+                    let gn = g[0].hypot(g[1]);
+                    if gn == 0.0 || !gn.is_finite() {
+                        return None;
+                    }
+                    let rr = k.radius() / scale;
+                    let gh = [g[0] / gn, g[1] / gn];
+                    for r in 0..m {
+                        res[r] += rr * (col(i, 0, r) * gh[0] + col(i, 1, r) * gh[1]);
+                    }
+                    // d x_i / d c = (r / |g|) (I - gh gh') T_i'.
+                    let pm = [
+                        [1.0 - gh[0] * gh[0], -gh[0] * gh[1]],
+                        [-gh[1] * gh[0], 1.0 - gh[1] * gh[1]],
+                    ];
+                    for a in 0..m {
+                        let ta = [col(i, 0, a), col(i, 1, a)];
+                        let dx = [
+                            rr / gn * (pm[0][0] * ta[0] + pm[0][1] * ta[1]),
+                            rr / gn * (pm[1][0] * ta[0] + pm[1][1] * ta[1]),
+                        ];
+                        for r in 0..m {
+                            jac[(r, a)] += col(i, 0, r) * dx[0] + col(i, 1, r) * dx[1];
+                        }
+                    }
+                }
+                (Role::End(tt), Kind::Stuck { mu, .. }) => {
+                    let d = angle_dir(mu);
+                    for r in 0..m {
+                        res[r] += tt / scale * (col(i, 0, r) * d[0] + col(i, 1, r) * d[1]);
+                    }
+                }
+                (Role::Free, Kind::Stuck { mu, .. }) => {
+                    let d = angle_dir(mu);
+                    let k = at[i];
+                    for r in 0..m {
+                        let td = col(i, 0, r) * d[0] + col(i, 1, r) * d[1];
+                        res[r] += z[k] * td;
+                        jac[(r, k)] = td;
+                        jac[(row, r)] = td;
+                    }
+                    res[row] = g[0] * d[0] + g[1] * d[1];
+                    row += 1;
+                }
+                (Role::Free, _) => {
+                    let k = at[i];
+                    for p in 0..2 {
+                        for r in 0..m {
+                            res[r] += z[k + p] * col(i, p, r);
+                            jac[(r, k + p)] = col(i, p, r);
+                            jac[(row, r)] = col(i, p, r);
+                        }
+                        res[row] = g[p];
+                        row += 1;
+                    }
+                }
+                (Role::Floor, Kind::Floored { floor, .. }) => {
+                    let k = at[i];
+                    let l = floor / scale;
+                    let (s, cth) = z[k].sin_cos();
+                    let (y, dy) = ([l * s, -l * cth], [l * cth, l * s]);
+                    for r in 0..m {
+                        res[r] += col(i, 0, r) * y[0] + col(i, 1, r) * y[1];
+                        jac[(r, k)] = col(i, 0, r) * dy[0] + col(i, 1, r) * dy[1];
+                    }
+                    // g parallel to y: g x y = g0 y1 - g1 y0 = 0 (scaled by 1 / l).
+                    res[row] = (g[0] * y[1] - g[1] * y[0]) / l;
+                    for r in 0..m {
+                        jac[(row, r)] = (col(i, 0, r) * y[1] - col(i, 1, r) * y[0]) / l;
+                    }
+                    jac[(row, k)] = (g[0] * dy[1] - g[1] * dy[0]) / l;
+                    row += 1;
+                }
+                _ => return None,
+            }
+        }
+        // c . u = 1.
+        res[m] = (0..m).map(|r| z[r] * u[r]).sum::<f64>() - 1.0;
+        for r in 0..m {
+            jac[(m, r)] = u[r];
+        }
+        if res.amax() <= NEWTON_TOL {
+            return Some(unpack(t, warm, &z, &at, scale));
+        }
+        let svd = jac.clone().svd(true, true);
+        let eps = SVD_EPS * svd.singular_values.max();
+        let step = svd.solve(&res, eps).ok()?;
+        z -= step;
+        if !z.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+    }
+    None
+}
+
+/// The forces, normal and scale of the unknown vector `z`.
+fn unpack(t: &DMatrix<f64>, warm: &Warm, z: &DVector<f64>, at: &[usize], scale: f64) -> Warm {
+    let m = t.nrows();
+    let c: Vec<f64> = (0..m).map(|r| z[r]).collect();
+    let y = warm
+        .kinds
+        .iter()
+        .enumerate()
+        .map(|(i, k)| match (warm.roles[i], *k) {
+            (Role::Dead, _) => [0.0, 0.0],
+            (Role::End(tt), Kind::Stuck { mu, .. }) => angle_dir(mu).map(|v| tt * v),
+            (Role::Free, Kind::Stuck { mu, .. }) => angle_dir(mu).map(|v| scale * z[at[i]] * v),
+            (Role::Free, _) => [scale * z[at[i]], scale * z[at[i] + 1]],
+            (Role::Floor, Kind::Floored { floor, .. }) => angle_dir(z[at[i]]).map(|v| floor * v),
+            (_, k) => {
+                // Sat: full thrust along g_i.
+                let g = g_of(t, &c, i);
+                let gn = g[0].hypot(g[1]);
+                [k.radius() * g[0] / gn, k.radius() * g[1] / gn]
+            }
+        })
+        .collect();
+    Warm {
+        kinds: warm.kinds.clone(),
+        roles: warm.roles.clone(),
+        y,
+        c,
+        rho: scale * z[m],
+        c_relaxed: warm.c_relaxed.clone(),
+        age: warm.age,
+        certified: warm.certified,
+    }
+}
+
+/// Whether the multiplier signs of a tracked solution make it a stationary point of the
+/// maximisation (the equations give stationarity; the signs say it is not a minimum along a
+/// constraint): a stuck propeller at its upper end has `g . d >= 0`, at its lower end `<= 0`;
+/// a floored one at its floor `g . y <= 0`. A `Sat` force is along `g` by construction.
+pub(crate) fn signs_ok(t: &DMatrix<f64>, w: &Warm) -> bool {
+    w.kinds.iter().enumerate().all(|(i, k)| {
+        let g = g_of(t, &w.c, i);
+        match (w.roles[i], *k) {
+            (Role::End(tt), Kind::Stuck { mu, lo, r }) => {
+                let gd = g[0] * mu.sin() - g[1] * mu.cos();
+                (tt == r && gd >= 0.0) || (tt == lo && gd <= 0.0)
+            }
+            (Role::Floor, _) => g[0] * w.y[i][0] + g[1] * w.y[i][1] <= 0.0,
+            _ => true,
+        }
+    })
+}
