@@ -670,3 +670,249 @@ fn tracking_agrees_with_fresh_solves() {
     }
     assert!(no_solve >= 150, "only {no_solve} of 200 calls tracked");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The heading choice.
+
+use allocator::{HeadingChoice, HeadingChooser, HeadingError, HeadingOptions};
+
+fn chooser() -> HeadingChooser {
+    let s = Settings::builder(4, 4).build().unwrap();
+    HeadingChooser::new(&paper_t(), &s, HeadingOptions::default()).unwrap()
+}
+
+/// Call until the table is complete (a few hundred calls at most with the defaults: 36 grid
+/// points and 22 evaluations per refined maximum).
+fn settle(c: &mut HeadingChooser, d: [f64; 4], psi: f64, h: &[Health]) -> HeadingChoice {
+    for _ in 0..600 {
+        let r = c.choose(&d, psi, h).unwrap();
+        if r.settled {
+            return r;
+        }
+    }
+    panic!("not settled after 600 calls");
+}
+
+fn deg(x: f64) -> f64 {
+    x.to_radians()
+}
+
+fn assert_angle(got: f64, want: f64, tol: f64) {
+    let e = (got - want + PI).rem_euclid(2.0 * PI) - PI;
+    assert!(
+        e.abs() <= tol,
+        "heading {} deg, want {} deg",
+        got.to_degrees(),
+        want.to_degrees()
+    );
+}
+
+/// Propeller 1 dead and a 30 N drag from the inertial direction 30 degrees. In the body
+/// frame the strongest zero-moment directions are 45 and 225 degrees (the hexagon of
+/// `one_dead_propeller`: its farthest vertices (20, 20) and (-20, -20) give 40 N), so the body
+/// azimuth alpha - psi must be 45 or 225 degrees: headings -15 or 165 degrees, margin 40 / 30.
+/// At heading 0 the body azimuth is 30 degrees, on the hexagon's edge x = 20 sqrt(2):
+/// 20 sqrt(2) / cos(30 deg) = 32.66 N, margin 1.0887. From heading 0 the nearer best heading is
+/// -15 degrees, from 170 degrees it is 165.
+#[test]
+fn heading_with_a_dead_propeller_and_wind() {
+    let mut c = chooser();
+    let mut h = common::healthy();
+    h[0] = dead();
+    let a = deg(30.0);
+    let d = [30.0 * a.cos(), 30.0 * a.sin(), 0.0, 0.0];
+    let first = c.choose(&d, 0.0, &h).unwrap();
+    assert!(!first.settled);
+    assert_eq!(
+        first.psi_best, 0.0,
+        "holds the current heading until settled"
+    );
+    let r = settle(&mut c, d, 0.0, &h);
+    assert_angle(r.psi_best, deg(-15.0), 1e-3);
+    assert!((r.margin_best - 40.0 / 30.0).abs() <= 1e-4, "{r:?}");
+    let at_zero = 20.0 * 2f64.sqrt() / a.cos() / 30.0;
+    assert!((r.current.margin - at_zero).abs() <= 1e-6, "{r:?}");
+    let r = c.choose(&d, deg(170.0), &h).unwrap();
+    assert!(r.settled);
+    assert_angle(r.psi_best, deg(165.0), 1e-3);
+    // At the best heading the current one is kept, exactly.
+    let best = deg(-15.0);
+    let r = c.choose(&d, best, &h).unwrap();
+    assert_eq!(r.psi_best, best);
+    assert!((r.current.margin - 40.0 / 30.0).abs() <= 1e-6);
+}
+
+/// Healthy: the zero-moment set is the square with vertices (+-40 sqrt 2, 0), (0, +-40 sqrt 2)
+/// (two thrusts +20 and two -20), so the best body azimuths are 0, 90, 180, 270 degrees, all
+/// equal (56.57 N). For a demand along inertial x the best headings are 0, 90, 180, -90; from
+/// 17 degrees the nearest is 0, from 100 it is 90, and from 45 (exactly between 0 and 90) the
+/// rule takes the clockwise one, 0.
+#[test]
+fn heading_ties_go_to_the_nearest_then_clockwise() {
+    let mut c = chooser();
+    let h = common::healthy();
+    let d = [20.0, 0.0, 0.0, 0.0];
+    let r = settle(&mut c, d, deg(17.0), &h);
+    assert_angle(r.psi_best, 0.0, 1e-3);
+    assert!(
+        (r.margin_best - 40.0 * 2f64.sqrt() / 20.0).abs() <= 1e-4,
+        "{r:?}"
+    );
+    assert_angle(
+        c.choose(&d, deg(100.0), &h).unwrap().psi_best,
+        deg(90.0),
+        1e-3,
+    );
+    assert_angle(
+        c.choose(&d, deg(-80.0), &h).unwrap().psi_best,
+        deg(-90.0),
+        1e-3,
+    );
+    for _ in 0..3 {
+        assert_angle(c.choose(&d, deg(45.0), &h).unwrap().psi_best, 0.0, 1e-3);
+    }
+}
+
+/// A caller turning toward the chosen heading at a limited rate keeps the same target all the
+/// way (the nearest best heading only gets nearer) and, once there, is told to stay: the
+/// answer never flips, also with a demand that wobbles by 0.5% from sample to sample.
+#[test]
+fn heading_is_stable_while_turning() {
+    let mut c = chooser();
+    let mut h = common::healthy();
+    h[0] = dead();
+    let mut rng = Rng(42);
+    let drag = |rng: &mut Rng| {
+        let k = 1.0 + 0.005 * (2.0 * rng.uniform() - 1.0);
+        let a = deg(30.0);
+        [30.0 * k * a.cos(), 30.0 * k * a.sin(), 0.0, 0.0]
+    };
+    let mut psi = deg(20.0);
+    let first = settle(&mut c, drag(&mut rng), psi, &h);
+    let target = first.psi_best;
+    assert_angle(target, deg(-15.0), 1e-3);
+    for _ in 0..400 {
+        let r = c.choose(&drag(&mut rng), psi, &h).unwrap();
+        let step = (r.psi_best - psi).clamp(-deg(0.25), deg(0.25));
+        if psi != r.psi_best {
+            assert_angle(r.psi_best, target, 1e-9);
+        }
+        psi += step;
+    }
+    assert_eq!(c.choose(&drag(&mut rng), psi, &h).unwrap().psi_best, psi);
+    // The same inputs give the same answer.
+    let d = drag(&mut rng);
+    let a1 = c.choose(&d, deg(3.0), &h).unwrap();
+    let a2 = c.choose(&d, deg(3.0), &h).unwrap();
+    assert_eq!(a1.psi_best, a2.psi_best);
+}
+
+/// A vertical demand does not depend on the heading; a demand attainable at no heading (no
+/// vertical force with every propeller stuck horizontally) gives margin 0 everywhere and keeps
+/// the current heading; a new fault set rebuilds the table.
+#[test]
+fn heading_degenerate_cases() {
+    let mut c = chooser();
+    let h = common::healthy();
+    let r = c.choose(&[0.0, 0.0, 30.0, 0.0], 0.7, &h).unwrap();
+    assert!(r.settled);
+    assert_eq!(r.psi_best, 0.7);
+    assert!((r.margin_best - 80.0 / 30.0).abs() <= 1e-6);
+    let flat = [
+        stuck(PI / 2.0),
+        stuck(-PI / 2.0),
+        stuck(PI / 2.0),
+        stuck(-PI / 2.0),
+    ];
+    let r = settle(&mut c, [1.0, 1.0, 30.0, 0.0], 0.2, &flat);
+    assert_eq!(r.psi_best, 0.2);
+    assert!(r.margin_best.abs() <= 1e-6 && r.current.margin.abs() <= 1e-6);
+    // Fault set change: healthy again, demand along x, the best headings are the square's.
+    let r = settle(&mut c, [20.0, 0.0, 0.0, 0.0], deg(80.0), &h);
+    assert_angle(r.psi_best, deg(90.0), 1e-3);
+}
+
+/// Bad options and inputs are errors naming the field.
+#[test]
+fn heading_bad_input() {
+    let s = Settings::builder(4, 4).build().unwrap();
+    let bad = |o: HeadingOptions| match HeadingChooser::new(&paper_t(), &s, o) {
+        Err(HeadingError::Parameter { field, .. }) => field,
+        other => panic!("{other:?}"),
+    };
+    let d = HeadingOptions::default();
+    assert_eq!(
+        bad(HeadingOptions {
+            grid: 3,
+            ..d.clone()
+        }),
+        "grid"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            refine_steps: 61,
+            ..d.clone()
+        }),
+        "refine_steps"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            tie: 0.0,
+            ..d.clone()
+        }),
+        "tie"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            tie: f64::NAN,
+            ..d.clone()
+        }),
+        "tie"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            evaluations_per_call: 0,
+            ..d.clone()
+        }),
+        "evaluations_per_call"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            shape_tolerance: 0.0,
+            ..d.clone()
+        }),
+        "shape_tolerance"
+    );
+    assert_eq!(
+        bad(HeadingOptions {
+            health_tolerance: 2.0,
+            ..d.clone()
+        }),
+        "health_tolerance"
+    );
+    let one = Settings::builder(1, 1).build().unwrap();
+    assert!(matches!(
+        HeadingChooser::new(&[vec![1.0, 0.0]], &one, d),
+        Err(HeadingError::Parameter {
+            field: "n_axes",
+            ..
+        })
+    ));
+    let mut c = chooser();
+    let h = common::healthy();
+    assert!(matches!(
+        c.choose(&[1.0; 4], f64::NAN, &h),
+        Err(HeadingError::Parameter { field: "psi", .. })
+    ));
+    assert!(matches!(
+        c.choose(&[1.0, f64::NAN, 0.0, 0.0], 0.0, &h),
+        Err(HeadingError::Alloc(AllocError::Demand { axis: 1, .. }))
+    ));
+    assert!(matches!(
+        c.choose(&[1.0; 4], 0.0, &h[..2]),
+        Err(HeadingError::Alloc(AllocError::Length {
+            field: "health",
+            ..
+        }))
+    ));
+}

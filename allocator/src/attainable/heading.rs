@@ -31,7 +31,9 @@
 //! # Rule and ties
 //!
 //! Among the refined maxima and the current heading, the best force wins; everything within
-//! the relative tie tolerance [`HeadingOptions::tie`] of the best counts as best. If the
+//! the relative tie tolerance [`HeadingOptions::tie`] of the best (plus 10
+//! [`MARGIN_TOLERANCE`] max f_max, the certified accuracy, so that margins of 0 everywhere
+//! tie) counts as best. If the
 //! current heading is among them, it is kept (`psi_best = psi`); otherwise the best heading
 //! nearest to the current one is chosen, and between two equally near ones the one reached
 //! by turning clockwise (negative offset). So once the caller reaches the chosen heading it
@@ -40,7 +42,7 @@
 use std::f64::consts::PI;
 
 use super::track::Warm;
-use super::{unit, Attainable, Kind, Margin, MarginStatus, MAX_MARGIN};
+use super::{unit, Attainable, Kind, Margin, MarginStatus, MARGIN_TOLERANCE, MAX_MARGIN};
 use crate::{wrap_angle, AllocError, Health, Settings};
 
 /// Local maxima of the grid below `(1 - PEAK_BAND)` of the best grid value are not refined: a
@@ -278,7 +280,7 @@ impl HeadingChooser {
         // Without a horizontal component the heading does not matter.
         if norm == 0.0 || h <= 1e-12 {
             return Ok(HeadingChoice {
-                psi_best: wrap_angle(psi),
+                psi_best: in_range(psi),
                 margin_best: current.margin,
                 current,
                 settled: true,
@@ -301,7 +303,7 @@ impl HeadingChooser {
                 let (p, m) = self.pick(peaks, alpha, psi, &current, norm);
                 (p, m, settled)
             }
-            None => (wrap_angle(psi), current.margin, false),
+            None => (in_range(psi), current.margin, false),
         };
         Ok(HeadingChoice {
             psi_best,
@@ -326,9 +328,10 @@ impl HeadingChooser {
             _ => current.force,
         };
         let best = peaks.iter().map(|p| p.1).fold(cur, f64::max);
-        let tie = self.options.tie * best.abs().max(1e-12);
+        // Relative, plus the margin's certified accuracy (forces equal within it are equal).
+        let tie = self.options.tie * best.abs() + 10.0 * MARGIN_TOLERANCE * self.att.scale;
         if cur >= best - tie {
-            return (wrap_angle(psi), current.margin);
+            return (in_range(psi), current.margin);
         }
         let mut choice: Option<(f64, f64, f64)> = None; // (offset, heading, force)
         for &(beta, force) in peaks {
@@ -350,7 +353,7 @@ impl HeadingChooser {
         }
         match choice {
             Some((_, heading, force)) => (heading, margin_of_force(force, norm)),
-            None => (wrap_angle(psi), current.margin),
+            None => (in_range(psi), current.margin),
         }
     }
 
@@ -409,7 +412,6 @@ impl HeadingChooser {
                     }
                 }
             }
-            eprintln!("DEBUG new table {shape:?}");
             self.table = Some(Table {
                 kinds: kinds.to_vec(),
                 shape: shape.to_vec(),
@@ -531,6 +533,16 @@ pub(crate) fn rotate(d: &[f64], psi: f64) -> Vec<f64> {
     b[0] = c * d[0] + s * d[1];
     b[1] = -s * d[0] + c * d[1];
     b
+}
+
+/// `psi` wrapped to (-pi, pi], unchanged (to the bit) if it already is: a caller at the best
+/// heading is told exactly its own heading.
+fn in_range(psi: f64) -> f64 {
+    if psi > -PI && psi <= PI {
+        psi
+    } else {
+        wrap_angle(psi)
+    }
 }
 
 /// Body azimuth wrapped to [0, 2 pi).
