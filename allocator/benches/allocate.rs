@@ -330,10 +330,193 @@ criterion_group! {
 
 fn main() {
     benches();
+    attainable_benches();
     Criterion::default().configure_from_args().final_summary();
     // `cargo bench` passes `--bench`; `cargo test --all-targets` runs this binary without it,
     // to check that every case runs once, and then the timed summary is skipped.
     if std::env::args().any(|a| a == "--bench") {
         summary();
+        attainable_summary();
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Attainable set and heading choice (issue 12): `cargo bench -p allocator --bench allocate --
+// attainable`. Criterion measures each case; then (with `--bench`) a summary prints the median
+// per call of each case (1001 samples of 20 calls) and the per-sample figures of a realistic
+// controller sequence.
+
+use allocator::{Attainable, HeadingChooser, HeadingOptions};
+
+fn paper_attainable() -> Attainable {
+    Attainable::new(&paper_t(), &Settings::builder(4, 4).build().unwrap()).unwrap()
+}
+
+/// Propeller 2 stuck at 0.6 rad, propeller 3 with a 4 N thrust offset (a floor), propeller 4
+/// with a 30% loss: every kind of set at once.
+fn mixed_faults() -> Vec<Health> {
+    let mut h = vec![Health::default(); 4];
+    h[1].stuck = Some(0.6);
+    h[2].df = 4.0;
+    h[3].e = 0.3;
+    h
+}
+
+/// A direction of (Fx, Fy, Fz) at zero yaw moment, slowly turning with k.
+fn turning_demand(k: u64) -> [f64; 4] {
+    let th = 0.4 + 1e-3 * k as f64;
+    [30.0 * th.cos(), 30.0 * th.sin(), 3.0, 0.0]
+}
+
+fn attainable_cases() -> Vec<Case> {
+    let mut v: Vec<Case> = Vec::new();
+    let d = turning_demand(0);
+    let h = mixed_faults();
+    v.push((
+        "attainable margin, fresh solver (setup + solve)",
+        Box::new(move || drop(black_box(paper_attainable().margin(&d, &h)))),
+    ));
+    // Two fault sets of the same structure (loss 0.3 and 0.31): the solver is reused but the
+    // previous solution is not tracked (other health), so every call solves.
+    let (mut a, h1) = (paper_attainable(), mixed_faults());
+    let mut h2 = mixed_faults();
+    h2[3].e = 0.31;
+    let mut flip = false;
+    v.push((
+        "attainable margin, reused solver (one solve)",
+        Box::new(move || {
+            flip = !flip;
+            drop(black_box(a.margin(&d, if flip { &h1 } else { &h2 })));
+        }),
+    ));
+    for (name, h) in [
+        (
+            "attainable margin, tracked (healthy)",
+            vec![Health::default(); 4],
+        ),
+        ("attainable margin, tracked (mixed faults)", mixed_faults()),
+    ] {
+        let mut a = paper_attainable();
+        let mut k = 0u64;
+        v.push((
+            name,
+            Box::new(move || {
+                k += 1;
+                drop(black_box(a.margin(&turning_demand(k % 1000), &h)));
+            }),
+        ));
+    }
+    let mut seq = Sequence::new();
+    v.push((
+        "attainable heading choice per sample (realistic sequence)",
+        Box::new(move || {
+            black_box(seq.step());
+        }),
+    ));
+    v
+}
+
+/// A controller's view, one sample per step at 100 Hz: wind drag of 20 to 40 N slowly turning
+/// (0.05 rad/s) with 1% noise, weight minus buoyancy 3 N, the heading following the chosen one
+/// at 0.05 rad/s, and the fault set changing every 60 s (6000 samples) through five sets.
+struct Sequence {
+    chooser: HeadingChooser,
+    k: u64,
+    psi: f64,
+    state: u64,
+    sets: Vec<Vec<Health>>,
+}
+
+impl Sequence {
+    fn new() -> Self {
+        let s = Settings::builder(4, 4).build().unwrap();
+        let chooser = HeadingChooser::new(&paper_t(), &s, HeadingOptions::default()).unwrap();
+        let mut dead = vec![Health::default(); 4];
+        dead[0].e = 1.0;
+        let mut floor = vec![Health::default(); 4];
+        floor[1].df = 3.0;
+        floor[3].df = 5.0;
+        let mut stuck2 = vec![Health::default(); 4];
+        stuck2[0].stuck = Some(2.0);
+        stuck2[2].stuck = Some(-1.0);
+        stuck2[1].df = 4.0;
+        Self {
+            chooser,
+            k: 0,
+            psi: 0.0,
+            state: 0x9E37_79B9_7F4A_7C15,
+            sets: vec![
+                vec![Health::default(); 4],
+                dead,
+                mixed_faults(),
+                floor,
+                stuck2,
+            ],
+        }
+    }
+
+    fn noise(&mut self) -> f64 {
+        self.state ^= self.state << 13;
+        self.state ^= self.state >> 7;
+        self.state ^= self.state << 17;
+        (self.state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+
+    fn step(&mut self) -> f64 {
+        self.k += 1;
+        let t = self.k as f64 * 0.01;
+        let dir = 0.05 * t;
+        let mag = 30.0 + 10.0 * (0.01 * t).sin();
+        let n = 1.0 + 0.02 * self.noise();
+        let d = [mag * n * dir.cos(), mag * n * dir.sin(), 3.0, 0.0];
+        let set = (self.k / 6000) as usize % self.sets.len();
+        let r = self.chooser.choose(&d, self.psi, &self.sets[set]).unwrap();
+        self.psi += (r.psi_best - self.psi).clamp(-5e-4, 5e-4);
+        r.current.margin
+    }
+}
+
+fn attainable_bench(c: &mut Criterion) {
+    for (name, mut f) in attainable_cases() {
+        c.bench_function(name, |b| b.iter(&mut f));
+    }
+}
+
+criterion_group! {
+    name = attainable_benches;
+    config = Criterion::default()
+        .sample_size(30)
+        .warm_up_time(std::time::Duration::from_millis(300))
+        .measurement_time(std::time::Duration::from_secs(1));
+    targets = attainable_bench
+}
+
+/// Medians per call of the attainable cases, then the realistic sequence sample by sample
+/// (60 000 samples: 10 minutes of control at 100 Hz, ten fault-set changes).
+fn attainable_summary() {
+    println!("\nattainable set, median time per call:");
+    for (name, mut f) in attainable_cases() {
+        println!("  {name:58} {:8.2} us", median_us(&mut *f));
+    }
+    let mut seq = Sequence::new();
+    let mut times = Vec::with_capacity(60_000);
+    let solves0 = seq.chooser.attainable().solves();
+    for _ in 0..60_000 {
+        let t0 = Instant::now();
+        black_box(seq.step());
+        times.push(t0.elapsed().as_secs_f64() * 1e6);
+    }
+    let solves = seq.chooser.attainable().solves() - solves0;
+    let mean = times.iter().sum::<f64>() / times.len() as f64;
+    times.sort_by(f64::total_cmp);
+    let q = |p: f64| times[((times.len() - 1) as f64 * p) as usize];
+    println!(
+        "heading choice + current margin, realistic sequence of {} samples: mean {mean:.2} us, \
+         median {:.2} us, p99 {:.1} us, max {:.0} us; {:.3} Clarabel solves per sample",
+        times.len(),
+        q(0.5),
+        q(0.99),
+        q(1.0),
+        solves as f64 / times.len() as f64
+    );
 }

@@ -422,10 +422,15 @@ impl HeadingChooser {
         }
         for _ in 0..self.options.evaluations_per_call {
             let Some(t) = self.table.take() else { return };
+            if t.done.is_some() {
+                self.table = Some(t);
+                return;
+            }
             let (t, more) = self.step(t);
             let finished = t.done.is_some();
             self.table = Some(t);
             if finished {
+                // Just completed: it becomes the answer (kept when the shape moves on).
                 self.settled = self.table.clone();
             }
             if !more {

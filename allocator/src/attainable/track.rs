@@ -68,8 +68,12 @@ const FLOOR_ROLE_TOL: f64 = 1e-5;
 const NEWTON_MAX: usize = 8;
 const NEWTON_TOL: f64 = 1e-12;
 
-/// Singular values below this fraction of the largest are treated as zero (minimum-norm step).
-const SVD_EPS: f64 = 1e-10;
+/// Damping of the Newton step, relative to the largest diagonal entry of `J' J`: the step
+/// solves `(J' J + delta I) step = J' res`, the minimum-norm step up to singular values below
+/// `sqrt(1e-13) = 3e-7` of the largest (a structural null space, like two free propellers
+/// trading vertical force, gets no step). Measured: the SVD it replaces took 70% of a tracked
+/// call (57 000 of 82 000 instructions).
+const DAMPING: f64 = 1e-13;
 
 /// `g_i = T_i' c` for propeller i.
 pub(crate) fn g_of(t: &DMatrix<f64>, c: &[f64], i: usize) -> [f64; 2] {
@@ -171,6 +175,7 @@ pub(crate) fn track(t: &DMatrix<f64>, scale: f64, warm: &Warm, u: &[f64]) -> Opt
     let col = |i: usize, p: usize, r: usize| t[(r, p * n + i)];
     let mut jac = DMatrix::zeros(nz, nz);
     let mut res = DVector::zeros(nz);
+    let mut work = vec![0.0; nz * (nz + 1)];
     for _ in 0..NEWTON_MAX {
         jac.fill(0.0);
         res.fill(0.0);
@@ -269,10 +274,8 @@ pub(crate) fn track(t: &DMatrix<f64>, scale: f64, warm: &Warm, u: &[f64]) -> Opt
         if res.amax() <= NEWTON_TOL {
             return Some(unpack(t, warm, &z, &at, scale));
         }
-        let svd = jac.clone().svd(true, true);
-        let eps = SVD_EPS * svd.singular_values.max();
-        let step = svd.solve(&res, eps).ok()?;
-        z -= step;
+        damped_solve(&jac, &mut res, &mut work)?;
+        z -= &res;
         if !z.iter().all(|v| v.is_finite()) {
             return None;
         }
@@ -330,4 +333,62 @@ pub(crate) fn signs_ok(t: &DMatrix<f64>, w: &Warm) -> bool {
             _ => true,
         }
     })
+}
+
+/// Solve `(J' J + delta I) x = J' r` by Cholesky (see [`DAMPING`]); `r` is overwritten with
+/// x. `work` holds `nz (nz + 1)` entries. `None` if the factorisation breaks down.
+fn damped_solve(j: &DMatrix<f64>, r: &mut DVector<f64>, work: &mut [f64]) -> Option<()> {
+    let n = j.ncols();
+    // a = J' J (lower triangle used), rhs = J' r.
+    let (work, rhs) = work.split_at_mut(n * n);
+    for a in 0..n {
+        for b in 0..=a {
+            work[a * n + b] = (0..n).map(|k| j[(k, a)] * j[(k, b)]).sum();
+        }
+        rhs[a] = (0..n).map(|k| j[(k, a)] * r[k]).sum();
+    }
+    let top = (0..n).map(|a| work[a * n + a]).fold(0.0, f64::max);
+    if !top.is_finite() || top == 0.0 {
+        return None;
+    }
+    let delta = DAMPING * top;
+    for a in 0..n {
+        work[a * n + a] += delta;
+    }
+    // In-place Cholesky: lower triangle of `work` becomes L.
+    for a in 0..n {
+        for b in 0..=a {
+            let mut v = work[a * n + b];
+            for k in 0..b {
+                v -= work[a * n + k] * work[b * n + k];
+            }
+            if a == b {
+                if v <= 0.0 || !v.is_finite() {
+                    return None;
+                }
+                work[a * n + a] = v.sqrt();
+            } else {
+                work[a * n + b] = v / work[b * n + b];
+            }
+        }
+    }
+    // L w = rhs, then L' x = w.
+    for a in 0..n {
+        let mut v = rhs[a];
+        for k in 0..a {
+            v -= work[a * n + k] * rhs[k];
+        }
+        rhs[a] = v / work[a * n + a];
+    }
+    for a in (0..n).rev() {
+        let mut v = rhs[a];
+        for k in a + 1..n {
+            v -= work[k * n + a] * rhs[k];
+        }
+        rhs[a] = v / work[a * n + a];
+    }
+    for a in 0..n {
+        r[a] = rhs[a];
+    }
+    Some(())
 }
