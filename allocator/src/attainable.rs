@@ -64,7 +64,9 @@
 //! propeller at its floor is tracked along its floor circle (a stationary point of the exact,
 //! non-convex problem: the branch and bound proved it global when it ran, and tracking keeps
 //! it while the direction moves); such a result is [`MarginStatus::Local`], with `upper` still
-//! a proven bound, for at most [`LOCAL_MAX_AGE`] calls before a new global search.
+//! a proven bound, for at most [`LOCAL_MAX_AGE`] calls and [`LOCAL_MAX_TURN`] of turn before
+//! a new global search. The tracking state is that of the last call: margins of two demands
+//! in alternation should use two [`Attainable`]s.
 //!
 //! # Limits of the output
 //!
@@ -112,6 +114,13 @@ pub const BNB_MAX_SOLVES: u32 = 80;
 /// (about 30 solves) to 0.03 solves per call.
 pub const LOCAL_MAX_AGE: u32 = 1000;
 
+/// Largest change of the demand direction (distance between unit vectors, about the angle
+/// in rad) over which a floor-binding solution is tracked ([`MarginStatus::Local`]) before the
+/// branch and bound runs again: 0.1 (6 degrees) keeps the tracked stationary point near the
+/// one proven global, where no other local maximum can have overtaken it by much, and at the
+/// heading rule's turn rates (a few degrees per second) costs one search every few seconds.
+pub const LOCAL_MAX_TURN: f64 = 0.1;
+
 /// Number of constraint structures whose solvers an [`Attainable`] keeps.
 pub const SOLVER_CACHE: usize = 4;
 
@@ -144,7 +153,8 @@ pub enum MarginStatus {
     Exact,
     /// A floor binds: `margin` is attained by reachable forces at a stationary point of the
     /// exact problem, tracked from a solution the branch and bound proved global at most
-    /// [`LOCAL_MAX_AGE`] calls ago; `upper` is a proven bound (the relaxation's).
+    /// [`LOCAL_MAX_AGE`] calls and [`LOCAL_MAX_TURN`] ago; `upper` is a proven bound (the
+    /// relaxation's).
     Local,
     /// A floor binds and the branch and bound ran out of solves: `margin` is attained by
     /// reachable forces (0 with no forces if none was found), the true value is at most
@@ -706,7 +716,8 @@ impl<'a> Search<'a> {
 
     /// Keep a solution if it is reachable and better than the best so far.
     fn offer(&mut self, rho: f64, y: &[[f64; 2]], c: &[f64], cuts: &[Cut]) {
-        if self.reachable(y) && rho > self.best_rho() {
+        let finite = rho.is_finite() && y.iter().flatten().all(|v| v.is_finite());
+        if finite && self.reachable(y) && rho > self.best_rho() {
             let dirs = cuts
                 .iter()
                 .zip(y)
@@ -973,6 +984,17 @@ impl<'a> Search<'a> {
             // A convex structure that does not certify: the roles changed; solve instead.
             return None;
         }
+        let turned = w
+            .u_cert
+            .iter()
+            .zip(self.u)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        if !exact && turned > LOCAL_MAX_TURN {
+            // Too far from where the global search ran: run it again.
+            return None;
+        }
         let status = if exact {
             MarginStatus::Exact
         } else if warm.certified {
@@ -988,6 +1010,9 @@ impl<'a> Search<'a> {
         // A certified result restarts the count; a floor-binding one ages.
         next.age = if exact { 0 } else { warm.age + 1 };
         next.certified = exact || warm.certified;
+        if exact {
+            next.u_cert = self.u.to_vec();
+        }
         Some(Force {
             lo: Some(w.rho),
             hi: bound.max(w.rho),
@@ -1025,6 +1050,7 @@ impl<'a> Search<'a> {
                     rho: best.rho,
                     c_relaxed: self.c_relaxed.clone().unwrap_or_else(|| best.c.clone()),
                     age: 0,
+                    u_cert: self.u.to_vec(),
                     // Tracking an unproven solution never claims `Local`.
                     certified: exact,
                 };

@@ -49,8 +49,8 @@ use serde::{Deserialize, Serialize};
 pub use allocator::{Allocation, Allocator, AllocatorMemory, Status, CUT_MIN_FLOOR};
 pub use attainable::{
     Attainable, HeadingChoice, HeadingChooser, HeadingError, HeadingOptions, Margin, MarginStatus,
-    BNB_MAX_SOLVES, LOCAL_MAX_AGE, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS, PEAK_BAND,
-    SOLVER_CACHE,
+    BNB_MAX_SOLVES, LOCAL_MAX_AGE, LOCAL_MAX_TURN, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS,
+    PEAK_BAND, SOLVER_CACHE,
 };
 pub use command::{wrap_angle, Health};
 pub use error::AllocError;

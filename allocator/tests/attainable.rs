@@ -461,6 +461,57 @@ fn binding_floor_by_hand() {
     assert_eq!(m.status, MarginStatus::Unreachable, "{m:?}");
 }
 
+/// Tracking a binding floor (the layout of `binding_floor_by_hand`). Along
+/// u = (sin p, 0, cos p): h_A = s sin p, h_B = s cos p, v_A = -v_B; A needs
+/// h_A^2 + v_A^2 >= 144 and B h_B^2 + v_A^2 <= 400, so (while s sin p <= 12) the best is
+/// v_A^2 = 144 - h_A^2 and s^2 (cos^2 p - sin^2 p) = 256: s = 16 / sqrt(cos 2p). The first
+/// call proves it by branch and bound; the next ones follow A along its floor circle without a
+/// solve (`Local`), until the direction has turned by `LOCAL_MAX_TURN` and the search runs
+/// again.
+#[test]
+fn tracking_a_binding_floor() {
+    let t = vec![
+        vec![1.0, 0.0, 0.0, 0.0],
+        vec![0.0, 0.0, 1.0, 1.0],
+        vec![0.0, 1.0, 0.0, 0.0],
+    ];
+    let s = Settings::builder(3, 2)
+        .f_max(&[20.0, 20.0])
+        .build()
+        .unwrap();
+    let mut a = Attainable::new(&t, &s).unwrap();
+    let h = [
+        Health {
+            df: 12.0,
+            ..Health::default()
+        },
+        Health::default(),
+    ];
+    let (mut local, mut searches) = (0, 0);
+    for k in 0..150 {
+        let p = 0.002 * k as f64;
+        let m = a.margin(&[p.sin(), 0.0, p.cos()], &h).unwrap();
+        let want = 16.0 / (2.0 * p).cos().sqrt();
+        assert!(
+            (m.force - want).abs() <= TOL,
+            "{k}: {} vs {want} ({m:?})",
+            m.force
+        );
+        assert!(m.upper >= m.margin);
+        match m.status {
+            MarginStatus::Local => {
+                assert_eq!(m.solves, 0);
+                local += 1;
+            }
+            MarginStatus::Exact => searches += 1,
+            other => panic!("{k}: {other:?}"),
+        }
+    }
+    // 150 steps of 0.002 rad: 0.3 rad, so a new search about every 0.1 rad.
+    assert!(local >= 140, "{local} tracked");
+    assert!((2..=6).contains(&searches), "{searches} searches");
+}
+
 /// Dense search on the aerostat: propeller 1 dead, propeller 2 stuck (its thrust tau the
 /// only unknown, gridded in 2001 steps over its range), propellers 3 and 4 free, one of them
 /// with a positive offset (a floor), solved exactly on the demand line (`on_line`). The
@@ -915,4 +966,12 @@ fn heading_bad_input() {
             ..
         }))
     ));
+}
+
+/// Both objects can move to another thread (an FMU instance may be driven from any thread).
+#[test]
+fn send() {
+    fn is_send<T: Send>() {}
+    is_send::<Attainable>();
+    is_send::<HeadingChooser>();
 }

@@ -51,6 +51,8 @@ pub(crate) struct Warm {
     pub c_relaxed: Vec<f64>,
     /// Calls tracked since the last certified solution.
     pub age: u32,
+    /// Direction of the last certified solution.
+    pub u_cert: Vec<f64>,
     /// It descends from a solution proven globally optimal (by its certificate or by the
     /// branch and bound).
     pub certified: bool,
@@ -313,6 +315,7 @@ fn unpack(t: &DMatrix<f64>, warm: &Warm, z: &DVector<f64>, at: &[usize], scale: 
         rho: scale * z[m],
         c_relaxed: warm.c_relaxed.clone(),
         age: warm.age,
+        u_cert: warm.u_cert.clone(),
         certified: warm.certified,
     }
 }
