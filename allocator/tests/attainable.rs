@@ -975,3 +975,40 @@ fn send() {
     is_send::<Attainable>();
     is_send::<HeadingChooser>();
 }
+
+/// Random fault sets, each followed through 100 calls of a turning demand with a jump every
+/// 50: the tracked margins never exceed a fresh computation's proven bound, equal it when both
+/// are exact, and every answer is finite with `upper >= margin`.
+#[test]
+fn sequences_agree_with_fresh_solves() {
+    let mut rng = Rng(99);
+    for seq in 0..40 {
+        let health: Vec<Health> = (0..4)
+            .map(|_| {
+                let p = rng.uniform();
+                Health {
+                    e: if p < 0.1 { 1.0 } else { 0.4 * rng.uniform() },
+                    df: 12.0 * rng.uniform() - 4.0,
+                    dmu: 0.0,
+                    stuck: (p > 0.75).then(|| 2.0 * PI * rng.uniform() - PI),
+                }
+            })
+            .collect();
+        let mut a = paper();
+        let mut th = 2.0 * PI * rng.uniform();
+        let z = 10.0 * (rng.uniform() - 0.5);
+        for k in 0..100 {
+            th += if k % 50 == 49 { 1.0 } else { 0.003 };
+            let d = [30.0 * th.cos(), 30.0 * th.sin(), z, 0.0];
+            let m = a.margin(&d, &health).unwrap();
+            assert!(m.margin.is_finite() && m.upper >= m.margin);
+            if k % 10 == 0 {
+                let f = paper().margin(&d, &health).unwrap();
+                assert!(m.margin <= f.upper + 1e-6, "{seq} {k}: {m:?} vs {f:?}");
+                if (m.status, f.status) == (MarginStatus::Exact, MarginStatus::Exact) {
+                    assert!((m.margin - f.margin).abs() <= 1e-6, "{seq} {k}");
+                }
+            }
+        }
+    }
+}
