@@ -508,6 +508,11 @@ fn attainable_summary() {
     }
     let solves = seq.chooser.attainable().solves() - solves0;
     let mean = times.iter().sum::<f64>() / times.len() as f64;
+    // On a shared machine a sample can lose the core for a scheduler slice (4 ms): those are
+    // counted, and the mean is also given without them.
+    let preempted: Vec<f64> = times.iter().cloned().filter(|&t| t > 1000.0).collect();
+    let kept = times.len() - preempted.len();
+    let mean_kept = (times.iter().sum::<f64>() - preempted.iter().sum::<f64>()) / kept as f64;
     times.sort_by(f64::total_cmp);
     let q = |p: f64| times[((times.len() - 1) as f64 * p) as usize];
     println!(
@@ -518,5 +523,13 @@ fn attainable_summary() {
         q(0.99),
         q(1.0),
         solves as f64 / times.len() as f64
+    );
+    println!(
+        "  {} samples over 1 ms (preempted); mean of the others {mean_kept:.2} us; load average \
+         {}",
+        preempted.len(),
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
     );
 }
