@@ -25,8 +25,8 @@
 //! The table is rebuilt only when the fault set changes (beyond
 //! [`HeadingOptions::health_tolerance`]) or the shape moves by more than
 //! [`HeadingOptions::shape_tolerance`]; a change of wind direction or speed at constant
-//! vertical demand ratio costs nothing. With the defaults a table takes 36 + (up to 8 x 21)
-//! evaluations, i.e. about 0.6 to 2 s of 100 Hz samples after a fault.
+//! vertical demand ratio costs nothing. With the defaults a table takes 36 + (up to 8 x 22)
+//! evaluations, i.e. one per call: 80 calls for two maxima, 212 for eight (0.8 to 2.1 s at 100 Hz) after a fault.
 //!
 //! # Rule and ties
 //!
@@ -484,32 +484,36 @@ impl HeadingChooser {
                 .cloned()
         };
         let mut g2 = g;
-        if let Some(slot) = g2.f.iter().position(|f| f.is_none()) {
-            let beta = g2.x[slot];
-            let p = self.evaluate(&t, beta, near(beta, &t).as_ref());
-            g2.f[slot] = Some(p.force);
-            if p.force > g2.best.1 {
-                g2.best = (wrap_beta(beta), p.force);
+        // One evaluation per step: the two interior points first, then per golden step the
+        // bracket shrinks and its new interior point is evaluated.
+        let slot = match g2.f.iter().position(|f| f.is_none()) {
+            Some(slot) => slot,
+            None => {
+                let (f1, f2) = (
+                    g2.f[0].unwrap_or(f64::NEG_INFINITY),
+                    g2.f[1].unwrap_or(f64::NEG_INFINITY),
+                );
+                g2.steps += 1;
+                if f1 >= f2 {
+                    g2.b = g2.x[1];
+                    g2.x[1] = g2.x[0];
+                    g2.f[1] = g2.f[0];
+                    g2.x[0] = g2.b - golden * (g2.b - g2.a);
+                    0
+                } else {
+                    g2.a = g2.x[0];
+                    g2.x[0] = g2.x[1];
+                    g2.f[0] = g2.f[1];
+                    g2.x[1] = g2.a + golden * (g2.b - g2.a);
+                    1
+                }
             }
-        } else {
-            let (f1, f2) = (
-                g2.f[0].unwrap_or(f64::NEG_INFINITY),
-                g2.f[1].unwrap_or(f64::NEG_INFINITY),
-            );
-            if f1 >= f2 {
-                g2.b = g2.x[1];
-                g2.x[1] = g2.x[0];
-                g2.f[1] = g2.f[0];
-                g2.x[0] = g2.b - golden * (g2.b - g2.a);
-                g2.f[0] = None;
-            } else {
-                g2.a = g2.x[0];
-                g2.x[0] = g2.x[1];
-                g2.f[0] = g2.f[1];
-                g2.x[1] = g2.a + golden * (g2.b - g2.a);
-                g2.f[1] = None;
-            }
-            g2.steps += 1;
+        };
+        let beta = g2.x[slot];
+        let p = self.evaluate(&t, beta, near(beta, &t).as_ref());
+        g2.f[slot] = Some(p.force);
+        if p.force > g2.best.1 {
+            g2.best = (wrap_beta(beta), p.force);
         }
         t.peaks[idx] = g2;
         (t, true)
