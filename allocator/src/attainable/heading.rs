@@ -26,7 +26,8 @@
 //! [`HeadingOptions::health_tolerance`]) or the shape moves by more than
 //! [`HeadingOptions::shape_tolerance`]; a change of wind direction or speed at constant
 //! vertical demand ratio costs nothing. With the defaults a table takes 36 + (up to 8 x 22)
-//! evaluations, i.e. one per call: 80 calls for two maxima, 212 for eight (0.8 to 2.1 s at 100 Hz) after a fault.
+//! evaluations, one per call: 80 calls for two maxima, 212 for eight (0.8 to 2.1 s at 100 Hz)
+//! after a fault.
 //!
 //! # Rule and ties
 //!
