@@ -10,6 +10,7 @@
 mod closed_loop;
 mod controller;
 mod error;
+pub mod identification;
 mod observer;
 mod pid;
 
@@ -23,5 +24,6 @@ pub use controller::{
     Measurement,
 };
 pub use error::ControlError;
+pub use identification::{Estimate, IdentificationError, IdentificationSettings, Identifier};
 pub use observer::{Observer, ObserverSettings, ObserverUpdate, DEFAULT_P, DEFAULT_THRESHOLD};
 pub use pid::{body_force, Gains, Pid, YawMode, DEFAULT_YAW_RADIUS};

@@ -1,0 +1,248 @@
+//! Null-space excitation: changing individual thrusts and angles without changing the net
+//! force, so that what hover hides becomes visible (a proposal for the `qp` allocator).
+//!
+//! `T` (eq 4) maps the eight indirect forces `y = [H_1..H_4, V_1..V_4]` onto four axes, so it
+//! has a four-dimensional null space, spanned by the orthonormal [`NULL_SPACE`]: the
+//! horizontal pattern `(1, -1, 1, -1) / 2` (no net force, no yaw moment for any `Rp`) and the
+//! three vertical patterns with zero sum (a Hadamard basis). A perturbation `dy = N alpha`
+//! added to the allocator's forces leaves `T y` unchanged, so the tracking does not see it as
+//! long as the identified faults are right; where they are wrong, it leaks a force of the size
+//! of the error times the perturbation, which is exactly the signal that corrects them.
+//!
+//! Which direction: over a cycle of `alpha(t) = a sin(2 pi t / period) v` the information
+//! `J' R^-1 J` gains `(n / 2) dJ' R^-1 dJ`, where `dJ` is the change of the model's Jacobian
+//! (thrust offsets through the angle change, losses through the thrust and angle changes; the
+//! wind columns do not change). To first order this lowers the prior-normalised posterior
+//! covariance `P~ = D^-1 P D^-1` (`D = diag(prior_std)`) by `trace(P~ dI~ P~) =
+//! |R^-1/2 dJ P D^-1|_F^2`, a quadratic form `v' G v` in the direction: the plan takes the
+//! top eigenvector of `G`. Propellers with (almost) no thrust are left alone (their angle is
+//! undefined and their thrust cannot go below zero), which restricts `v` to the null-space
+//! directions that do not touch them.
+//!
+//! The amplitude is the largest within the user's budget (N per propeller), within half of
+//! each propeller's thrust (so none crosses zero) and within its headroom to `f_max`.
+
+use nalgebra::{DMatrix, SMatrix, SymmetricEigen};
+use serde::{Deserialize, Serialize};
+
+use super::model::{thrust_direction, Theta, DF, E, N_THETA};
+use super::{IdentificationError, IdentificationSettings};
+use plant::N_PROPELLERS;
+
+/// Orthonormal basis of the null space of `T` (eq 4) in the order `[H_1..H_4, V_1..V_4]`.
+pub const NULL_SPACE: [[f64; 8]; 4] = [
+    [0.5, -0.5, 0.5, -0.5, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0, 0.0, 0.5, -0.5, 0.5, -0.5],
+    [0.0, 0.0, 0.0, 0.0, 0.5, 0.5, -0.5, -0.5],
+    [0.0, 0.0, 0.0, 0.0, 0.5, -0.5, -0.5, 0.5],
+];
+
+/// Settings of the excitation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExcitationSettings {
+    /// Largest change of any propeller's force vector, N (the user's budget; 0 turns the
+    /// excitation off).
+    pub budget: f64,
+    /// Period of the sinusoid, s.
+    pub period: f64,
+    /// Propellers with less actual thrust than this are not excited, N.
+    pub min_thrust: f64,
+}
+
+/// Default period, s: 2 s. A force that leaks at 0.5 Hz moves the hull by
+/// `F / (M (2 pi / period)^2)`, 1.2 mm per newton with `M` = 82.8 kg, far inside the position
+/// loop's bandwidth (`sqrt(kp)` = 0.3 rad/s, a 20 s period); and 200 samples per period at
+/// Ts = 0.01 s sample it finely.
+pub const DEFAULT_PERIOD: f64 = 2.0;
+/// Default `min_thrust`, N: 0.5 N; below it an angle change of a 1 N budget would exceed
+/// 2 rad.
+pub const DEFAULT_MIN_THRUST: f64 = 0.5;
+
+impl Default for ExcitationSettings {
+    /// A 1 N budget (5 % of f_max), [`DEFAULT_PERIOD`], [`DEFAULT_MIN_THRUST`].
+    fn default() -> Self {
+        Self {
+            budget: 1.0,
+            period: DEFAULT_PERIOD,
+            min_thrust: DEFAULT_MIN_THRUST,
+        }
+    }
+}
+
+impl ExcitationSettings {
+    /// Refuses a negative or non-finite budget or threshold and a non-positive period.
+    pub fn validate(&self) -> Result<(), IdentificationError> {
+        for (field, value, positive) in [
+            ("excitation.budget", self.budget, false),
+            ("excitation.period", self.period, true),
+            ("excitation.min_thrust", self.min_thrust, false),
+        ] {
+            if !value.is_finite() || value < 0.0 || (positive && value == 0.0) {
+                return Err(IdentificationError::Setting {
+                    field,
+                    value,
+                    reason: if positive {
+                        "must be finite and positive"
+                    } else {
+                        "must be finite and non-negative"
+                    },
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A planned excitation: `dy(t) = amplitude sin(2 pi t / period) shape`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ExcitationPlan {
+    /// The perturbation's shape in `[H_1..H_4, V_1..V_4]`, in the null space of `T`, scaled so
+    /// that the largest propeller change `|(dH_i, dV_i)|` is 1 (all zeros when nothing can be
+    /// excited).
+    pub shape: [f64; 8],
+    /// Peak amplitude, N: the largest change of any propeller's force vector.
+    pub amplitude: f64,
+    /// The first-order decrease of the prior-normalised posterior trace per unit amplitude
+    /// squared and per sample, `v' G v` (0 when the excitation would teach nothing).
+    pub score: f64,
+}
+
+/// The perturbation of the plan at time `t`: `amplitude sin(2 pi t / period) shape`, N.
+pub fn perturbation(plan: &ExcitationPlan, settings: &ExcitationSettings, t: f64) -> [f64; 8] {
+    let s = plan.amplitude * (std::f64::consts::TAU * t / settings.period).sin();
+    std::array::from_fn(|k| s * plan.shape[k])
+}
+
+/// Plans the excitation for the forces the allocator asks of the propellers now, `y[i] =
+/// (H_i, V_i)` (actual forces, N), with the identifier's estimate and covariance.
+pub fn plan(
+    settings: &IdentificationSettings,
+    excitation: &ExcitationSettings,
+    theta: &Theta,
+    covariance: &[[f64; N_THETA]; N_THETA],
+    y: &[[f64; 2]; 4],
+) -> ExcitationPlan {
+    let t = settings.nominal.allocation_matrix();
+    let r = settings.noise_variance();
+    let prior = settings.prior_std();
+    let f_max = settings.nominal.f_max;
+    let thrust: [f64; 4] = std::array::from_fn(|i| y[i][0].hypot(y[i][1]));
+    let excited: [bool; 4] = std::array::from_fn(|i| {
+        thrust[i] > excitation.min_thrust.max(f64::MIN_POSITIVE) && theta.e[i] < 1.0
+    });
+    if excitation.budget <= 0.0 || !excited.iter().any(|&x| x) {
+        return ExcitationPlan::default();
+    }
+
+    // Null-space directions that leave the frozen propellers alone: the null space of the
+    // frozen rows of N (an SVD of at most 8 x 4).
+    let frozen_rows: Vec<usize> = (0..N_PROPELLERS)
+        .filter(|&i| !excited[i])
+        .flat_map(|i| [i, N_PROPELLERS + i])
+        .collect();
+    let basis: Vec<[f64; 8]> = if frozen_rows.is_empty() {
+        NULL_SPACE.to_vec()
+    } else {
+        let c = DMatrix::from_fn(frozen_rows.len(), 4, |r, k| NULL_SPACE[k][frozen_rows[r]]);
+        let ctc = c.transpose() * &c;
+        let eig = SymmetricEigen::new(ctc);
+        (0..4)
+            .filter(|&k| eig.eigenvalues[k].abs() < 1e-12)
+            .map(|k| {
+                let v = eig.eigenvectors.column(k);
+                std::array::from_fn(|row| (0..4).map(|b| NULL_SPACE[b][row] * v[b]).sum())
+            })
+            .collect()
+    };
+    if basis.is_empty() {
+        return ExcitationPlan::default();
+    }
+
+    // A_k = R^-1/2 dJ_k P D^-1 for each basis direction, then G_kl = <A_k, A_l>.
+    let p = SMatrix::<f64, N_THETA, N_THETA>::from_fn(|a, b| covariance[a][b] / prior[b]);
+    let a_mats: Vec<SMatrix<f64, 4, N_THETA>> = basis
+        .iter()
+        .map(|dy| {
+            let mut dj = SMatrix::<f64, 4, N_THETA>::zeros();
+            for i in 0..N_PROPELLERS {
+                if !excited[i] {
+                    continue;
+                }
+                let a = thrust[i];
+                let mu = y[i][0].atan2(-y[i][1]);
+                let (s, c) = mu.sin_cos();
+                let (dh, dv) = (dy[i], dy[N_PROPELLERS + i]);
+                // Along the force (thrust change) and across it (angle change).
+                let da = s * dh - c * dv;
+                let dmu = (c * dh + s * dv) / a;
+                let g = 1.0 - theta.e[i];
+                let b = thrust_direction(&t, i, mu);
+                let db: [f64; 4] =
+                    std::array::from_fn(|row| t[row][i] * c + t[row][N_PROPELLERS + i] * s);
+                for j in 0..4 {
+                    dj[(j, DF + i)] = g * db[j] * dmu;
+                    dj[(j, E + i)] = -(da / g) * b[j] - (a / g) * db[j] * dmu;
+                }
+            }
+            for j in 0..4 {
+                let w = 1.0 / r[j].sqrt();
+                for k in 0..N_THETA {
+                    dj[(j, k)] *= w;
+                }
+            }
+            dj * p
+        })
+        .collect();
+    let n = basis.len();
+    let g = DMatrix::from_fn(n, n, |k, l| a_mats[k].dot(&a_mats[l]));
+    let eig = SymmetricEigen::new(g);
+    let (best, score) =
+        eig.eigenvalues
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |acc, (k, &v)| {
+                    if v > acc.1 {
+                        (k, v)
+                    } else {
+                        acc
+                    }
+                },
+            );
+    if !(score.is_finite() && score > 0.0) {
+        return ExcitationPlan::default();
+    }
+    let v = eig.eigenvectors.column(best);
+    let mut shape: [f64; 8] = std::array::from_fn(|row| (0..n).map(|k| basis[k][row] * v[k]).sum());
+    let largest = (0..N_PROPELLERS)
+        .map(|i| shape[i].hypot(shape[N_PROPELLERS + i]))
+        .fold(0.0, f64::max);
+    if largest <= 0.0 || !largest.is_finite() {
+        return ExcitationPlan::default();
+    }
+    for x in shape.iter_mut() {
+        *x /= largest;
+    }
+    // Amplitude: the budget, half of each excited propeller's thrust, its headroom to f_max.
+    let mut amplitude = excitation.budget;
+    for i in 0..N_PROPELLERS {
+        if !excited[i] {
+            continue;
+        }
+        let mu = y[i][0].atan2(-y[i][1]);
+        let (s, c) = mu.sin_cos();
+        let da = (s * shape[i] - c * shape[N_PROPELLERS + i]).abs();
+        if da > 0.0 {
+            let g = 1.0 - theta.e[i];
+            let command = thrust[i] / g - theta.df[i];
+            let headroom = (g * (f_max - command)).max(0.0);
+            amplitude = amplitude.min(0.5 * thrust[i] / da).min(headroom / da);
+        }
+    }
+    ExcitationPlan {
+        shape,
+        amplitude: amplitude.max(0.0),
+        score: score / (largest * largest),
+    }
+}

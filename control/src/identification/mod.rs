@@ -1,0 +1,1112 @@
+//! Fault identification without being told (the paper's future work, section 5): thrust
+//! offsets, efficiency losses, stuck angles and the wind, from what the controller measures.
+//!
+//! The paper's observer (eq 18-21) explains every acceleration residual as a thrust offset and
+//! is told the efficiency losses and stuck angles. Here the same residual force of eq (14),
+//! `z = M Xdot_r - F_GB - F_I`, is explained by the exact actuator model (eq 10, 12) and the
+//! drag of the airspeed, with `theta = (df_1..4, e_1..4, wind_x, wind_y, wind_z)` unknown:
+//!
+//! `z = F_A(X, psi, wind) + sum_i (1 - e_i) max(f_i + df_i, 0) b_i(mu_i) + noise`
+//!
+//! (`b_i` the column of `T S_f`, eq 16, at the measured angle, [`model`]). Two estimators run
+//! side by side:
+//!
+//! - [`Identifier`]'s parameter filter: an extended Kalman filter on `theta` with random-walk
+//!   parameters, a prior that caps every variance, a one-sided treatment of the thrust kink
+//!   and a change detector that re-opens the propeller parameters after a fault step (see
+//!   `control/README.md`, "Fault identification and observability", for the design, the
+//!   alternatives and the observability analysis);
+//! - a stuck detector on the measured angles ([`stuck`]), which needs no force model.
+//!
+//! [`observability`] gives the Fisher information of a sample and of a window (which
+//! parameters the physics lets one see), [`excitation`] the null-space perturbation that
+//! makes the invisible ones visible without moving the aerostat.
+
+pub mod excitation;
+pub mod model;
+pub mod observability;
+pub mod stuck;
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use crate::controller::Measurement;
+use model::{linearise_gains, Gains, Theta, C, G, G_MIN, N_THETA, WIND};
+use plant::{Command, Params, N_PROPELLERS};
+use stuck::{StuckSettings, StuckTracker};
+
+type Cov = SMatrix<f64, N_THETA, N_THETA>;
+type Vec11 = SVector<f64, N_THETA>;
+
+/// Why the identifier refused a setting, an input or a memory.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum IdentificationError {
+    /// A setting is NaN, infinite or out of range.
+    #[error("identification setting `{field}` = {value} is invalid: {reason}")]
+    Setting {
+        /// The setting's name.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What the value must satisfy.
+        reason: &'static str,
+    },
+    /// A measurement or command is NaN or infinite.
+    #[error("identification input `{field}[{index}]` = {value} is not finite")]
+    Input {
+        /// The input group (`eta`, `nu`, `nu_dot`, `mu`, `f_cmd`, `mu_cmd`).
+        field: &'static str,
+        /// Index within the group, 1-based as in the FMU names.
+        index: usize,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A restored memory holds a value out of range.
+    #[error("identification memory `{field}` = {value} is invalid: {reason}")]
+    Memory {
+        /// The field, with its indices (`covariance[3][5]`, `theta.e[2]`, ...), 1-based.
+        field: String,
+        /// The rejected value.
+        value: f64,
+        /// What the value must satisfy.
+        reason: &'static str,
+    },
+    /// The nominal plant parameters are invalid.
+    #[error("nominal plant parameters: {0}")]
+    Plant(#[from] plant::PlantError),
+}
+
+/// Largest thrust offset the filter will hold, as a multiple of `f_max`: an offset beyond ten
+/// times the largest command is no longer an offset but a broken model, and the bound keeps the
+/// state finite whatever the data.
+pub const DF_LIMIT_FACTOR: f64 = 10.0;
+/// Largest wind component the filter will hold, m/s: 50 m/s is a storm in which no aerostat
+/// of this size flies (the drag at 50 m/s, 0.5 rho Cd A v^2 = 6.8 kN, is 85 times the thrust
+/// of all four propellers).
+pub const WIND_LIMIT: f64 = 50.0;
+
+/// Settings of the [`Identifier`]. Defaults: see each constant; `nominal` the controller's
+/// model, `ts` = 0.01 s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IdentificationSettings {
+    /// The nominal plant model (mass matrix, T, drag, buoyancy, f_max), the controller's.
+    pub nominal: Params,
+    /// Sample period Ts, s.
+    pub ts: f64,
+    /// Assumed standard deviation of the accelerometer noise on each of `udot ... rdot`,
+    /// m/s^2 (rad/s^2 for `rdot`), > 0: the measurement noise of the filter is
+    /// `R = diag(M_j accel_noise)^2`.
+    pub accel_noise: f64,
+    /// Prior standard deviation of each thrust offset, N (prior mean 0); also the cap of its
+    /// posterior standard deviation.
+    pub prior_df: f64,
+    /// Prior standard deviation of each efficiency loss (prior mean 0); also its cap.
+    pub prior_e: f64,
+    /// Prior standard deviation of each horizontal wind component, m/s (prior mean 0); also
+    /// its cap.
+    pub prior_wind: f64,
+    /// Prior standard deviation of the vertical wind, m/s (prior mean 0); also its cap.
+    pub prior_wind_z: f64,
+    /// Random-walk rate of the thrust offsets, N / sqrt(s): how fast they may drift.
+    pub drift_df: f64,
+    /// Random-walk rate of the efficiency losses, 1 / sqrt(s).
+    pub drift_e: f64,
+    /// Random-walk rate of the wind, m/s / sqrt(s).
+    pub drift_wind: f64,
+    /// Memory of the change detector, s (the time constant of its moving average).
+    pub change_window: f64,
+    /// Threshold of the change detector's chi-square statistic (4 degrees of freedom).
+    pub change_threshold: f64,
+    /// When a change is detected every thrust offset's standard deviation is raised to at
+    /// least this, N.
+    pub boost_df: f64,
+    /// When a change is detected every efficiency loss's standard deviation is raised to at
+    /// least this.
+    pub boost_e: f64,
+    /// A propeller predicted off is taken as on when the moving average (memory
+    /// `change_window`) of the force along its direction exceeds this many standard
+    /// deviations of that average.
+    pub escape_sigma: f64,
+    /// A propeller's gain `g = 1 - e` learns only while its predicted linear thrust `g f + c`
+    /// exceeds this margin, N: near the kink a propeller that crosses `f + df = 0` looks to a
+    /// linear fit like a reduced gain.
+    pub kink_margin: f64,
+    /// A propeller learns from a sample (statistically linearised at its kink) only while the
+    /// probability that it is on, `P(g f + c > 0)` under the current covariance, is at least
+    /// this; below, its whole thrust variance counts as noise and it learns only through the
+    /// escape test.
+    pub min_on_probability: f64,
+    /// Time constant of the wind at which the drag is linearised, s: the Jacobian and the
+    /// curvature of the drag in the wind are evaluated at a low-pass of the wind estimate, not
+    /// at the estimate itself (see [`Identifier`]'s update).
+    pub linearisation_window: f64,
+    /// Most Gauss-Newton iterations of each sample's update (1 is the plain extended Kalman
+    /// filter).
+    pub iterations: u32,
+    /// The stuck detector's settings.
+    pub stuck: StuckSettings,
+}
+
+/// Default `accel_noise`, m/s^2: 0.02, the noise level of the noise cases; with
+/// noise-free data it only sets how strongly each sample is weighted against the drift.
+pub const DEFAULT_ACCEL_NOISE: f64 = 0.02;
+/// Default `prior_df`, N: 5 N, the largest offset of the paper's schedule (section 4.2.3) and
+/// of the soak's uniform [-5, 5] draws.
+pub const DEFAULT_PRIOR_DF: f64 = 5.0;
+/// Default `prior_e`: 0.3; losses from 0 (healthy) to about half the thrust (the soak draws
+/// them in [0, 0.5]) lie within two standard deviations of the prior mean 0 (e is also
+/// clamped to [0, 1]).
+pub const DEFAULT_PRIOR_E: f64 = 0.1;
+/// Default `prior_wind`, m/s: 3 m/s, the strongest wind of the soak schedule.
+pub const DEFAULT_PRIOR_WIND: f64 = 3.0;
+/// Default `prior_wind_z`, m/s: 0.5 m/s. Near the ground vertical air motion is a small
+/// fraction of the horizontal wind (the soak's is 0.3 m/s), and a looser prior costs the
+/// vertical force its value: the drag's curvature `2 k_v` = 9.1 N/(m/s)^2 turns a vertical
+/// wind uncertainty `s` into a force uncertainty of about `k_v s^2 sqrt(2)`, 1.6 N at 0.5 m/s
+/// but 58 N at 3 m/s.
+pub const DEFAULT_PRIOR_WIND_Z: f64 = 0.5;
+/// Default `drift_df`, N / sqrt(s): 0.01, so an offset that is seen at every sample settles
+/// with a time constant of about 20 s between changes (the change detector handles steps).
+pub const DEFAULT_DRIFT_DF: f64 = 0.01;
+/// Default `drift_e`, 1 / sqrt(s).
+pub const DEFAULT_DRIFT_E: f64 = 0.001;
+/// Default `drift_wind`, m/s / sqrt(s).
+pub const DEFAULT_DRIFT_WIND: f64 = 0.005;
+/// Default `change_window`, s: half a second, 50 samples at Ts = 0.01 s.
+pub const DEFAULT_CHANGE_WINDOW: f64 = 0.5;
+/// Default `change_threshold`: 40, far in the tail of chi-square(4) (p about 1e-7 per
+/// independent window).
+pub const DEFAULT_CHANGE_THRESHOLD: f64 = 40.0;
+/// Default `boost_df`, N: 3 N.
+pub const DEFAULT_BOOST_DF: f64 = 3.0;
+/// Default `boost_e`: 0.1.
+pub const DEFAULT_BOOST_E: f64 = 0.05;
+/// Default `escape_sigma`: 3 standard deviations (with the defaults, a force of 0.3 N along
+/// the propeller's direction, held for about half a second).
+pub const DEFAULT_ESCAPE_SIGMA: f64 = 3.0;
+/// Default `kink_margin`, N: 1 N, 5 % of f_max.
+pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
+/// Default `min_on_probability`.
+pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.5;
+/// Default `linearisation_window`, s: 5 s, ten times the change detector's memory: slow
+/// enough that the noise a wind estimate picks up from sample to sample does not move the
+/// linearisation, fast enough to follow the wind's convergence in the first seconds.
+pub const DEFAULT_LINEARISATION_WINDOW: f64 = 5.0;
+/// Default `iterations`: 3.
+pub const DEFAULT_ITERATIONS: u32 = 3;
+/// The iterated update stops when no coordinate moves by more than this fraction of its prior
+/// standard deviation.
+const ITERATION_TOL: f64 = 1e-6;
+
+impl Default for IdentificationSettings {
+    fn default() -> Self {
+        Self {
+            nominal: Params::default(),
+            ts: 0.01,
+            accel_noise: DEFAULT_ACCEL_NOISE,
+            prior_df: DEFAULT_PRIOR_DF,
+            prior_e: DEFAULT_PRIOR_E,
+            prior_wind: DEFAULT_PRIOR_WIND,
+            prior_wind_z: DEFAULT_PRIOR_WIND_Z,
+            drift_df: DEFAULT_DRIFT_DF,
+            drift_e: DEFAULT_DRIFT_E,
+            drift_wind: DEFAULT_DRIFT_WIND,
+            change_window: DEFAULT_CHANGE_WINDOW,
+            change_threshold: DEFAULT_CHANGE_THRESHOLD,
+            boost_df: DEFAULT_BOOST_DF,
+            boost_e: DEFAULT_BOOST_E,
+            escape_sigma: DEFAULT_ESCAPE_SIGMA,
+            kink_margin: DEFAULT_KINK_MARGIN,
+            iterations: DEFAULT_ITERATIONS,
+            linearisation_window: DEFAULT_LINEARISATION_WINDOW,
+            min_on_probability: DEFAULT_MIN_ON_PROBABILITY,
+            stuck: StuckSettings::default(),
+        }
+    }
+}
+
+impl IdentificationSettings {
+    /// Checks every setting, naming the first bad one.
+    pub fn validate(&self) -> Result<(), IdentificationError> {
+        self.nominal.validate()?;
+        let positive = [
+            ("Ts", self.ts),
+            ("accel_noise", self.accel_noise),
+            ("prior_df", self.prior_df),
+            ("prior_e", self.prior_e),
+            ("prior_wind", self.prior_wind),
+            ("prior_wind_z", self.prior_wind_z),
+            ("change_window", self.change_window),
+            ("change_threshold", self.change_threshold),
+            ("linearisation_window", self.linearisation_window),
+        ];
+        for (field, value) in positive {
+            if !value.is_finite() || value <= 0.0 {
+                return Err(IdentificationError::Setting {
+                    field,
+                    value,
+                    reason: "must be finite and positive",
+                });
+            }
+        }
+        let non_negative = [
+            ("drift_df", self.drift_df),
+            ("drift_e", self.drift_e),
+            ("drift_wind", self.drift_wind),
+            ("boost_df", self.boost_df),
+            ("boost_e", self.boost_e),
+            ("escape_sigma", self.escape_sigma),
+            ("kink_margin", self.kink_margin),
+        ];
+        for (field, value) in non_negative {
+            if !value.is_finite() || value < 0.0 {
+                return Err(IdentificationError::Setting {
+                    field,
+                    value,
+                    reason: "must be finite and non-negative",
+                });
+            }
+        }
+        if self.change_window < self.ts {
+            return Err(IdentificationError::Setting {
+                field: "change_window",
+                value: self.change_window,
+                reason: "the change detector's memory must be at least one sample period",
+            });
+        }
+        self.stuck.validate()
+    }
+
+    /// The prior standard deviation of each parameter (also the cap of its posterior), in
+    /// the order `df_1..4, e_1..4, wind`; the filter uses the same for `c_i` and `g_i`.
+    pub fn prior_std(&self) -> [f64; N_THETA] {
+        let mut s = [0.0; N_THETA];
+        s[C..C + 4].fill(self.prior_df);
+        s[G..G + 4].fill(self.prior_e);
+        s[WIND..WIND + 2].fill(self.prior_wind);
+        s[WIND + 2] = self.prior_wind_z;
+        s
+    }
+
+    /// The measurement noise variances `R_j = (M_j accel_noise)^2`, N^2 and (N m)^2.
+    pub fn noise_variance(&self) -> [f64; 4] {
+        let mass = self.nominal.mass_diag();
+        std::array::from_fn(|j| (mass[j] * self.accel_noise).powi(2))
+    }
+
+    fn drift_variance(&self) -> [f64; N_THETA] {
+        let mut q = [0.0; N_THETA];
+        q[C..C + 4].fill(self.drift_df.powi(2) * self.ts);
+        q[G..G + 4].fill(self.drift_e.powi(2) * self.ts);
+        q[WIND..WIND + 3].fill(self.drift_wind.powi(2) * self.ts);
+        q
+    }
+
+    /// Bounds of the filter's coordinates ([`Gains`]): `|c| <= 10 f_max`, `g` in [0, 1],
+    /// `|wind| <= 50 m/s`.
+    fn bounds(&self) -> [(f64, f64); N_THETA] {
+        let df = DF_LIMIT_FACTOR * self.nominal.f_max;
+        let mut b = [(0.0, 0.0); N_THETA];
+        b[C..C + 4].fill((-df, df));
+        b[G..G + 4].fill((0.0, 1.0));
+        b[WIND..WIND + 3].fill((-WIND_LIMIT, WIND_LIMIT));
+        b
+    }
+}
+
+/// Per-group confidence of an [`Estimate`]: posterior standard deviations, each capped at its
+/// prior (so an unobservable quantity reports its prior standard deviation, never NaN or
+/// infinity), and the stuck detector's evidence.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Confidence {
+    /// Standard deviation of each thrust offset estimate, N, in `[0, prior_df]`.
+    pub df_std: [f64; 4],
+    /// Standard deviation of each efficiency-loss estimate, in `[0, prior_e]`.
+    pub e_std: [f64; 4],
+    /// Standard deviation of each wind component, m/s, in `[0, prior_wind]`.
+    pub wind_std: [f64; 3],
+    /// Commanded travel, rad, that the measured angle has not followed since it last moved:
+    /// 0 for a servo seen moving, at least `stuck.travel` while flagged.
+    pub stuck_evidence: [f64; 4],
+}
+
+/// What the identifier reports after a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Thrust offsets `df_hat_i`, N (the meaning of the controller's `d_hat`).
+    pub df_hat: [f64; 4],
+    /// Efficiency losses `e_hat_i` in [0, 1].
+    pub e_hat: [f64; 4],
+    /// Whether each propeller's angle is flagged stuck.
+    pub stuck_hat: [bool; 4],
+    /// The stuck angle of a flagged propeller, rad: its measured angle (the last measured
+    /// angle for a propeller that is not flagged, so the output is always defined).
+    pub mu_stuck_hat: [f64; 4],
+    /// The wind, inertial frame (z down), m/s.
+    pub wind_hat: [f64; 3],
+    /// The predicted actual thrust `(1 - e_hat) max(f + df_hat, 0)` of the command held during
+    /// the last period, N.
+    pub thrust_hat: [f64; 4],
+    /// Confidence of each group.
+    pub confidence: Confidence,
+    /// Whether the change detector fired at this sample (the propeller parameters were
+    /// re-opened).
+    pub change: bool,
+    /// The normalised innovation squared `nu' S^-1 nu` of this sample (chi-square with 4
+    /// degrees of freedom, mean 4, when the filter is consistent): a check of the filter, 0
+    /// when the sample was not used.
+    pub nis: f64,
+}
+
+/// Everything an [`Identifier`] remembers between samples, to save and restore it (FMU
+/// states); [`IdentificationMemory::validate`] refuses what no run can produce.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IdentificationMemory {
+    /// The parameter estimate in the filter's coordinates: offset forces `c_i = (1 - e_i)
+    /// df_i`, gains `g_i = 1 - e_i`, wind.
+    pub gains: Gains,
+    /// Its covariance, row-major, order `c_1..4, g_1..4, wind_x, wind_y, wind_z`.
+    pub covariance: [[f64; N_THETA]; N_THETA],
+    /// The change detector's moving average of whitened innovations.
+    pub change_average: [f64; 4],
+    /// Per propeller, the moving average of the unexplained force along its direction while it
+    /// is predicted off, N (the escape test).
+    pub escape_average: [f64; 4],
+    /// The wind at which the drag is linearised (a low-pass of the estimate), m/s.
+    pub wind_linearisation: [f64; 3],
+    /// Changes detected so far.
+    pub changes: u64,
+    /// The stuck detector of each propeller.
+    pub stuck: [StuckTracker; 4],
+    /// The measured angles of the last update (`None` before the first).
+    pub last_mu: Option<[f64; 4]>,
+    /// The angle command that was held before the last update's (`None` before the first).
+    pub last_mu_command: Option<[f64; 4]>,
+    /// Updates taken.
+    pub samples: u64,
+}
+
+/// Relative tolerance of the symmetry and positive-semi-definiteness checks of a restored
+/// covariance: far above the rounding of the filter's own updates (it symmetrises every
+/// sample, leaving asymmetries of order 1e-16 of the largest entry) and far below any real
+/// asymmetry.
+const MEMORY_TOL: f64 = 1e-9;
+
+impl IdentificationMemory {
+    /// The memory of a fresh identifier: the prior (healthy propellers, `c = 0`, `g = 1`, no
+    /// wind; covariance `diag(prior_std)^2`).
+    pub fn prior(settings: &IdentificationSettings) -> Self {
+        let s = settings.prior_std();
+        let mut covariance = [[0.0; N_THETA]; N_THETA];
+        for k in 0..N_THETA {
+            covariance[k][k] = s[k] * s[k];
+        }
+        Self {
+            gains: Gains {
+                g: [1.0; 4],
+                ..Gains::default()
+            },
+            covariance,
+            change_average: [0.0; 4],
+            escape_average: [0.0; 4],
+            wind_linearisation: [0.0; 3],
+            changes: 0,
+            stuck: [StuckTracker::default(); 4],
+            last_mu: None,
+            last_mu_command: None,
+            samples: 0,
+        }
+    }
+
+    /// Refuses a memory with a non-finite number, an estimate outside its bounds (`g = 1 - e`
+    /// in [0, 1], `|c| <= 10 f_max`, `|wind| <= 50 m/s`), a covariance that is not symmetric,
+    /// not positive semi-definite or above the prior cap, an angle outside (-pi, pi] or a
+    /// negative evidence; the error names the field (1-based indices).
+    pub fn validate(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
+        let bad = |field: String, value: f64, reason: &'static str| {
+            Err(IdentificationError::Memory {
+                field,
+                value,
+                reason,
+            })
+        };
+        let x = self.gains.to_array();
+        let bounds = settings.bounds();
+        for k in 0..N_THETA {
+            let name = GAIN_NAMES[k];
+            if !x[k].is_finite() {
+                return bad(format!("gains.{name}"), x[k], "must be finite");
+            }
+            if x[k] < bounds[k].0 || x[k] > bounds[k].1 {
+                return bad(
+                    format!("gains.{name}"),
+                    x[k],
+                    "outside its range (g = 1 - e in [0, 1], |c| <= 10 f_max, |wind| <= 50 m/s)",
+                );
+            }
+        }
+        let p = &self.covariance;
+        let prior = settings.prior_std();
+        let mut scale: f64 = 0.0;
+        for (r, row) in p.iter().enumerate() {
+            for (c, &x) in row.iter().enumerate() {
+                if !x.is_finite() {
+                    return bad(
+                        format!("covariance[{}][{}]", r + 1, c + 1),
+                        x,
+                        "must be finite",
+                    );
+                }
+                scale = scale.max(x.abs());
+            }
+        }
+        for k in 0..N_THETA {
+            let d = p[k][k];
+            if d < 0.0 {
+                return bad(
+                    format!("covariance[{}][{}]", k + 1, k + 1),
+                    d,
+                    "a variance must be non-negative",
+                );
+            }
+            if d > prior[k] * prior[k] * (1.0 + MEMORY_TOL) {
+                return bad(
+                    format!("covariance[{}][{}]", k + 1, k + 1),
+                    d,
+                    "a variance may not exceed its prior (prior_std^2)",
+                );
+            }
+        }
+        for r in 0..N_THETA {
+            for c in 0..r {
+                if (p[r][c] - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE) {
+                    return bad(
+                        format!("covariance[{}][{}]", r + 1, c + 1),
+                        p[r][c],
+                        "the covariance must be symmetric",
+                    );
+                }
+            }
+        }
+        let m = Cov::from_fn(|r, c| p[r][c]);
+        let eig = nalgebra::SymmetricEigen::new(m);
+        let min = eig.eigenvalues.min();
+        if min < -MEMORY_TOL * scale {
+            return bad(
+                "covariance".to_string(),
+                min,
+                "the covariance must be positive semi-definite (this is its smallest eigenvalue)",
+            );
+        }
+        for (j, &x) in self.change_average.iter().enumerate() {
+            if !x.is_finite() {
+                return bad(format!("change_average[{}]", j + 1), x, "must be finite");
+            }
+        }
+        for (i, &x) in self.escape_average.iter().enumerate() {
+            if !x.is_finite() {
+                return bad(format!("escape_average[{}]", i + 1), x, "must be finite");
+            }
+        }
+        for (k, &x) in self.wind_linearisation.iter().enumerate() {
+            if !x.is_finite() || x.abs() > WIND_LIMIT {
+                return bad(
+                    format!("wind_linearisation[{}]", k + 1),
+                    x,
+                    "must be finite and within 50 m/s",
+                );
+            }
+        }
+        for (i, t) in self.stuck.iter().enumerate() {
+            if !t.angle.is_finite()
+                || t.angle <= -std::f64::consts::PI
+                || t.angle > std::f64::consts::PI
+            {
+                return bad(
+                    format!("stuck[{}].angle", i + 1),
+                    t.angle,
+                    "must be a finite angle in (-pi, pi]",
+                );
+            }
+            if !t.unfollowed.is_finite() || t.unfollowed < 0.0 {
+                return bad(
+                    format!("stuck[{}].unfollowed", i + 1),
+                    t.unfollowed,
+                    "must be finite and non-negative",
+                );
+            }
+        }
+        for (name, angles) in [
+            ("last_mu", &self.last_mu),
+            ("last_mu_command", &self.last_mu_command),
+        ] {
+            if let Some(a) = angles {
+                for (i, &x) in a.iter().enumerate() {
+                    if !x.is_finite() {
+                        return bad(format!("{name}[{}]", i + 1), x, "must be finite");
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The names of the filter's coordinates, 1-based, for errors.
+const GAIN_NAMES: [&str; N_THETA] = [
+    "c[1]", "c[2]", "c[3]", "c[4]", "g[1]", "g[2]", "g[3]", "g[4]", "wind_x", "wind_y", "wind_z",
+];
+
+/// The fault identifier: the parameter filter and the stuck detector with their states.
+#[derive(Clone, Debug)]
+pub struct Identifier {
+    settings: IdentificationSettings,
+    x: Vec11,
+    p: Cov,
+    change_average: [f64; 4],
+    escape_average: [f64; 4],
+    wind_linearisation: [f64; 3],
+    changes: u64,
+    stuck: [StuckTracker; 4],
+    last_mu: Option<[f64; 4]>,
+    last_mu_command: Option<[f64; 4]>,
+    samples: u64,
+    last_thrust: [f64; 4],
+    last_change: bool,
+    last_nis: f64,
+}
+
+fn check_finite(field: &'static str, values: &[f64]) -> Result<(), IdentificationError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(IdentificationError::Input {
+            field,
+            index: i + 1,
+            value: values[i],
+        }),
+        None => Ok(()),
+    }
+}
+
+impl Identifier {
+    /// An identifier at its prior; refuses invalid settings.
+    pub fn new(settings: IdentificationSettings) -> Result<Self, IdentificationError> {
+        settings.validate()?;
+        let memory = IdentificationMemory::prior(&settings);
+        let mut id = Self {
+            settings,
+            x: Vec11::zeros(),
+            p: Cov::zeros(),
+            change_average: [0.0; 4],
+            escape_average: [0.0; 4],
+            wind_linearisation: [0.0; 3],
+            changes: 0,
+            stuck: [StuckTracker::default(); 4],
+            last_mu: None,
+            last_mu_command: None,
+            samples: 0,
+            last_thrust: [0.0; 4],
+            last_change: false,
+            last_nis: 0.0,
+        };
+        id.load(&memory);
+        Ok(id)
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &IdentificationSettings {
+        &self.settings
+    }
+
+    /// The parameter estimate.
+    pub fn theta(&self) -> Theta {
+        self.gains().theta()
+    }
+
+    /// The parameter estimate in the filter's coordinates.
+    pub fn gains(&self) -> Gains {
+        Gains::from_array(&self.x.into())
+    }
+
+    /// The parameter covariance, row-major.
+    pub fn covariance(&self) -> [[f64; N_THETA]; N_THETA] {
+        std::array::from_fn(|r| std::array::from_fn(|c| self.p[(r, c)]))
+    }
+
+    /// Back to the prior.
+    pub fn reset(&mut self) {
+        let memory = IdentificationMemory::prior(&self.settings);
+        self.load(&memory);
+        self.last_thrust = [0.0; 4];
+        self.last_change = false;
+    }
+
+    /// What the identifier remembers.
+    pub fn memory(&self) -> IdentificationMemory {
+        IdentificationMemory {
+            gains: self.gains(),
+            covariance: self.covariance(),
+            change_average: self.change_average,
+            escape_average: self.escape_average,
+            wind_linearisation: self.wind_linearisation,
+            changes: self.changes,
+            stuck: self.stuck,
+            last_mu: self.last_mu,
+            last_mu_command: self.last_mu_command,
+            samples: self.samples,
+        }
+    }
+
+    /// Restores a memory (validated first; on refusal nothing changes).
+    pub fn restore_memory(
+        &mut self,
+        memory: &IdentificationMemory,
+    ) -> Result<(), IdentificationError> {
+        memory.validate(&self.settings)?;
+        self.load(memory);
+        Ok(())
+    }
+
+    fn load(&mut self, m: &IdentificationMemory) {
+        self.x = Vec11::from(m.gains.to_array());
+        self.p = Cov::from_fn(|r, c| m.covariance[r][c]);
+        self.change_average = m.change_average;
+        self.escape_average = m.escape_average;
+        self.wind_linearisation = m.wind_linearisation;
+        self.changes = m.changes;
+        self.stuck = m.stuck;
+        self.last_mu = m.last_mu;
+        self.last_mu_command = m.last_mu_command;
+        self.samples = m.samples;
+    }
+
+    /// The current estimate (the one the last [`Identifier::update`] returned).
+    ///
+    /// Standard deviations: `e = 1 - g` has that of `g`; `df = c / g` that of the first-order
+    /// propagation `(P_cc - 2 df P_cg + df^2 P_gg) / g^2` (with `g` floored at `G_MIN`); each
+    /// capped at its prior.
+    pub fn estimate(&self) -> Estimate {
+        let x = self.gains();
+        let theta = x.theta();
+        let prior = self.settings.prior_std();
+        let capped = |v: f64, cap: f64| {
+            if v.is_finite() {
+                v.max(0.0).sqrt().min(cap)
+            } else {
+                cap
+            }
+        };
+        let p = &self.p;
+        let df_std = std::array::from_fn(|i| {
+            let g = x.g[i].max(G_MIN);
+            let d = theta.df[i];
+            let v = (p[(C + i, C + i)] - 2.0 * d * p[(C + i, G + i)] + d * d * p[(G + i, G + i)])
+                / (g * g);
+            capped(v, prior[C + i])
+        });
+        Estimate {
+            df_hat: theta.df,
+            e_hat: theta.e,
+            stuck_hat: std::array::from_fn(|i| self.stuck[i].stuck),
+            mu_stuck_hat: std::array::from_fn(|i| self.stuck[i].angle),
+            wind_hat: theta.wind,
+            thrust_hat: self.last_thrust,
+            confidence: Confidence {
+                df_std,
+                e_std: std::array::from_fn(|i| capped(p[(G + i, G + i)], prior[G + i])),
+                wind_std: std::array::from_fn(|k| capped(p[(WIND + k, WIND + k)], prior[WIND + k])),
+                stuck_evidence: std::array::from_fn(|i| self.stuck[i].unfollowed),
+            },
+            change: self.last_change,
+            nis: self.last_nis,
+        }
+    }
+
+    /// One sample: the state, body accelerations and propeller angles measured now, and the
+    /// command held during the last period (the one that produced these accelerations).
+    /// Refuses non-finite inputs without changing any state.
+    ///
+    /// Should the filter's arithmetic overflow on absurd but finite inputs, the parameter
+    /// update of that sample is skipped (the estimate is kept) and the stuck detector still
+    /// runs.
+    pub fn update(
+        &mut self,
+        measurement: &Measurement,
+        last_command: &Command,
+    ) -> Result<Estimate, IdentificationError> {
+        check_finite("eta", &measurement.state.eta)?;
+        check_finite("nu", &measurement.state.nu)?;
+        check_finite("nu_dot", &measurement.nu_dot)?;
+        check_finite("mu", &measurement.mu)?;
+        check_finite("f_cmd", &last_command.f)?;
+        check_finite("mu_cmd", &last_command.mu)?;
+        self.update_stuck(&measurement.mu, &last_command.mu);
+        self.last_change = false;
+        self.last_nis = 0.0;
+        self.filter(measurement, last_command);
+        self.samples += 1;
+        Ok(self.estimate())
+    }
+
+    fn update_stuck(&mut self, mu: &[f64; 4], mu_command: &[f64; 4]) {
+        let mu: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu[i]));
+        let command: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu_command[i]));
+        for i in 0..N_PROPELLERS {
+            match self.last_mu {
+                Some(last) => {
+                    let dm = plant::wrap_angle(mu[i] - last[i]);
+                    let dc = self
+                        .last_mu_command
+                        .map(|c| plant::wrap_angle(command[i] - c[i]));
+                    self.stuck[i].update(&self.settings.stuck, mu[i], dm, dc);
+                }
+                None => self.stuck[i].angle = mu[i],
+            }
+        }
+        self.last_mu = Some(mu);
+        self.last_mu_command = Some(command);
+    }
+
+    /// The measurement model at the iterate `x` with the kink: the Jacobian, the innovation
+    /// `z - h(x)`, the clipped thrust commands, the kink's extra noise and the escape averages.
+    ///
+    /// With the propeller's linear thrust `u = g f + c ~ N(mu, s^2)` (`s^2` from the
+    /// covariance) and `Phi = P(u > 0)`:
+    ///
+    /// - more likely on than off (`Phi >= 1/2`): statistical linearisation of the kink, the
+    ///   thrust `max(u, 0)` predicted by its mean, the slope `Phi` in the Jacobian, and the
+    ///   variance the slope does not explain counted as noise along `b_i` ([`rectified`]); far
+    ///   on this is the linear model;
+    /// - more likely off: the mean again, but the propeller's own parameters learn nothing and
+    ///   its whole thrust variance is noise. A sample there says only that `u <= 0`, a
+    ///   one-sided statement that a Gaussian filter would turn into false confidence if it were
+    ///   repeated at every sample: the offset is only bounded;
+    /// - escape: such a propeller learns `c` after all (linear model, its thrust negative at
+    ///   `x`, so the filter can bring it back) when the moving average of the unexplained force
+    ///   along its direction exceeds `escape_sigma` of its standard deviation, in either
+    ///   direction: its force persistently disagrees with the prediction;
+    /// - the gain learns only while `u > kink_margin`: near the kink a propeller that crosses
+    ///   `f + df = 0` looks to a linear fit like a reduced gain.
+    fn model_at(
+        &self,
+        m: &Measurement,
+        command: &Command,
+        x: &Vec11,
+        p: &Cov,
+        r: &[f64; 4],
+    ) -> (
+        SMatrix<f64, 4, N_THETA>,
+        [f64; 4],
+        [f64; 4],
+        SMatrix<f64, 4, 4>,
+        [f64; 4],
+    ) {
+        let s = &self.settings;
+        let x = Gains::from_array(&(*x).into());
+        let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
+        let mut jacobian = lin.jacobian;
+        let jw = model::drag_wind_jacobian(
+            &s.nominal,
+            m.state.eta[3],
+            &m.state.nu,
+            &self.wind_linearisation,
+        );
+        for j in 0..4 {
+            jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+        }
+        let mut prediction = lin.h;
+        let mut linear = [0.0; 4];
+        let mut mean = [0.0; 4];
+        let mut slope = [0.0; 4];
+        let mut variance = [0.0; 4];
+        for i in 0..N_PROPELLERS {
+            let f = lin.f[i];
+            let (cc, cg, gg) = (p[(C + i, C + i)], p[(C + i, G + i)], p[(G + i, G + i)]);
+            linear[i] = x.g[i] * f + x.c[i];
+            let spread = (cc + 2.0 * f * cg + f * f * gg).max(0.0).sqrt();
+            let (phi, m_i, var) = rectified(linear[i], spread);
+            mean[i] = m_i;
+            if phi >= s.min_on_probability && phi > 0.0 {
+                slope[i] = phi;
+                variance[i] = (var - phi * phi * spread * spread).max(0.0);
+            } else {
+                variance[i] = var;
+            }
+            for j in 0..4 {
+                prediction[j] += (mean[i] - lin.thrust[i]) * lin.b[i][j];
+            }
+        }
+        let mut innovation: [f64; 4] = std::array::from_fn(|j| lin.z[j] - prediction[j]);
+        let beta = (s.ts / s.change_window).min(1.0);
+        let mut escape_average = [0.0; 4];
+        for i in 0..N_PROPELLERS {
+            if slope[i] > 0.0 {
+                continue;
+            }
+            let b = &lin.b[i];
+            let brb: f64 = (0..4).map(|j| b[j] * b[j] / r[j]).sum();
+            if brb <= 0.0 {
+                continue;
+            }
+            // The thrust that would explain the innovation along b_i alone (least squares),
+            // averaged over the detector's memory; its standard deviation under noise alone is
+            // sqrt(beta / (2 - beta) / b'R^-1 b).
+            let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
+            let avg = self.escape_average[i] + beta * (along - self.escape_average[i]);
+            escape_average[i] = avg;
+            if avg.abs() > s.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
+                for j in 0..4 {
+                    innovation[j] -= (linear[i] - mean[i]) * b[j];
+                }
+                slope[i] = 1.0;
+                variance[i] = 0.0;
+            }
+        }
+        let mut kink = SMatrix::<f64, 4, 4>::zeros();
+        for i in 0..N_PROPELLERS {
+            let b = &lin.b[i];
+            let gain_learns = linear[i] > s.kink_margin;
+            for j in 0..4 {
+                jacobian[j][C + i] = slope[i] * b[j];
+                jacobian[j][G + i] = if gain_learns {
+                    slope[i] * lin.f[i] * b[j]
+                } else {
+                    0.0
+                };
+                for k in 0..4 {
+                    kink[(j, k)] += variance[i] * b[j] * b[k];
+                }
+            }
+        }
+        let h = SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k]);
+        (h, innovation, lin.f, kink, escape_average)
+    }
+
+    /// The extended Kalman filter step: drift, cap, one-sided kink, update, bounds, change
+    /// detection.
+    fn filter(&mut self, m: &Measurement, command: &Command) {
+        let s = &self.settings;
+        let prior = s.prior_std();
+        let q = s.drift_variance();
+        let r = s.noise_variance();
+        let mut p = self.p;
+        for k in 0..N_THETA {
+            p[(k, k)] += q[k];
+        }
+        cap_covariance(&mut p, &prior);
+
+        // Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
+        // the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)).
+        let bounds = s.bounds();
+        let x_pred = self.x;
+        let mut x_i = x_pred;
+        let mut first: Option<(nalgebra::Vector4<f64>, SMatrix<f64, 4, 4>)> = None;
+        let mut accepted: Option<(Vec11, Cov, [f64; 4])> = None;
+        let curvature = drag_curvature(s, m, &self.wind_linearisation, &p);
+        let mut escape_average = [0.0; 4];
+        for _ in 0..s.iterations.max(1) {
+            let (h, prediction, f, kink, escape) = self.model_at(m, command, &x_i, &p, &r);
+            let nu = nalgebra::Vector4::from(prediction) + h * (x_i - x_pred);
+            let pht = p * h.transpose();
+            let mut sm = h * pht + curvature + kink;
+            for j in 0..4 {
+                sm[(j, j)] += r[j];
+            }
+            let Some(chol) = sm.cholesky() else {
+                break;
+            };
+            if first.is_none() {
+                escape_average = escape;
+                // The innovation at the prediction, whitened, for the change detector.
+                let w = chol.l().solve_lower_triangular(&nu).unwrap_or_default();
+                first = Some((w, sm));
+            }
+            // K = P H' S^-1, from S K' = H P.
+            let gain = chol.solve(&pht.transpose()).transpose();
+            let mut x_next = x_pred + gain * nu;
+            let mut p_new = p - gain * pht.transpose();
+            p_new = (p_new + p_new.transpose()) * 0.5;
+            project_on_bounds(&mut x_next, &p_new, &bounds);
+            for k in 0..N_THETA {
+                p_new[(k, k)] = p_new[(k, k)].max(0.0);
+            }
+            if !x_next.iter().all(|v| v.is_finite()) || !p_new.iter().all(|v| v.is_finite()) {
+                break;
+            }
+            let step = (0..N_THETA)
+                .map(|k| ((x_next[k] - x_i[k]) / prior[k]).abs())
+                .fold(0.0, f64::max);
+            accepted = Some((x_next, p_new, f));
+            x_i = x_next;
+            if step < ITERATION_TOL {
+                break;
+            }
+        }
+        let (Some((x_new, mut p_new, f)), Some((w, _))) = (accepted, first) else {
+            return;
+        };
+
+        self.last_nis = w.norm_squared();
+        // Change detector: moving average of the whitened innovation L^-1 nu (S = L L').
+        let beta = (s.ts / s.change_window).min(1.0);
+        let mut avg = self.change_average;
+        for j in 0..4 {
+            avg[j] += beta * (w[j] - avg[j]);
+        }
+        let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
+        if chi2.is_finite() && chi2 > s.change_threshold {
+            // Raise each propeller variance to at least the boost (adding a non-negative
+            // diagonal keeps P positive semi-definite): a false alarm while the estimate is
+            // still uncertain then changes nothing.
+            for i in 0..N_PROPELLERS {
+                for (k, boost) in [(C + i, s.boost_df), (G + i, s.boost_e)] {
+                    p_new[(k, k)] += (boost * boost - p_new[(k, k)]).max(0.0);
+                }
+            }
+            cap_covariance(&mut p_new, &prior);
+            avg = [0.0; 4];
+            self.changes += 1;
+            self.last_change = true;
+        }
+        if !avg.iter().all(|a| a.is_finite()) {
+            avg = [0.0; 4];
+        }
+
+        self.x = x_new;
+        self.p = p_new;
+        self.change_average = avg;
+        self.escape_average = escape_average;
+        let alpha = (s.ts / s.linearisation_window).min(1.0);
+        for k in 0..3 {
+            self.wind_linearisation[k] += alpha * (x_new[WIND + k] - self.wind_linearisation[k]);
+        }
+        let post = Gains::from_array(&x_new.into());
+        self.last_thrust = std::array::from_fn(|i| {
+            if post.g[i] > 0.0 {
+                (post.g[i] * f[i] + post.c[i]).max(0.0)
+            } else {
+                0.0
+            }
+        });
+    }
+}
+
+/// A thrust `max(u, 0)` with `u ~ N(mu, s^2)` (a rectified normal): `(Phi, mean, variance)`
+/// with `Phi = P(u > 0)` (the slope of the mean in `mu`), `mean = mu Phi + s phi` and
+/// `E[max(u, 0)^2] = (mu^2 + s^2) Phi + mu s phi`, `Phi` and `phi` the normal distribution and
+/// density at `mu / s`. For `s` = 0 it is the hard kink.
+pub(crate) fn rectified(mu: f64, s: f64) -> (f64, f64, f64) {
+    if !(s > 1e-12 * (1.0 + mu.abs())) {
+        return if mu > 0.0 {
+            (1.0, mu, 0.0)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+    }
+    let t = mu / s;
+    let cdf = 0.5 * erfc(-t * std::f64::consts::FRAC_1_SQRT_2);
+    let pdf = (-0.5 * t * t).exp() / (2.0 * std::f64::consts::PI).sqrt();
+    let mean = (mu * cdf + s * pdf).max(0.0);
+    let second = (mu * mu + s * s) * cdf + mu * s * pdf;
+    (cdf, mean, (second - mean * mean).max(0.0))
+}
+
+/// The complementary error function, to a fractional error below 1.2e-7 everywhere
+/// (the Chebyshev fit of Numerical Recipes, `erfcc`).
+pub(crate) fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// The second-order term of the drag in the innovation covariance, `1/2 tr(H_a P_w H_b P_w)`
+/// (`H_a` the Hessian of force row `a` in the wind, `P_w` the wind's covariance): the error of
+/// linearising the quadratic drag over the wind's uncertainty, counted as measurement noise.
+/// It is what keeps the filter from believing a wind it has linearised at the wrong place:
+/// near zero airspeed the drag's slope in the wind vanishes and a first-order filter would
+/// take the (unknown) wind's force for information on the propellers, or a small slope at a
+/// wrong wind for much information on the wind.
+fn drag_curvature(
+    s: &IdentificationSettings,
+    m: &Measurement,
+    wind: &[f64; 3],
+    p: &Cov,
+) -> SMatrix<f64, 4, 4> {
+    let hess = model::drag_wind_hessian(&s.nominal, m.state.eta[3], &m.state.nu, wind);
+    let pw = nalgebra::Matrix3::from_fn(|i, j| p[(WIND + i, WIND + j)]);
+    let hp: [nalgebra::Matrix3<f64>; 3] =
+        std::array::from_fn(|a| nalgebra::Matrix3::from_fn(|i, j| hess[a][i][j]) * pw);
+    let mut out = SMatrix::<f64, 4, 4>::zeros();
+    for a in 0..3 {
+        for b in 0..3 {
+            out[(a, b)] = 0.5 * (hp[a] * hp[b]).trace();
+        }
+    }
+    out
+}
+
+/// Brings an estimate that left its bounds back by the projection of a constrained Kalman
+/// estimate (the nearest point in the metric of `P^-1`): for a coordinate `k` beyond its bound
+/// by `d`, `x -= P[:, k] d / P_kk`, so the correlated coordinates move with it. Clamping `k`
+/// alone would push a correlated estimate off the data: at a high constant thrust `c` and `g`
+/// are tied by `c + g f = a`, and a gain clamped at 1 without its offset would lower the
+/// predicted thrust by `(g - 1) f` at every sample, a ratchet toward a false loss. A few passes
+/// (a projection can push another coordinate out), then a plain clamp as the last word.
+fn project_on_bounds(x: &mut Vec11, p: &Cov, bounds: &[(f64, f64); N_THETA]) {
+    for _ in 0..3 {
+        let mut moved = false;
+        for k in 0..N_THETA {
+            let d = if x[k] < bounds[k].0 {
+                x[k] - bounds[k].0
+            } else if x[k] > bounds[k].1 {
+                x[k] - bounds[k].1
+            } else {
+                continue;
+            };
+            let pkk = p[(k, k)];
+            if pkk > 0.0 && pkk.is_finite() {
+                for j in 0..N_THETA {
+                    x[j] -= p[(j, k)] * d / pkk;
+                }
+            }
+            x[k] -= d;
+            moved = true;
+        }
+        if !moved {
+            break;
+        }
+    }
+    for k in 0..N_THETA {
+        x[k] = x[k].clamp(bounds[k].0, bounds[k].1);
+    }
+}
+
+/// Scales row and column `k` of `p` by `sqrt(cap_k^2 / p_kk)` wherever the variance exceeds
+/// its cap: `D P D` with a positive diagonal `D` stays symmetric positive semi-definite, keeps
+/// the correlations and brings every variance to at most `cap_k^2`.
+fn cap_covariance(p: &mut Cov, cap: &[f64; N_THETA]) {
+    for k in 0..N_THETA {
+        let v = p[(k, k)];
+        let c = cap[k] * cap[k];
+        if v > c {
+            let f = (c / v).sqrt();
+            for j in 0..N_THETA {
+                p[(k, j)] *= f;
+                p[(j, k)] *= f;
+            }
+            p[(k, k)] = c;
+        }
+    }
+}

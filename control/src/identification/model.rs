@@ -1,0 +1,364 @@
+//! The identifier's measurement model: eq (14) with the exact faulty actuator of eq (10) and
+//! (12) and the drag of the airspeed, linearised in `theta = (df_1..4, e_1..4, wind_x, wind_y,
+//! wind_z)`.
+//!
+//! The measured part of eq (14) is `z = M Xdot_r - F_GB - F_I(X)`: everything the controller
+//! knows without the faults and the wind. The model explains it as
+//!
+//! `h(theta) = F_A(X, psi, wind) + sum_i a_i b_i(mu_i)`,
+//!
+//! with the actual thrust `a_i = (1 - e_i) max(f_i + df_i, 0)` (`f_i` the command held during
+//! the last period, clipped to `[0, f_max]`) and `b_i(mu) = T (sin mu e_i^H - cos mu e_i^V)`,
+//! the column of `T S_f` (eq 16) of propeller `i` at its *measured* angle (which already holds
+//! any angle offset or stuck angle, so angle faults need no parameter).
+
+use serde::{Deserialize, Serialize};
+
+use plant::{Command, Params, State, N_PROPELLERS};
+
+/// Number of identified parameters: four thrust offsets, four efficiency losses, three wind
+/// components.
+pub const N_THETA: usize = 11;
+/// Index of `df_1` in the parameter vector (`df_i` at `DF + i`).
+pub const DF: usize = 0;
+/// Index of `e_1` in the parameter vector (`e_i` at `E + i`).
+pub const E: usize = 4;
+/// Index of `wind_x` in the parameter vector (`wind_x, wind_y, wind_z` at `WIND..WIND + 3`).
+pub const WIND: usize = 8;
+
+/// The identified parameters, named.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Theta {
+    /// Thrust offsets `df_i`, N (eq 5, 10).
+    pub df: [f64; 4],
+    /// Efficiency losses `e_i` in [0, 1] (eq 8, 12).
+    pub e: [f64; 4],
+    /// Wind, inertial frame (z down), m/s.
+    pub wind: [f64; 3],
+}
+
+impl Theta {
+    /// The parameter vector in the order `df_1..4, e_1..4, wind_x, wind_y, wind_z`.
+    pub fn to_array(&self) -> [f64; N_THETA] {
+        let mut a = [0.0; N_THETA];
+        a[DF..DF + 4].copy_from_slice(&self.df);
+        a[E..E + 4].copy_from_slice(&self.e);
+        a[WIND..WIND + 3].copy_from_slice(&self.wind);
+        a
+    }
+
+    /// The inverse of [`Theta::to_array`].
+    pub fn from_array(a: &[f64; N_THETA]) -> Self {
+        Self {
+            df: std::array::from_fn(|i| a[DF + i]),
+            e: std::array::from_fn(|i| a[E + i]),
+            wind: std::array::from_fn(|k| a[WIND + k]),
+        }
+    }
+}
+
+/// The names of the parameters, as the FMU names them (1-based), for errors and reports.
+pub const THETA_NAMES: [&str; N_THETA] = [
+    "df[1]", "df[2]", "df[3]", "df[4]", "e[1]", "e[2]", "e[3]", "e[4]", "wind_x", "wind_y",
+    "wind_z",
+];
+
+/// `b_i(mu)`: the direct force `[Fx Fy Fz Mpsi]` of a unit thrust of propeller `i` at angle
+/// `mu`, eq (3) through `T` (eq 4): a column of `T S_f` (eq 16).
+pub fn thrust_direction(t: &[[f64; 8]; 4], i: usize, mu: f64) -> [f64; 4] {
+    let (s, c) = mu.sin_cos();
+    std::array::from_fn(|row| t[row][i] * s - t[row][N_PROPELLERS + i] * c)
+}
+
+/// The measured force `z = M Xdot_r - F_GB - F_I(X)`, N and N m: the thrust plus the drag.
+pub fn measured_force(nominal: &Params, state: &State, nu_dot: &[f64; 4]) -> [f64; 4] {
+    let mass = nominal.mass_diag();
+    let gb = plant::dynamics::gravity_buoyancy(nominal);
+    let cor = plant::dynamics::coriolis(nominal, &state.nu);
+    std::array::from_fn(|j| mass[j] * nu_dot[j] - gb[j] - cor[j])
+}
+
+/// `d F_A / d wind` (N per m/s; rows `Fx Fy Fz Mpsi`, columns the inertial `wind_x wind_y
+/// wind_z`) of [`plant::dynamics::aerodynamic`].
+///
+/// With the airspeed `V_a = V_h - R(psi)^T w_h`, the horizontal drag `-k_h |V_a| V_a` has
+/// `dF/dV_a = -k_h (|V_a| I + V_a V_a' / |V_a|)` and `dV_a / dw_h = -R^T`; the vertical drag
+/// `-k_v |w_a| w_a` has `dF_z / dw_z = 2 k_v |w_a|`; the yaw moment does not depend on the wind.
+/// Both vanish at zero airspeed: a wind that the hull moves with leaves no first-order trace.
+pub fn drag_wind_jacobian(
+    nominal: &Params,
+    psi: f64,
+    nu: &[f64; 4],
+    wind: &[f64; 3],
+) -> [[f64; 3]; 4] {
+    let wb = plant::dynamics::wind_in_body(psi, wind);
+    let (ua, va, wa) = (nu[0] - wb[0], nu[1] - wb[1], nu[2] - wb[2]);
+    let kh = 0.5 * nominal.rho * nominal.cd_h * nominal.area_h;
+    let kv = 0.5 * nominal.rho * nominal.cd_v * nominal.area_v;
+    let speed = ua.hypot(va);
+    // k_h (|V| I + V V' / |V|), 2x2, in body axes; the outer product term is bounded by |V|,
+    // so it is simply left out at zero airspeed.
+    let mut a = [[kh * speed, 0.0], [0.0, kh * speed]];
+    if speed > 0.0 {
+        let v = [ua, va];
+        for (r, row) in a.iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x += kh * v[r] * v[c] / speed;
+            }
+        }
+    }
+    // times R^T: R^T = [[c, s], [-s, c]].
+    let (s, c) = psi.sin_cos();
+    let rt = [[c, s], [-s, c]];
+    let mut jac = [[0.0; 3]; 4];
+    for r in 0..2 {
+        for col in 0..2 {
+            jac[r][col] = a[r][0] * rt[0][col] + a[r][1] * rt[1][col];
+        }
+    }
+    jac[2][2] = 2.0 * kv * wa.abs();
+    jac
+}
+
+/// `d^2 F_A / d wind^2`: for each force row `Fx Fy Fz` (the yaw moment has none) the 3 x 3
+/// Hessian in the inertial wind, N / (m/s)^2.
+///
+/// Horizontal: with `F = -k_h |V| V`, `V = V_h - R^T w_h` and `u = V / |V|`,
+/// `d^2 F_a / dV_b dV_c = -k_h (delta_ab u_c + delta_ac u_b + delta_bc u_a - u_a u_b u_c)`,
+/// turned into the wind's axes by `R^T` on both sides (`dV / dw = -R^T`, the signs cancel).
+/// Vertical: `d^2 F_z / dw_z^2 = -2 k_v sign(w_a)`. At zero airspeed, where the drag is not
+/// twice differentiable, the magnitudes are kept (`u` along the body x axis, `sign = 1`): what
+/// matters here is the size of the curvature, which the filter uses to tell how far its
+/// linearisation can be trusted.
+pub fn drag_wind_hessian(
+    nominal: &Params,
+    psi: f64,
+    nu: &[f64; 4],
+    wind: &[f64; 3],
+) -> [[[f64; 3]; 3]; 3] {
+    let wb = plant::dynamics::wind_in_body(psi, wind);
+    let (ua, va, wa) = (nu[0] - wb[0], nu[1] - wb[1], nu[2] - wb[2]);
+    let kh = 0.5 * nominal.rho * nominal.cd_h * nominal.area_h;
+    let kv = 0.5 * nominal.rho * nominal.cd_v * nominal.area_v;
+    let speed = ua.hypot(va);
+    let u = if speed > 0.0 {
+        [ua / speed, va / speed]
+    } else {
+        [1.0, 0.0]
+    };
+    let d = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
+    let (s, c) = psi.sin_cos();
+    let rt = [[c, s], [-s, c]];
+    let mut out = [[[0.0; 3]; 3]; 3];
+    for (a, hess) in out.iter_mut().take(2).enumerate() {
+        // T_bc = d^2 F_a / dV_b dV_c, then (R^T)' T R^T in the wind's axes.
+        let t: [[f64; 2]; 2] = std::array::from_fn(|b| {
+            std::array::from_fn(|cc| {
+                -kh * (d(a, b) * u[cc] + d(a, cc) * u[b] + d(b, cc) * u[a] - u[a] * u[b] * u[cc])
+            })
+        });
+        for i in 0..2 {
+            for j in 0..2 {
+                hess[i][j] = (0..2)
+                    .map(|b| {
+                        (0..2)
+                            .map(|cc| rt[b][i] * t[b][cc] * rt[cc][j])
+                            .sum::<f64>()
+                    })
+                    .sum();
+            }
+        }
+    }
+    out[2][2][2] = -2.0 * kv * if wa < 0.0 { -1.0 } else { 1.0 };
+    out
+}
+
+/// One sample's measurement model linearised at `theta`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Linearisation {
+    /// The measured force `z` ([`measured_force`]).
+    pub z: [f64; 4],
+    /// The predicted force `h(theta)`.
+    pub h: [f64; 4],
+    /// `d h / d theta`, 4 x 11.
+    pub jacobian: [[f64; N_THETA]; 4],
+    /// `b_i(mu_i)` of each propeller at its measured angle ([`thrust_direction`]).
+    pub b: [[f64; 4]; 4],
+    /// The thrust command held during the last period, clipped to `[0, f_max]`, N.
+    pub f: [f64; 4],
+    /// Whether `f_i + df_i > 0` at `theta` (the propeller is on the sloped side of its kink).
+    pub active: [bool; 4],
+    /// The predicted actual thrusts `a_i`, N.
+    pub thrust: [f64; 4],
+}
+
+/// The actual thrust `(1 - e) max(f + df, 0)` of eq (10) with the plant's kink, N.
+pub fn actual_thrust(f: f64, df: f64, e: f64) -> f64 {
+    (1.0 - e) * (f + df).max(0.0)
+}
+
+/// Linearises the measurement model of one sample at `theta`: the state and body acceleration
+/// measured now, the command held during the last period, the measured angles.
+///
+/// On the flat side of the kink (`f_i + df_i <= 0`) a propeller produces nothing whatever its
+/// offset or loss, so both its columns are zero: its offset is only bounded there.
+pub fn linearise(
+    nominal: &Params,
+    state: &State,
+    nu_dot: &[f64; 4],
+    command: &Command,
+    mu: &[f64; 4],
+    theta: &Theta,
+) -> Linearisation {
+    let t = nominal.allocation_matrix();
+    let z = measured_force(nominal, state, nu_dot);
+    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &theta.wind);
+    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &theta.wind);
+    let mut jacobian = [[0.0; N_THETA]; 4];
+    for j in 0..4 {
+        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+    }
+    let mut b = [[0.0; 4]; 4];
+    let mut f = [0.0; 4];
+    let mut active = [false; 4];
+    let mut thrust = [0.0; 4];
+    for i in 0..N_PROPELLERS {
+        b[i] = thrust_direction(&t, i, mu[i]);
+        f[i] = clip_thrust(command.f[i], nominal.f_max);
+        let x = f[i] + theta.df[i];
+        let g = 1.0 - theta.e[i];
+        active[i] = x > 0.0;
+        thrust[i] = g * x.max(0.0);
+        for j in 0..4 {
+            h[j] += thrust[i] * b[i][j];
+            if active[i] {
+                jacobian[j][DF + i] = g * b[i][j];
+                jacobian[j][E + i] = -x * b[i][j];
+            }
+        }
+    }
+    Linearisation {
+        z,
+        h,
+        jacobian,
+        b,
+        f,
+        active,
+        thrust,
+    }
+}
+
+/// The filter's own coordinates of the propeller parameters: the thrust law is linear in them,
+/// `a_i = max(g_i f_i + c_i, 0)`, with the gain `g_i = 1 - e_i` and the offset force
+/// `c_i = (1 - e_i) df_i` (eq 10 multiplied out; valid for `g_i > 0`, and a dead propeller,
+/// `g_i = 0`, has `c_i = 0`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Gains {
+    /// Offset forces `c_i = (1 - e_i) df_i`, N.
+    pub c: [f64; 4],
+    /// Gains `g_i = 1 - e_i` in [0, 1].
+    pub g: [f64; 4],
+    /// Wind, inertial frame (z down), m/s.
+    pub wind: [f64; 3],
+}
+
+/// Index of `c_1` in the filter's vector (`c_i` at `C + i`): the slots of `df`.
+pub const C: usize = DF;
+/// Index of `g_1` in the filter's vector (`g_i` at `G + i`): the slots of `e`.
+pub const G: usize = E;
+
+/// Below this gain the offset `df = c / g` is computed with `g` = `G_MIN`: the propeller gives
+/// less than 5 % of its thrust and its offset is unobservable anyway (its standard deviation
+/// is then at its cap).
+pub const G_MIN: f64 = 0.05;
+
+impl Gains {
+    /// The vector `c_1..4, g_1..4, wind_x, wind_y, wind_z`.
+    pub fn to_array(&self) -> [f64; N_THETA] {
+        let mut a = [0.0; N_THETA];
+        a[C..C + 4].copy_from_slice(&self.c);
+        a[G..G + 4].copy_from_slice(&self.g);
+        a[WIND..WIND + 3].copy_from_slice(&self.wind);
+        a
+    }
+
+    /// The inverse of [`Gains::to_array`].
+    pub fn from_array(a: &[f64; N_THETA]) -> Self {
+        Self {
+            c: std::array::from_fn(|i| a[C + i]),
+            g: std::array::from_fn(|i| a[G + i]),
+            wind: std::array::from_fn(|k| a[WIND + k]),
+        }
+    }
+
+    /// The parameters `df = c / max(g, G_MIN)`, `e = 1 - g`, wind.
+    pub fn theta(&self) -> Theta {
+        Theta {
+            df: std::array::from_fn(|i| self.c[i] / self.g[i].max(G_MIN)),
+            e: std::array::from_fn(|i| 1.0 - self.g[i]),
+            wind: self.wind,
+        }
+    }
+
+    /// The filter's coordinates of `theta`.
+    pub fn from_theta(theta: &Theta) -> Self {
+        Self {
+            c: std::array::from_fn(|i| (1.0 - theta.e[i]) * theta.df[i]),
+            g: std::array::from_fn(|i| 1.0 - theta.e[i]),
+            wind: theta.wind,
+        }
+    }
+}
+
+/// [`linearise`] in the filter's coordinates [`Gains`]: the Jacobian's propeller columns are
+/// `d h / d c_i = b_i` and `d h / d g_i = f_i b_i` on the sloped side of the kink
+/// (`g_i f_i + c_i > 0`), zero on the flat side.
+pub fn linearise_gains(
+    nominal: &Params,
+    state: &State,
+    nu_dot: &[f64; 4],
+    command: &Command,
+    mu: &[f64; 4],
+    x: &Gains,
+) -> Linearisation {
+    let t = nominal.allocation_matrix();
+    let z = measured_force(nominal, state, nu_dot);
+    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &x.wind);
+    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &x.wind);
+    let mut jacobian = [[0.0; N_THETA]; 4];
+    for j in 0..4 {
+        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+    }
+    let mut b = [[0.0; 4]; 4];
+    let mut f = [0.0; 4];
+    let mut active = [false; 4];
+    let mut thrust = [0.0; 4];
+    for i in 0..N_PROPELLERS {
+        b[i] = thrust_direction(&t, i, mu[i]);
+        f[i] = clip_thrust(command.f[i], nominal.f_max);
+        let lin = x.g[i] * f[i] + x.c[i];
+        active[i] = lin > 0.0 && x.g[i] > 0.0;
+        thrust[i] = if active[i] { lin } else { 0.0 };
+        for j in 0..4 {
+            h[j] += thrust[i] * b[i][j];
+            if active[i] {
+                jacobian[j][C + i] = b[i][j];
+                jacobian[j][G + i] = f[i] * b[i][j];
+            }
+        }
+    }
+    Linearisation {
+        z,
+        h,
+        jacobian,
+        b,
+        f,
+        active,
+        thrust,
+    }
+}
+
+/// Clips a (finite) thrust command to `[0, f_max]` as the actuator does.
+pub(crate) fn clip_thrust(f: f64, f_max: f64) -> f64 {
+    f.max(0.0).min(f_max)
+}
