@@ -45,8 +45,11 @@ pub struct ExcitationSettings {
     pub budget: f64,
     /// Period of the sinusoid, s.
     pub period: f64,
-    /// Propellers with less actual thrust than this are not excited, N.
+    /// Propellers with less actual thrust than this are not excited through the null space,
+    /// N; they are probed instead (see [`Probe`]).
     pub min_thrust: f64,
+    /// Amplitude of the angle-command dither of a propeller flagged stuck, rad (0: none).
+    pub angle_probe: f64,
 }
 
 /// Default period, s: 2 s. A force that leaks at 0.5 Hz moves the hull by
@@ -65,9 +68,16 @@ impl Default for ExcitationSettings {
             budget: 1.0,
             period: DEFAULT_PERIOD,
             min_thrust: DEFAULT_MIN_THRUST,
+            angle_probe: DEFAULT_ANGLE_PROBE,
         }
     }
 }
+
+/// Default `angle_probe`, rad: 0.02 rad (1.1 degrees) is twice the stuck detector's default
+/// travel per half period, so a stuck flag is re-confirmed (or cleared, should the servo follow
+/// again) twice per period, and a servo that has freed moves its force by at most 2 % of its
+/// thrust across its direction.
+pub const DEFAULT_ANGLE_PROBE: f64 = 0.02;
 
 impl ExcitationSettings {
     /// Refuses a negative or non-finite budget or threshold and a non-positive period.
@@ -76,6 +86,7 @@ impl ExcitationSettings {
             ("excitation.budget", self.budget, false),
             ("excitation.period", self.period, true),
             ("excitation.min_thrust", self.min_thrust, false),
+            ("excitation.angle_probe", self.angle_probe, false),
         ] {
             if !value.is_finite() || value < 0.0 || (positive && value == 0.0) {
                 return Err(IdentificationError::Setting {
@@ -114,13 +125,16 @@ pub fn perturbation(plan: &ExcitationPlan, settings: &ExcitationSettings, t: f64
 }
 
 /// Plans the excitation for the forces the allocator asks of the propellers now, `y[i] =
-/// (H_i, V_i)` (actual forces, N), with the identifier's estimate and covariance.
+/// (H_i, V_i)` (actual forces, N), with the identifier's estimate and covariance
+/// ([`super::Identifier::theta`], [`super::Identifier::theta_covariance`]); propellers with
+/// `movable[i] == false` (a stuck servo, one the allocator must not touch) are left alone.
 pub fn plan(
     settings: &IdentificationSettings,
     excitation: &ExcitationSettings,
     theta: &Theta,
     covariance: &[[f64; N_THETA]; N_THETA],
     y: &[[f64; 2]; 4],
+    movable: &[bool; 4],
 ) -> ExcitationPlan {
     let t = settings.nominal.allocation_matrix();
     let r = settings.noise_variance();
@@ -128,7 +142,7 @@ pub fn plan(
     let f_max = settings.nominal.f_max;
     let thrust: [f64; 4] = std::array::from_fn(|i| y[i][0].hypot(y[i][1]));
     let excited: [bool; 4] = std::array::from_fn(|i| {
-        thrust[i] > excitation.min_thrust.max(f64::MIN_POSITIVE) && theta.e[i] < 1.0
+        movable[i] && thrust[i] > excitation.min_thrust.max(f64::MIN_POSITIVE) && theta.e[i] < 1.0
     });
     if excitation.budget <= 0.0 || !excited.iter().any(|&x| x) {
         return ExcitationPlan::default();
@@ -244,5 +258,101 @@ pub fn plan(
         shape,
         amplitude: amplitude.max(0.0),
         score: score / (largest * largest),
+    }
+}
+
+/// What the excitation adds to the allocation at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    /// The null-space perturbation of the propellers' forces, N, `[H_1..H_4, V_1..V_4]`
+    /// (`T dy = 0`): to be added to the allocator's forces before eq (26).
+    pub dy: [f64; 8],
+    /// Thrust-command additions, N, `>= 0`, for movable propellers believed off even with the
+    /// probe (`(1 - e) (f + df + budget) <= 0` at the estimate): such a propeller is modulated by
+    /// `budget (1 - cos(4 pi t / period)) / 2` on its command, uncompensated. If it really
+    /// produces nothing the net force does not change; if it does, the leaked force is the
+    /// evidence that brings its offset back (a propeller on the flat side of its kink, or
+    /// dead, is otherwise invisible for ever).
+    pub thrust: [f64; 4],
+    /// Angle-command additions, rad, for propellers flagged stuck:
+    /// `angle_probe sin(2 pi t / period)`, so that the stuck detector sees the command move
+    /// and can clear the flag when the servo follows again (an allocator that commands a stuck
+    /// propeller exactly where it is stuck would otherwise never learn that it has freed).
+    pub angle: [f64; 4],
+}
+
+/// The thrust command behind a believed actual force `y[i]`: `|y| / (1 - e) - df` (`f` = 0 for
+/// a force of zero, which the identified offset alone may explain).
+fn command_thrust(theta: &Theta, y: &[[f64; 2]; 4], i: usize) -> f64 {
+    let a = y[i][0].hypot(y[i][1]);
+    if a <= 0.0 {
+        return 0.0;
+    }
+    a / (1.0 - theta.e[i]).max(super::model::G_MIN) - theta.df[i]
+}
+
+/// Whether the estimate says propeller `i` gives no thrust even with the probe on its command.
+fn believed_off(theta: &Theta, f: &f64, i: usize, excitation: &ExcitationSettings) -> bool {
+    theta.e[i] >= 1.0 || f.max(0.0) + excitation.budget + theta.df[i] <= 0.0
+}
+
+/// The excitation as a signal: `dy(t) = amplitude sin(2 pi t / period) shape` and the probes,
+/// re-planned only at the zero crossings of the sinusoid (every half period), where every part
+/// is zero, so that a new direction, amplitude or set of probed propellers never makes the
+/// commands jump; the new shape's sign is chosen to continue the old one. Serialisable, for
+/// FMU states.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Excitation {
+    /// The plan in force.
+    pub plan: ExcitationPlan,
+    /// Which propellers are thrust-probed until the next plan.
+    pub probed: [bool; 4],
+    /// Time of the next re-plan, s (`None` before the first).
+    pub next_plan: Option<f64>,
+}
+
+impl Excitation {
+    /// The excitation at time `t`, re-planning first if a half period has passed; arguments
+    /// as for [`plan`], with `movable[i] == false` for a propeller flagged stuck (it gets the
+    /// angle probe and nothing else).
+    #[allow(clippy::too_many_arguments)]
+    pub fn probe(
+        &mut self,
+        settings: &IdentificationSettings,
+        excitation: &ExcitationSettings,
+        t: f64,
+        theta: &Theta,
+        covariance: &[[f64; N_THETA]; N_THETA],
+        y: &[[f64; 2]; 4],
+        movable: &[bool; 4],
+    ) -> Probe {
+        if self.next_plan.is_none_or(|next| t >= next) {
+            let mut fresh = plan(settings, excitation, theta, covariance, y, movable);
+            let dot: f64 = (0..8).map(|k| fresh.shape[k] * self.plan.shape[k]).sum();
+            if dot < 0.0 {
+                for x in fresh.shape.iter_mut() {
+                    *x = -*x;
+                }
+            }
+            self.plan = fresh;
+            self.probed = std::array::from_fn(|i| {
+                movable[i] && believed_off(theta, &command_thrust(theta, y, i), i, excitation)
+            });
+            let half = 0.5 * excitation.period;
+            self.next_plan = Some(((t / half).floor() + 1.0) * half);
+        }
+        let phase = std::f64::consts::TAU * t / excitation.period;
+        let lift = 0.5 * excitation.budget * (1.0 - (2.0 * phase).cos());
+        Probe {
+            dy: perturbation(&self.plan, excitation, t),
+            thrust: std::array::from_fn(|i| if self.probed[i] { lift } else { 0.0 }),
+            angle: std::array::from_fn(|i| {
+                if movable[i] {
+                    0.0
+                } else {
+                    excitation.angle_probe * phase.sin()
+                }
+            }),
+        }
     }
 }

@@ -136,10 +136,6 @@ pub struct IdentificationSettings {
     /// this; below, its whole thrust variance counts as noise and it learns only through the
     /// escape test.
     pub min_on_probability: f64,
-    /// Time constant of the wind at which the drag is linearised, s: the Jacobian and the
-    /// curvature of the drag in the wind are evaluated at a low-pass of the wind estimate, not
-    /// at the estimate itself (see [`Identifier`]'s update).
-    pub linearisation_window: f64,
     /// Most Gauss-Newton iterations of each sample's update (1 is the plain extended Kalman
     /// filter).
     pub iterations: u32,
@@ -153,10 +149,13 @@ pub const DEFAULT_ACCEL_NOISE: f64 = 0.02;
 /// Default `prior_df`, N: 5 N, the largest offset of the paper's schedule (section 4.2.3) and
 /// of the soak's uniform [-5, 5] draws.
 pub const DEFAULT_PRIOR_DF: f64 = 5.0;
-/// Default `prior_e`: 0.3; losses from 0 (healthy) to about half the thrust (the soak draws
-/// them in [0, 0.5]) lie within two standard deviations of the prior mean 0 (e is also
-/// clamped to [0, 1]).
-pub const DEFAULT_PRIOR_E: f64 = 0.1;
+/// Default `prior_e`: 0.05. A healthy propeller's efficiency is within a few per cent of
+/// nominal, and an offset and a loss can only be told apart while the thrust varies: with a
+/// wider prior a loss is "found" whenever the thrust commands move a little under noise (with
+/// 0.1 the healthy losses of the paper scenario reach 0.15-0.2 at 0.02 m/s^2 of accelerometer
+/// noise, with 0.05 below 0.1), and a real loss is still found as soon as the data show it (the
+/// prior's information, 400, is that of a few seconds of a 1 N thrust modulation).
+pub const DEFAULT_PRIOR_E: f64 = 0.05;
 /// Default `prior_wind`, m/s: 3 m/s, the strongest wind of the soak schedule.
 pub const DEFAULT_PRIOR_WIND: f64 = 3.0;
 /// Default `prior_wind_z`, m/s: 0.5 m/s. Near the ground vertical air motion is a small
@@ -186,17 +185,20 @@ pub const DEFAULT_BOOST_E: f64 = 0.05;
 pub const DEFAULT_ESCAPE_SIGMA: f64 = 3.0;
 /// Default `kink_margin`, N: 1 N, 5 % of f_max.
 pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
-/// Default `min_on_probability`.
-pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.5;
-/// Default `linearisation_window`, s: 5 s, ten times the change detector's memory: slow
-/// enough that the noise a wind estimate picks up from sample to sample does not move the
-/// linearisation, fast enough to follow the wind's convergence in the first seconds.
-pub const DEFAULT_LINEARISATION_WINDOW: f64 = 5.0;
+/// Default `min_on_probability`: 0, every propeller that may be on learns, statistically
+/// linearised. Not learning below 1/2 keeps a propeller that sits at its kink from claiming to
+/// know its offset, but its unexplained thrust (a fraction of a newton, below the escape test)
+/// then leaks into the others at every sample; in the closed-loop cases the leak did more harm
+/// (see `control/README.md`).
+pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.0;
 /// Default `iterations`: 3.
 pub const DEFAULT_ITERATIONS: u32 = 3;
-/// The iterated update stops when no coordinate moves by more than this fraction of its prior
-/// standard deviation.
-const ITERATION_TOL: f64 = 1e-6;
+/// The iterated update stops when no coordinate moved by more than this fraction of its prior
+/// standard deviation in the last pass (after the first pass: in the whole update): a step of
+/// 1e-4 prior standard deviations (0.5 mN of offset, 0.3 mm/s of wind) cannot move the
+/// linearisation of the drag or of a kink enough to matter, so in steady flight one pass is
+/// taken and only transients pay for more.
+const ITERATION_TOL: f64 = 1e-4;
 
 impl Default for IdentificationSettings {
     fn default() -> Self {
@@ -218,7 +220,6 @@ impl Default for IdentificationSettings {
             escape_sigma: DEFAULT_ESCAPE_SIGMA,
             kink_margin: DEFAULT_KINK_MARGIN,
             iterations: DEFAULT_ITERATIONS,
-            linearisation_window: DEFAULT_LINEARISATION_WINDOW,
             min_on_probability: DEFAULT_MIN_ON_PROBABILITY,
             stuck: StuckSettings::default(),
         }
@@ -238,7 +239,6 @@ impl IdentificationSettings {
             ("prior_wind_z", self.prior_wind_z),
             ("change_window", self.change_window),
             ("change_threshold", self.change_threshold),
-            ("linearisation_window", self.linearisation_window),
         ];
         for (field, value) in positive {
             if !value.is_finite() || value <= 0.0 {
@@ -372,8 +372,6 @@ pub struct IdentificationMemory {
     /// Per propeller, the moving average of the unexplained force along its direction while it
     /// is predicted off, N (the escape test).
     pub escape_average: [f64; 4],
-    /// The wind at which the drag is linearised (a low-pass of the estimate), m/s.
-    pub wind_linearisation: [f64; 3],
     /// Changes detected so far.
     pub changes: u64,
     /// The stuck detector of each propeller.
@@ -409,7 +407,6 @@ impl IdentificationMemory {
             covariance,
             change_average: [0.0; 4],
             escape_average: [0.0; 4],
-            wind_linearisation: [0.0; 3],
             changes: 0,
             stuck: [StuckTracker::default(); 4],
             last_mu: None,
@@ -508,15 +505,6 @@ impl IdentificationMemory {
                 return bad(format!("escape_average[{}]", i + 1), x, "must be finite");
             }
         }
-        for (k, &x) in self.wind_linearisation.iter().enumerate() {
-            if !x.is_finite() || x.abs() > WIND_LIMIT {
-                return bad(
-                    format!("wind_linearisation[{}]", k + 1),
-                    x,
-                    "must be finite and within 50 m/s",
-                );
-            }
-        }
         for (i, t) in self.stuck.iter().enumerate() {
             if !t.angle.is_finite()
                 || t.angle <= -std::f64::consts::PI
@@ -565,7 +553,6 @@ pub struct Identifier {
     p: Cov,
     change_average: [f64; 4],
     escape_average: [f64; 4],
-    wind_linearisation: [f64; 3],
     changes: u64,
     stuck: [StuckTracker; 4],
     last_mu: Option<[f64; 4]>,
@@ -598,7 +585,6 @@ impl Identifier {
             p: Cov::zeros(),
             change_average: [0.0; 4],
             escape_average: [0.0; 4],
-            wind_linearisation: [0.0; 3],
             changes: 0,
             stuck: [StuckTracker::default(); 4],
             last_mu: None,
@@ -627,7 +613,25 @@ impl Identifier {
         Gains::from_array(&self.x.into())
     }
 
-    /// The parameter covariance, row-major.
+    /// The covariance of [`Identifier::theta`] (`df_1..4, e_1..4, wind`), row-major: the
+    /// filter's covariance mapped to first order through `df = c / g`, `e = 1 - g` (with `g`
+    /// floored at `G_MIN`).
+    pub fn theta_covariance(&self) -> [[f64; N_THETA]; N_THETA] {
+        let x = self.gains();
+        let theta = x.theta();
+        // d theta / d (c, g, wind): df_i = c_i / g_i, e_i = 1 - g_i.
+        let mut j = Cov::identity();
+        for i in 0..N_PROPELLERS {
+            let g = x.g[i].max(G_MIN);
+            j[(C + i, C + i)] = 1.0 / g;
+            j[(C + i, G + i)] = -theta.df[i] / g;
+            j[(G + i, G + i)] = -1.0;
+        }
+        let out = j * self.p * j.transpose();
+        std::array::from_fn(|r| std::array::from_fn(|c| out[(r, c)]))
+    }
+
+    /// The filter's covariance of [`Identifier::gains`] (`c_1..4, g_1..4, wind`), row-major.
     pub fn covariance(&self) -> [[f64; N_THETA]; N_THETA] {
         std::array::from_fn(|r| std::array::from_fn(|c| self.p[(r, c)]))
     }
@@ -647,7 +651,6 @@ impl Identifier {
             covariance: self.covariance(),
             change_average: self.change_average,
             escape_average: self.escape_average,
-            wind_linearisation: self.wind_linearisation,
             changes: self.changes,
             stuck: self.stuck,
             last_mu: self.last_mu,
@@ -671,7 +674,6 @@ impl Identifier {
         self.p = Cov::from_fn(|r, c| m.covariance[r][c]);
         self.change_average = m.change_average;
         self.escape_average = m.escape_average;
-        self.wind_linearisation = m.wind_linearisation;
         self.changes = m.changes;
         self.stuck = m.stuck;
         self.last_mu = m.last_mu;
@@ -804,15 +806,6 @@ impl Identifier {
         let x = Gains::from_array(&(*x).into());
         let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
         let mut jacobian = lin.jacobian;
-        let jw = model::drag_wind_jacobian(
-            &s.nominal,
-            m.state.eta[3],
-            &m.state.nu,
-            &self.wind_linearisation,
-        );
-        for j in 0..4 {
-            jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
-        }
         let mut prediction = lin.h;
         let mut linear = [0.0; 4];
         let mut mean = [0.0; 4];
@@ -901,7 +894,7 @@ impl Identifier {
         let mut x_i = x_pred;
         let mut first: Option<(nalgebra::Vector4<f64>, SMatrix<f64, 4, 4>)> = None;
         let mut accepted: Option<(Vec11, Cov, [f64; 4])> = None;
-        let curvature = drag_curvature(s, m, &self.wind_linearisation, &p);
+        let curvature = drag_curvature(s, m, &Gains::from_array(&x_pred.into()).wind, &p);
         let mut escape_average = [0.0; 4];
         for _ in 0..s.iterations.max(1) {
             let (h, prediction, f, kink, escape) = self.model_at(m, command, &x_i, &p, &r);
@@ -975,10 +968,6 @@ impl Identifier {
         self.p = p_new;
         self.change_average = avg;
         self.escape_average = escape_average;
-        let alpha = (s.ts / s.linearisation_window).min(1.0);
-        for k in 0..3 {
-            self.wind_linearisation[k] += alpha * (x_new[WIND + k] - self.wind_linearisation[k]);
-        }
         let post = Gains::from_array(&x_new.into());
         self.last_thrust = std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
@@ -1003,6 +992,14 @@ pub(crate) fn rectified(mu: f64, s: f64) -> (f64, f64, f64) {
         };
     }
     let t = mu / s;
+    // Beyond 8 standard deviations the rectification changes nothing a double can hold
+    // (Phi(-8) = 6e-16).
+    if t > 8.0 {
+        return (1.0, mu, s * s);
+    }
+    if t < -8.0 {
+        return (0.0, 0.0, 0.0);
+    }
     let cdf = 0.5 * erfc(-t * std::f64::consts::FRAC_1_SQRT_2);
     let pdf = (-0.5 * t * t).exp() / (2.0 * std::f64::consts::PI).sqrt();
     let mean = (mu * cdf + s * pdf).max(0.0);

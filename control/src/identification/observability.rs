@@ -26,7 +26,10 @@ type Cov = SMatrix<f64, N_THETA, N_THETA>;
 /// period. Units: the inverse of the parameters' units squared (1/N^2, 1, (s/m)^2 and mixed).
 ///
 /// The measured accelerations do not enter `J` (only the state, angles and command do), so the
-/// information of a sample is known before its acceleration is read.
+/// information of a sample is known before its acceleration is read. A propeller whose thrust
+/// at `theta` is below the settings' `kink_margin` contributes nothing: at (or within a fraction
+/// of a newton of) zero thrust its offset is only bounded, and a first-order measure would
+/// count the kink as a slope.
 pub fn sample_information(
     settings: &IdentificationSettings,
     measurement: &Measurement,
@@ -41,6 +44,17 @@ pub fn sample_information(
         &measurement.mu,
         theta,
     );
+    let mut lin = lin;
+    // A propeller within `kink_margin` of zero thrust shows nothing: the information of its
+    // kink is not that of a slope (the filter treats it the same way).
+    for i in 0..plant::N_PROPELLERS {
+        if lin.thrust[i] <= settings.kink_margin {
+            for row in lin.jacobian.iter_mut() {
+                row[super::model::DF + i] = 0.0;
+                row[super::model::E + i] = 0.0;
+            }
+        }
+    }
     let r = settings.noise_variance();
     std::array::from_fn(|a| {
         std::array::from_fn(|b| {

@@ -3,6 +3,7 @@
 //! on the same (optionally noisy) measurements.
 #![allow(dead_code)]
 
+use control::identification::excitation::{Excitation, ExcitationSettings};
 use control::{
     known_health, Compensation, Controller, ControllerSettings, Estimate, IdentificationSettings,
     Identifier, KnownHealth, Measurement, Mode,
@@ -91,6 +92,9 @@ pub struct Loop {
     actuation: Actuation,
     faults: Faults,
     wind: [f64; 3],
+    /// Null-space excitation added to the controller's commands (the lead will move it into
+    /// the allocator): its settings and state.
+    pub excitation: Option<(ExcitationSettings, Excitation)>,
 }
 
 pub fn controller_settings() -> ControllerSettings {
@@ -134,7 +138,19 @@ impl Loop {
             actuation,
             faults: Faults::default(),
             wind: [0.0; 3],
+            excitation: None,
         }
+    }
+
+    /// Adds the null-space excitation with a budget (N per propeller) and the other settings
+    /// at their defaults.
+    pub fn with_excitation(mut self, budget: f64) -> Self {
+        let settings = ExcitationSettings {
+            budget,
+            ..ExcitationSettings::default()
+        };
+        self.excitation = Some((settings, Excitation::default()));
+        self
     }
 
     pub fn time(&self) -> f64 {
@@ -185,8 +201,21 @@ impl Loop {
             .controller
             .step(setpoint, &measurement, &known)
             .unwrap();
-        self.last_command = Some(out.command);
-        self.actuation = self.plant.step(&out.command, faults, wind, TS).unwrap();
+        let mut command = out.command;
+        if let (Some((settings, state)), Some(est)) = (&mut self.excitation, &estimate) {
+            command = excite(
+                &self.identifier,
+                settings,
+                state,
+                self.t,
+                est,
+                &measurement,
+                self.last_command.as_ref(),
+                &command,
+            );
+        }
+        self.last_command = Some(command);
+        self.actuation = self.plant.step(&command, faults, wind, TS).unwrap();
         self.faults = *faults;
         self.wind = *wind;
         self.t += TS;
@@ -221,4 +250,65 @@ pub fn paper_with_stuck(t: f64, index: usize, mu: f64, from: f64) -> Faults {
         f[index].mu_stuck = mu;
     }
     f
+}
+
+/// Adds the null-space perturbation to a command the way an allocator would: each propeller's
+/// intended actual force from the command and the identified faults (offset, loss, the measured
+/// angle offset, the stuck angle), plus `dy`, back to commands by eq (26) and the same faults.
+#[allow(clippy::too_many_arguments)]
+pub fn excite(
+    identifier: &Identifier,
+    settings: &ExcitationSettings,
+    state: &mut Excitation,
+    t: f64,
+    est: &Estimate,
+    measurement: &Measurement,
+    last: Option<&Command>,
+    command: &Command,
+) -> Command {
+    let f_max = identifier.settings().nominal.f_max;
+    let g: [f64; 4] = std::array::from_fn(|i| (1.0 - est.e_hat[i]).max(0.05));
+    let dmu: [f64; 4] = std::array::from_fn(|i| match last {
+        Some(l) if !est.stuck_hat[i] => plant::wrap_angle(measurement.mu[i] - l.mu[i]),
+        _ => 0.0,
+    });
+    let y: [[f64; 2]; 4] = std::array::from_fn(|i| {
+        let f = command.f[i].clamp(0.0, f_max);
+        let a = g[i] * (f + est.df_hat[i]).max(0.0);
+        let angle = if est.stuck_hat[i] {
+            est.mu_stuck_hat[i]
+        } else {
+            command.mu[i] + dmu[i]
+        };
+        [a * angle.sin(), -a * angle.cos()]
+    });
+    let movable: [bool; 4] = std::array::from_fn(|i| !est.stuck_hat[i]);
+    let probe = state.probe(
+        identifier.settings(),
+        settings,
+        t,
+        &identifier.theta(),
+        &identifier.theta_covariance(),
+        &y,
+        &movable,
+    );
+    let mut out = *command;
+    for i in 0..4 {
+        if !movable[i] {
+            out.mu[i] = plant::wrap_angle(out.mu[i] + probe.angle[i]);
+            continue;
+        }
+        if probe.thrust[i] > 0.0 {
+            out.f[i] = (out.f[i] + probe.thrust[i]).clamp(0.0, f_max);
+            continue;
+        }
+        let (h, v) = (y[i][0] + probe.dy[i], y[i][1] + probe.dy[4 + i]);
+        let a = h.hypot(v);
+        if a <= 1e-9 {
+            continue;
+        }
+        out.mu[i] = plant::wrap_angle(h.atan2(-v) - dmu[i]);
+        out.f[i] = (a / g[i] - est.df_hat[i]).clamp(0.0, f_max);
+    }
+    out
 }
