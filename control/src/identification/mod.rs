@@ -806,6 +806,16 @@ impl Identifier {
         let x = Gains::from_array(&(*x).into());
         let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
         let mut jacobian = lin.jacobian;
+        // The drag's slope in the wind averaged over the wind's uncertainty (see
+        // `model::drag_wind_slope`): no saddle at zero airspeed.
+        let spread = [
+            p[(WIND, WIND)] + p[(WIND + 1, WIND + 1)],
+            p[(WIND + 2, WIND + 2)],
+        ];
+        let jw = model::drag_wind_slope(&s.nominal, m.state.eta[3], &m.state.nu, &x.wind, spread);
+        for j in 0..4 {
+            jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+        }
         let mut prediction = lin.h;
         let mut linear = [0.0; 4];
         let mut mean = [0.0; 4];

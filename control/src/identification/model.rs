@@ -91,15 +91,34 @@ pub fn drag_wind_jacobian(
     nu: &[f64; 4],
     wind: &[f64; 3],
 ) -> [[f64; 3]; 4] {
+    drag_wind_slope(nominal, psi, nu, wind, [0.0, 0.0])
+}
+
+/// [`drag_wind_jacobian`] averaged over an uncertain wind: the airspeeds in the slope are
+/// `sqrt(|V_a|^2 + s_h)` horizontally and `sqrt(w_a^2 + s_v)` vertically, with `s_h` the
+/// variance of the horizontal wind (the sum of its two components') and `s_v` that of the
+/// vertical. A drag `-k |V| V` has the slope `k (|V| I + V V' / |V|)`, zero at zero airspeed:
+/// linearised there, a first-order filter would see no effect of the wind at all and never
+/// move its estimate (the saddle of `y = x^2` at 0), although a wind known only to `sigma`
+/// changes the drag by about `k sigma^2`. The slope averaged over the wind's spread, as sigma
+/// points would see it, is of order `k sigma` instead; with `s` = 0 it is the exact Jacobian.
+pub fn drag_wind_slope(
+    nominal: &Params,
+    psi: f64,
+    nu: &[f64; 4],
+    wind: &[f64; 3],
+    spread: [f64; 2],
+) -> [[f64; 3]; 4] {
     let wb = plant::dynamics::wind_in_body(psi, wind);
     let (ua, va, wa) = (nu[0] - wb[0], nu[1] - wb[1], nu[2] - wb[2]);
     let kh = 0.5 * nominal.rho * nominal.cd_h * nominal.area_h;
     let kv = 0.5 * nominal.rho * nominal.cd_v * nominal.area_v;
-    let speed = ua.hypot(va);
+    let exact = ua.hypot(va);
+    let speed = (exact * exact + spread[0].max(0.0)).sqrt();
     // k_h (|V| I + V V' / |V|), 2x2, in body axes; the outer product term is bounded by |V|,
     // so it is simply left out at zero airspeed.
     let mut a = [[kh * speed, 0.0], [0.0, kh * speed]];
-    if speed > 0.0 {
+    if exact > 0.0 {
         let v = [ua, va];
         for (r, row) in a.iter_mut().enumerate() {
             for (c, x) in row.iter_mut().enumerate() {
@@ -116,7 +135,7 @@ pub fn drag_wind_jacobian(
             jac[r][col] = a[r][0] * rt[0][col] + a[r][1] * rt[1][col];
         }
     }
-    jac[2][2] = 2.0 * kv * wa.abs();
+    jac[2][2] = 2.0 * kv * (wa * wa + spread[1].max(0.0)).sqrt();
     jac
 }
 
