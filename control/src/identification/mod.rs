@@ -80,6 +80,14 @@ pub enum IdentificationError {
 /// times the largest command is no longer an offset but a broken model, and the bound keeps the
 /// state finite whatever the data.
 pub const DF_LIMIT_FACTOR: f64 = 10.0;
+/// The range of the filter's gain `g = 1 - e`. The filter estimates `g` unconstrained and
+/// reports `e_hat = clamp(1 - g, 0, 1)`: a healthy propeller's gain lies on the bound `g = 1`,
+/// and a filter that clamps (or projects) its state there pushes the coordinates correlated
+/// with `g` along the data at every sample where the noise or the prior carries `g` beyond 1;
+/// on a noise-free thrust ramp the repeated projection drove the estimate away from the data
+/// until it diverged. [-0.5, 1.5] is only a safety net, half a nominal gain beyond either
+/// physical bound.
+pub const GAIN_RANGE: (f64, f64) = (-0.5, 1.5);
 /// Largest wind component the filter will hold, m/s: 50 m/s is a storm in which no aerostat
 /// of this size flies (the drag at 50 m/s, 0.5 rho Cd A v^2 = 6.8 kN, is 85 times the thrust
 /// of all four propellers).
@@ -302,13 +310,14 @@ impl IdentificationSettings {
         q
     }
 
-    /// Bounds of the filter's coordinates ([`Gains`]): `|c| <= 10 f_max`, `g` in [0, 1],
-    /// `|wind| <= 50 m/s`.
+    /// Bounds of the filter's coordinates ([`Gains`]): `|c| <= 10 f_max`, `g` in
+    /// [`GAIN_RANGE`], `|wind| <= 50 m/s`: safety nets far outside what a run produces, so that
+    /// the state stays finite whatever the data; the filter itself is unconstrained.
     fn bounds(&self) -> [(f64, f64); N_THETA] {
         let df = DF_LIMIT_FACTOR * self.nominal.f_max;
         let mut b = [(0.0, 0.0); N_THETA];
         b[C..C + 4].fill((-df, df));
-        b[G..G + 4].fill((0.0, 1.0));
+        b[G..G + 4].fill(GAIN_RANGE);
         b[WIND..WIND + 3].fill((-WIND_LIMIT, WIND_LIMIT));
         b
     }
@@ -380,6 +389,9 @@ pub struct IdentificationMemory {
     pub last_mu: Option<[f64; 4]>,
     /// The angle command that was held before the last update's (`None` before the first).
     pub last_mu_command: Option<[f64; 4]>,
+    /// The thrust command of the last update, clipped to [0, f_max], N (the offsets are
+    /// reported at it, see [`Gains::theta_at`]).
+    pub last_f: [f64; 4],
     /// Updates taken.
     pub samples: u64,
 }
@@ -411,6 +423,7 @@ impl IdentificationMemory {
             stuck: [StuckTracker::default(); 4],
             last_mu: None,
             last_mu_command: None,
+            last_f: [0.0; 4],
             samples: 0,
         }
     }
@@ -438,7 +451,7 @@ impl IdentificationMemory {
                 return bad(
                     format!("gains.{name}"),
                     x[k],
-                    "outside its range (g = 1 - e in [0, 1], |c| <= 10 f_max, |wind| <= 50 m/s)",
+                    "outside its range (g = 1 - e in [-0.5, 1.5], |c| <= 10 f_max, |wind| <= 50 m/s)",
                 );
             }
         }
@@ -524,6 +537,16 @@ impl IdentificationMemory {
                 );
             }
         }
+        let f_max = settings.nominal.f_max;
+        for (i, &f) in self.last_f.iter().enumerate() {
+            if !f.is_finite() || !(0.0..=f_max).contains(&f) {
+                return bad(
+                    format!("last_f[{}]", i + 1),
+                    f,
+                    "must be a thrust in [0, f_max]",
+                );
+            }
+        }
         for (name, angles) in [
             ("last_mu", &self.last_mu),
             ("last_mu_command", &self.last_mu_command),
@@ -557,6 +580,7 @@ pub struct Identifier {
     stuck: [StuckTracker; 4],
     last_mu: Option<[f64; 4]>,
     last_mu_command: Option<[f64; 4]>,
+    last_f: [f64; 4],
     samples: u64,
     last_thrust: [f64; 4],
     last_change: bool,
@@ -589,6 +613,7 @@ impl Identifier {
             stuck: [StuckTracker::default(); 4],
             last_mu: None,
             last_mu_command: None,
+            last_f: [0.0; 4],
             samples: 0,
             last_thrust: [0.0; 4],
             last_change: false,
@@ -603,9 +628,10 @@ impl Identifier {
         &self.settings
     }
 
-    /// The parameter estimate.
+    /// The parameter estimate, the offsets reported at the last thrust command
+    /// ([`Gains::theta_at`]).
     pub fn theta(&self) -> Theta {
-        self.gains().theta()
+        self.gains().theta_at(&self.last_f)
     }
 
     /// The parameter estimate in the filter's coordinates.
@@ -655,6 +681,7 @@ impl Identifier {
             stuck: self.stuck,
             last_mu: self.last_mu,
             last_mu_command: self.last_mu_command,
+            last_f: self.last_f,
             samples: self.samples,
         }
     }
@@ -678,6 +705,7 @@ impl Identifier {
         self.stuck = m.stuck;
         self.last_mu = m.last_mu;
         self.last_mu_command = m.last_mu_command;
+        self.last_f = m.last_f;
         self.samples = m.samples;
     }
 
@@ -688,7 +716,7 @@ impl Identifier {
     /// capped at its prior.
     pub fn estimate(&self) -> Estimate {
         let x = self.gains();
-        let theta = x.theta();
+        let theta = x.theta_at(&self.last_f);
         let prior = self.settings.prior_std();
         let capped = |v: f64, cap: f64| {
             if v.is_finite() {
@@ -928,7 +956,7 @@ impl Identifier {
             let mut x_next = x_pred + gain * nu;
             let mut p_new = p - gain * pht.transpose();
             p_new = (p_new + p_new.transpose()) * 0.5;
-            project_on_bounds(&mut x_next, &p_new, &bounds);
+            clamp_to_bounds(&mut x_next, &bounds);
             for k in 0..N_THETA {
                 p_new[(k, k)] = p_new[(k, k)].max(0.0);
             }
@@ -976,6 +1004,7 @@ impl Identifier {
 
         self.x = x_new;
         self.p = p_new;
+        self.last_f = f;
         self.change_average = avg;
         self.escape_average = escape_average;
         let post = Gains::from_array(&x_new.into());
@@ -1064,37 +1093,9 @@ fn drag_curvature(
     out
 }
 
-/// Brings an estimate that left its bounds back by the projection of a constrained Kalman
-/// estimate (the nearest point in the metric of `P^-1`): for a coordinate `k` beyond its bound
-/// by `d`, `x -= P[:, k] d / P_kk`, so the correlated coordinates move with it. Clamping `k`
-/// alone would push a correlated estimate off the data: at a high constant thrust `c` and `g`
-/// are tied by `c + g f = a`, and a gain clamped at 1 without its offset would lower the
-/// predicted thrust by `(g - 1) f` at every sample, a ratchet toward a false loss. A few passes
-/// (a projection can push another coordinate out), then a plain clamp as the last word.
-fn project_on_bounds(x: &mut Vec11, p: &Cov, bounds: &[(f64, f64); N_THETA]) {
-    for _ in 0..3 {
-        let mut moved = false;
-        for k in 0..N_THETA {
-            let d = if x[k] < bounds[k].0 {
-                x[k] - bounds[k].0
-            } else if x[k] > bounds[k].1 {
-                x[k] - bounds[k].1
-            } else {
-                continue;
-            };
-            let pkk = p[(k, k)];
-            if pkk > 0.0 && pkk.is_finite() {
-                for j in 0..N_THETA {
-                    x[j] -= p[(j, k)] * d / pkk;
-                }
-            }
-            x[k] -= d;
-            moved = true;
-        }
-        if !moved {
-            break;
-        }
-    }
+/// Clamps the estimate to its safety bounds ([`IdentificationSettings`] `bounds`), which a run
+/// does not reach (see [`GAIN_RANGE`]).
+fn clamp_to_bounds(x: &mut Vec11, bounds: &[(f64, f64); N_THETA]) {
     for k in 0..N_THETA {
         x[k] = x[k].clamp(bounds[k].0, bounds[k].1);
     }

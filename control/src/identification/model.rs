@@ -275,7 +275,7 @@ pub fn linearise(
 pub struct Gains {
     /// Offset forces `c_i = (1 - e_i) df_i`, N.
     pub c: [f64; 4],
-    /// Gains `g_i = 1 - e_i` in [0, 1].
+    /// Gains `g_i = 1 - e_i`, estimated unconstrained (see `GAIN_RANGE`).
     pub g: [f64; 4],
     /// Wind, inertial frame (z down), m/s.
     pub wind: [f64; 3],
@@ -310,13 +310,29 @@ impl Gains {
         }
     }
 
-    /// The parameters `df = c / max(g, G_MIN)`, `e = 1 - g`, wind.
+    /// The parameters `df = c / max(g, G_MIN)`, `e = clamp(1 - g, 0, 1)`, wind (the filter's
+    /// gain is unconstrained, the reported loss physical).
     pub fn theta(&self) -> Theta {
         Theta {
             df: std::array::from_fn(|i| self.c[i] / self.g[i].max(G_MIN)),
-            e: std::array::from_fn(|i| 1.0 - self.g[i]),
+            e: std::array::from_fn(|i| (1.0 - self.g[i]).clamp(0.0, 1.0)),
             wind: self.wind,
         }
+    }
+
+    /// [`Gains::theta`] with the offset reported at the thrust commands `f` (clipped, N): where
+    /// the unconstrained gain lies outside [0, 1] and the reported loss is clamped, the offset
+    /// is the one that, with the reported loss, reproduces the identified thrust `g f + c` at
+    /// `f`: `df = (g f + c) / g_r - f` with `g_r = clamp(g, G_MIN, 1)`. Inside, it is `c / g`.
+    pub fn theta_at(&self, f: &[f64; 4]) -> Theta {
+        let mut theta = self.theta();
+        for i in 0..4 {
+            let g = self.g[i];
+            if g > 1.0 {
+                theta.df[i] = (g * f[i] + self.c[i]) - f[i];
+            }
+        }
+        theta
     }
 
     /// The filter's coordinates of `theta`.
