@@ -312,3 +312,26 @@ pub fn excite(
     }
     out
 }
+
+/// The soak's wind (fmu/examples/soak.rs): `wind_x = 2 sin(2 pi t / 3600 + a) +
+/// sin(2 pi t / 900)`, `wind_y = 2 cos(2 pi t / 3600 + b)`, `wind_z = 0.3 sin(2 pi t / 600)`,
+/// up to 3 m/s horizontally.
+pub fn soak_wind(t: f64, a: f64, b: f64) -> [f64; 3] {
+    use std::f64::consts::TAU;
+    [
+        2.0 * (TAU * t / 3600.0 + a).sin() + (TAU * t / 900.0).sin(),
+        2.0 * (TAU * t / 3600.0 + b).cos(),
+        0.3 * (TAU * t / 600.0).sin(),
+    ]
+}
+
+/// A new setpoint every 300 s, as the soak draws them: x, y uniform in [-30, 30] m, z in
+/// [0, 40] m, yaw in [-pi, pi].
+pub fn soak_setpoint(rng: &mut Gaussian) -> [f64; 4] {
+    [
+        -30.0 + 60.0 * rng.uniform(),
+        -30.0 + 60.0 * rng.uniform(),
+        40.0 * rng.uniform(),
+        std::f64::consts::PI * (2.0 * rng.uniform() - 1.0),
+    ]
+}
