@@ -158,8 +158,8 @@ fn hover_with_tilted_propellers_measures_the_thrusts_but_not_the_losses() {
 /// prior `1 / 0.05^2` added, that is the Fisher bound `s_b` on each loss. The prior still pulls
 /// the estimate toward its mean 0 by the share of the information it holds,
 /// `e (s_b / 0.05)^2` (8 to 14 % here), and the estimate lies within one `s_b` of that shrunk
-/// value; an error `de` in the loss moves the offset by `(f + df) de` over the ramp's mid-range
-/// thrust of 10 N.
+/// value; with the thrust `a = (1 - e)(f + df)` fixed, an error `de` in the loss moves the
+/// offset `a / (1 - e) - f` by `(f + df) de / (1 - e)` at the ramp's mid-range command of 10 N.
 #[test]
 fn a_thrust_ramp_separates_the_loss_from_the_offset() {
     let settings = calm_settings();
@@ -218,7 +218,7 @@ fn a_thrust_ramp_separates_the_loss_from_the_offset() {
         // A loss reported at its bound 0 hides the gain's own error, of the order of the bound.
         let de = (est.e_hat[i] - e[i]).abs().max(expected);
         assert!(
-            (est.df_hat[i] - df[i]).abs() < (10.0 + df[i]) * de + 0.05,
+            (est.df_hat[i] - df[i]).abs() < (10.0 + df[i]) * de / (1.0 - e[i]) + 0.05,
             "df_hat[{i}] = {} against {}",
             est.df_hat[i],
             df[i]
