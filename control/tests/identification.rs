@@ -735,3 +735,314 @@ fn the_memory_round_trips_and_refuses_what_no_run_produces() {
         })
     ));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Closed loops: `control::Controller` stepping a `plant::Aerostat` (qp, actuator compensation,
+// the paper's gains), the identifier running alongside on the same measurements.
+// ---------------------------------------------------------------------------------------------
+
+/// A loss or stuck angle, and the paper's fault schedule (section 4.2.3: steps at 50 s and 100 s).
+#[derive(Clone, Copy)]
+enum Case {
+    Schedule,
+    Loss,
+    Stuck,
+}
+
+fn case_faults(case: Case, t: f64) -> Faults {
+    match case {
+        Case::Schedule => paper_faults(t),
+        // fault.e[3] = 0.3 from 30 s (FMU names are 1-based: index 2).
+        Case::Loss => common::paper_with_loss(t, 2, 0.3, 30.0),
+        // Propeller 2 stuck at 0.7 rad from 20 s (index 1).
+        Case::Stuck => common::paper_with_stuck(t, 1, 0.7, 20.0),
+    }
+}
+
+/// What a closed-loop run showed, per phase of the schedule (0-50, 50-100, 100-200 s), over
+/// the part of each phase that starts 45 s after its step.
+#[derive(Debug, Default)]
+struct Figures {
+    /// Largest error of an offset the physics shows (Fisher bound below `VISIBLE`), N.
+    visible_df: [f64; 3],
+    /// Which offsets were visible in each phase.
+    visible: [[bool; 4]; 3],
+    /// Largest error of the predicted actual thrust `(1 - e_hat) max(f + df_hat, 0)`, N.
+    thrust: [f64; 3],
+    /// Largest wind error, m/s.
+    wind: [f64; 3],
+    /// `e_hat[3]` (index 2) at 60 s.
+    loss_at_60: f64,
+    /// Largest `|e_hat[3] - 0.3|` from 60 s to 100 s.
+    loss_after_60: f64,
+    /// Largest loss estimate of a propeller without a loss, over the whole run.
+    healthy_e: f64,
+    /// Time from the onset of the stuck fault to the flag, s.
+    stuck_after: Option<f64>,
+    /// Largest error of the stuck angle while flagged, rad.
+    stuck_angle: f64,
+    /// Whether a propeller that is not stuck was ever flagged.
+    false_stuck: bool,
+    /// Final position error, m.
+    final_error: f64,
+}
+
+/// An offset counts as one "the physics lets you see" when its Fisher bound over the 45 s
+/// after its step (at the true parameters, with the identifier's prior and noise model) is
+/// below 0.1 N, a third of the 0.3 N the issue asks for.
+const VISIBLE: f64 = 0.1;
+
+fn run_case(case: Case, wind: [f64; 3], noise: f64, knowledge: Knowledge, excite: bool) -> Figures {
+    let settings = IdentificationSettings::default();
+    let mut lp = Loop::new(knowledge, noise, 7);
+    if excite {
+        lp = lp.with_excitation(1.0);
+    }
+    let steps = [0.0, 50.0, 100.0, 200.0];
+    let mut out = Figures::default();
+    let mut window = ObservabilityWindow::new();
+    let n = (200.0 / TS).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * TS;
+        let s = lp.step(&PAPER_TARGET, &case_faults(case, t), &wind);
+        let Some(e) = s.estimate else { continue };
+        let f = &s.faults_seen;
+        let phase = (0..3).rfind(|&p| t >= steps[p]).unwrap();
+        let since = t - steps[phase];
+        let truth = Theta {
+            df: f.map(|p| p.df),
+            e: f.map(|p| p.e),
+            wind: s.wind_seen,
+        };
+        if since > 1.5 * TS && since <= 45.0 {
+            window.add(&settings, &s.measurement, &s.command_seen, &truth);
+        }
+        if (since - 45.0).abs() < 0.5 * TS {
+            let bound = window.posterior_std(&settings);
+            for i in 0..4 {
+                if bound[DF + i] < VISIBLE {
+                    out.visible[phase][i] = true;
+                    let err = (e.df_hat[i] - f[i].df).abs();
+                    out.visible_df[phase] = out.visible_df[phase].max(err);
+                }
+            }
+            window = ObservabilityWindow::new();
+        }
+        if since >= 45.0 {
+            for i in 0..4 {
+                let err = (e.thrust_hat[i] - s.actuation_seen.f[i]).abs();
+                out.thrust[phase] = out.thrust[phase].max(err);
+            }
+            let we = (0..3)
+                .map(|j| (e.wind_hat[j] - s.wind_seen[j]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            out.wind[phase] = out.wind[phase].max(we);
+        }
+        for i in 0..4 {
+            if f[i].e == 0.0 {
+                out.healthy_e = out.healthy_e.max(e.e_hat[i]);
+            }
+            if e.stuck_hat[i] && !f[i].stuck {
+                out.false_stuck = true;
+            }
+        }
+        if (t - 60.0).abs() < 0.5 * TS {
+            out.loss_at_60 = e.e_hat[2];
+        }
+        if (60.0..100.0).contains(&t) {
+            out.loss_after_60 = out.loss_after_60.max((e.e_hat[2] - 0.3).abs());
+        }
+        if f[1].stuck {
+            if e.stuck_hat[1] && out.stuck_after.is_none() {
+                out.stuck_after = Some(t - 20.0);
+            }
+            if e.stuck_hat[1] {
+                out.stuck_angle = out.stuck_angle.max((e.mu_stuck_hat[1] - 0.7).abs());
+            }
+        }
+    }
+    out.final_error = lp.position_error(&PAPER_TARGET);
+    eprintln!("{out:?}");
+    out
+}
+
+/// The paper's schedule in a steady wind (2, -1, 0) m/s, faults told to the controller: 45 s
+/// after each step every offset the physics shows is within 0.3 N, the predicted actual
+/// thrusts within 0.25 N, the wind within 0.2 m/s (the issue's bounds). The approach to the
+/// target tilts every propeller through many angles at varying thrust, so in the first phase
+/// all four offsets are visible; at least one is in every phase (the test is not vacuous).
+#[test]
+fn paper_schedule_in_wind_meets_the_bounds() {
+    let f = run_case(
+        Case::Schedule,
+        [2.0, -1.0, 0.0],
+        0.0,
+        Knowledge::Told,
+        false,
+    );
+    assert_eq!(f.visible[0], [true; 4]);
+    for p in 0..3 {
+        assert!(
+            f.visible[p].iter().any(|&v| v),
+            "phase {p}: nothing visible"
+        );
+        assert!(f.visible_df[p] < 0.3, "phase {p}: {f:?}");
+        assert!(f.thrust[p] < 0.25, "phase {p}: {f:?}");
+        assert!(f.wind[p] < 0.2, "phase {p}: {f:?}");
+    }
+}
+
+/// The same with accelerometer noise of 0.02 m/s^2 (seeded): the issue allows twice the
+/// bounds.
+#[test]
+fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds() {
+    let f = run_case(
+        Case::Schedule,
+        [2.0, -1.0, 0.0],
+        0.02,
+        Knowledge::Told,
+        false,
+    );
+    for p in 0..3 {
+        assert!(f.visible_df[p] < 0.6, "phase {p}: {f:?}");
+        assert!(f.thrust[p] < 0.5, "phase {p}: {f:?}");
+        assert!(f.wind[p] < 0.4, "phase {p}: {f:?}");
+    }
+}
+
+/// Between 30 s and 50 s the approach is nearly steady and the loss that starts at 30 s is
+/// invisible: the Fisher bound on `e[3]` over that window stays at its prior. So this case runs
+/// with the 1 N null-space excitation (what the allocator is to add), and then `e_hat[3]` is
+/// within 0.05 of 0.3 at 60 s and until the next step, and the healthy propellers' losses stay
+/// below 0.05 throughout.
+#[test]
+fn an_efficiency_loss_from_30_s_is_found_by_60_s_with_the_excitation() {
+    let settings = IdentificationSettings::default();
+    let mut lp = Loop::new(Knowledge::Told, 0.0, 7);
+    let mut window = ObservabilityWindow::new();
+    for k in 0..(50.0 / TS) as usize {
+        let t = k as f64 * TS;
+        let s = lp.step(&PAPER_TARGET, &case_faults(Case::Loss, t), &[0.0; 3]);
+        if t > 30.0 + 1.5 * TS {
+            let f = &s.faults_seen;
+            let truth = Theta {
+                df: f.map(|p| p.df),
+                e: f.map(|p| p.e),
+                wind: s.wind_seen,
+            };
+            window.add(&settings, &s.measurement, &s.command_seen, &truth);
+        }
+    }
+    let bound = window.posterior_std(&settings);
+    assert!(
+        bound[E + 2] > 0.9 * settings.prior_e,
+        "without excitation: {bound:?}"
+    );
+
+    let f = run_case(Case::Loss, [0.0; 3], 0.0, Knowledge::Told, true);
+    assert!((f.loss_at_60 - 0.3).abs() < 0.05, "{f:?}");
+    assert!(f.loss_after_60 < 0.05, "{f:?}");
+    assert!(f.healthy_e < 0.05, "{f:?}");
+}
+
+/// The loss case with accelerometer noise of 0.02 m/s^2: twice the bounds.
+#[test]
+fn an_efficiency_loss_with_noise_meets_twice_the_bounds() {
+    let f = run_case(Case::Loss, [0.0; 3], 0.02, Knowledge::Told, true);
+    assert!((f.loss_at_60 - 0.3).abs() < 0.1, "{f:?}");
+    assert!(f.healthy_e < 0.1, "{f:?}");
+}
+
+/// Propeller 2 stuck at 0.7 rad from 20 s while the controller, told only the losses, keeps
+/// commanding it: flagged within 1 s (the open-loop test derives 0.04 s for commands that move
+/// every sample), its angle (measured) within 0.01 rad, no other propeller flagged.
+#[test]
+fn a_stuck_propeller_is_flagged_within_a_second() {
+    for noise in [0.0, 0.02] {
+        let f = run_case(Case::Stuck, [0.0; 3], noise, Knowledge::ToldLossOnly, false);
+        assert!(f.stuck_after.is_some_and(|t| t < 1.0), "{f:?}");
+        assert!(f.stuck_angle < 0.01, "{f:?}");
+        assert!(!f.false_stuck, "{f:?}");
+    }
+}
+
+/// The loop closed with the estimates instead of the oracle (the controller is given `e_hat`
+/// and the flagged stuck angles as its known health, the 1 N excitation on; its own observer
+/// still estimates the offsets): the estimates still converge, and the paper scenario in wind
+/// ends within 0.1 m of its target (the issue's bound), the stuck case within 1 m.
+#[test]
+fn closed_with_the_estimates_the_loop_holds_and_the_estimates_converge() {
+    let f = run_case(
+        Case::Schedule,
+        [2.0, -1.0, 0.0],
+        0.0,
+        Knowledge::Estimated,
+        true,
+    );
+    assert!(f.final_error < 0.1, "{f:?}");
+    for p in 0..3 {
+        assert!(
+            f.visible_df[p] < 0.3 && f.thrust[p] < 0.25 && f.wind[p] < 0.2,
+            "{f:?}"
+        );
+    }
+    let f = run_case(Case::Loss, [0.0; 3], 0.0, Knowledge::Estimated, true);
+    assert!(
+        (f.loss_at_60 - 0.3).abs() < 0.05 && f.healthy_e < 0.05,
+        "{f:?}"
+    );
+    assert!(f.final_error < 0.1, "{f:?}");
+    let f = run_case(Case::Stuck, [0.0; 3], 0.0, Knowledge::Estimated, true);
+    assert!(
+        f.stuck_after.is_some_and(|t| t < 1.0) && !f.false_stuck,
+        "{f:?}"
+    );
+    assert!(f.final_error < 1.0, "{f:?}");
+}
+
+/// No faults, a new setpoint every 300 s (the soak's box, seeded) and the soak's slowly
+/// varying wind of up to 3 m/s: the stuck detector never fires and no loss estimate exceeds
+/// 0.1. `seconds` of simulated flight.
+fn no_false_alarms(seconds: f64, excite: bool) {
+    let mut lp = Loop::new(Knowledge::Told, 0.0, 11);
+    if excite {
+        lp = lp.with_excitation(1.0);
+    }
+    let mut rng = Gaussian::new(2022);
+    let mut setpoint = common::soak_setpoint(&mut rng);
+    let (mut max_e, mut flagged) = (0.0f64, false);
+    for k in 0..(seconds / TS).round() as usize {
+        let t = k as f64 * TS;
+        if k > 0 && k % 30_000 == 0 {
+            setpoint = common::soak_setpoint(&mut rng);
+        }
+        let s = lp.step(
+            &setpoint,
+            &Faults::default(),
+            &common::soak_wind(t, 0.3, 1.1),
+        );
+        if let Some(e) = s.estimate {
+            max_e = e.e_hat.iter().fold(max_e, |m, &x| m.max(x));
+            flagged |= e.stuck_hat.iter().any(|&x| x);
+        }
+    }
+    eprintln!("{seconds} s: max e_hat {max_e:.3}, stuck flag {flagged}");
+    assert!(!flagged);
+    assert!(max_e <= 0.1, "max e_hat {max_e}");
+}
+
+/// Ten simulated minutes (two setpoints), with the excitation (what the lead will run).
+#[test]
+fn no_false_alarms_in_ten_minutes_without_faults() {
+    no_false_alarms(600.0, true);
+}
+
+/// Thirty simulated minutes, with and without the excitation (about 3 s each in release):
+/// `cargo test --release -p control --test identification -- --ignored`.
+#[test]
+#[ignore = "long: run in release"]
+fn no_false_alarms_in_thirty_minutes_without_faults() {
+    no_false_alarms(1800.0, true);
+    no_false_alarms(1800.0, false);
+}
