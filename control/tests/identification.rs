@@ -286,19 +286,11 @@ fn a_turning_hull_shows_the_wind_that_a_still_one_hides() {
         } else {
             assert_eq!(rank(&window), 6, "turning: thrusts and horizontal wind");
             assert!(bound[WIND] < 0.01 && bound[WIND + 1] < 0.01, "{bound:?}");
-            for k in 0..3 {
-                assert!(
-                    (est.wind_hat[k] - wind[k]).abs() < 0.05,
-                    "wind_hat = {:?}",
-                    est.wind_hat
-                );
+            for (w_hat, w) in est.wind_hat.iter().zip(wind) {
+                assert!((w_hat - w).abs() < 0.05, "wind_hat = {:?}", est.wind_hat);
             }
-            for i in 0..4 {
-                assert!(
-                    (est.df_hat[i] - df[i]).abs() < 0.05,
-                    "df_hat = {:?}",
-                    est.df_hat
-                );
+            for (d_hat, d) in est.df_hat.iter().zip(df) {
+                assert!((d_hat - d).abs() < 0.05, "df_hat = {:?}", est.df_hat);
             }
         }
         // Vertical wind: nothing to see either way; it stays at its prior.
@@ -742,7 +734,7 @@ fn the_memory_round_trips_and_refuses_what_no_run_produces() {
 // ---------------------------------------------------------------------------------------------
 
 /// A loss or stuck angle, and the paper's fault schedule (section 4.2.3: steps at 50 s and 100 s).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 enum Case {
     Schedule,
     Loss,
@@ -839,11 +831,11 @@ fn run_case(case: Case, wind: [f64; 3], noise: f64, knowledge: Knowledge, excite
                 .sqrt();
             out.wind[phase] = out.wind[phase].max(we);
         }
-        for i in 0..4 {
-            if f[i].e == 0.0 {
+        for (i, fault) in f.iter().enumerate() {
+            if fault.e == 0.0 {
                 out.healthy_e = out.healthy_e.max(e.e_hat[i]);
             }
-            if e.stuck_hat[i] && !f[i].stuck {
+            if e.stuck_hat[i] && !fault.stuck {
                 out.false_stuck = true;
             }
         }
@@ -863,7 +855,12 @@ fn run_case(case: Case, wind: [f64; 3], noise: f64, knowledge: Knowledge, excite
         }
     }
     out.final_error = lp.position_error(&PAPER_TARGET);
-    eprintln!("{out:?}");
+    let name = match case {
+        Case::Schedule => "schedule",
+        Case::Loss => "loss",
+        Case::Stuck => "stuck",
+    };
+    eprintln!("{name} wind {wind:?} noise {noise} {knowledge:?} excitation {excite}: {out:?}");
     out
 }
 
@@ -1038,11 +1035,17 @@ fn no_false_alarms_in_ten_minutes_without_faults() {
     no_false_alarms(600.0, true);
 }
 
-/// Thirty simulated minutes, with and without the excitation (about 3 s each in release):
-/// `cargo test --release -p control --test identification -- --ignored`.
+/// Thirty simulated minutes by default, with and without the excitation (about 3 s each in
+/// release), or `IDENT_SOAK_SECONDS` of them:
+/// `IDENT_SOAK_SECONDS=86400 cargo test --release -p control --test identification long -- --ignored --nocapture`
+/// (24 hours: about two minutes each).
 #[test]
 #[ignore = "long: run in release"]
-fn no_false_alarms_in_thirty_minutes_without_faults() {
-    no_false_alarms(1800.0, true);
-    no_false_alarms(1800.0, false);
+fn no_false_alarms_in_a_long_run_without_faults() {
+    let seconds = std::env::var("IDENT_SOAK_SECONDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1800.0);
+    no_false_alarms(seconds, true);
+    no_false_alarms(seconds, false);
 }

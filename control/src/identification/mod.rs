@@ -487,9 +487,9 @@ impl IdentificationMemory {
                 );
             }
         }
-        for r in 0..N_THETA {
-            for c in 0..r {
-                if (p[r][c] - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE) {
+        for (r, row) in p.iter().enumerate() {
+            for (c, &x) in row.iter().enumerate().take(r) {
+                if (x - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE) {
                     return bad(
                         format!("covariance[{}][{}]", r + 1, c + 1),
                         p[r][c],
@@ -561,6 +561,20 @@ impl IdentificationMemory {
         }
         Ok(())
     }
+}
+
+/// One sample's model at an iterate, as the update uses it ([`Identifier`]'s `model_at`).
+struct SampleModel {
+    /// `d h / d x`, 4 x 11.
+    jacobian: SMatrix<f64, 4, N_THETA>,
+    /// `z - h(x)`.
+    innovation: [f64; 4],
+    /// The thrust commands, clipped, N.
+    thrust_command: [f64; 4],
+    /// The kink's extra noise along the thrust directions.
+    kink: SMatrix<f64, 4, 4>,
+    /// The escape test's moving averages after this sample.
+    escape_average: [f64; 4],
 }
 
 /// The names of the filter's coordinates, 1-based, for errors.
@@ -823,13 +837,7 @@ impl Identifier {
         x: &Vec11,
         p: &Cov,
         r: &[f64; 4],
-    ) -> (
-        SMatrix<f64, 4, N_THETA>,
-        [f64; 4],
-        [f64; 4],
-        SMatrix<f64, 4, 4>,
-        [f64; 4],
-    ) {
+    ) -> SampleModel {
         let s = &self.settings;
         let x = Gains::from_array(&(*x).into());
         let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
@@ -862,8 +870,8 @@ impl Identifier {
             } else {
                 variance[i] = var;
             }
-            for j in 0..4 {
-                prediction[j] += (mean[i] - lin.thrust[i]) * lin.b[i][j];
+            for (pj, bj) in prediction.iter_mut().zip(lin.b[i].iter()) {
+                *pj += (mean[i] - lin.thrust[i]) * bj;
             }
         }
         let mut innovation: [f64; 4] = std::array::from_fn(|j| lin.z[j] - prediction[j]);
@@ -908,8 +916,13 @@ impl Identifier {
                 }
             }
         }
-        let h = SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k]);
-        (h, innovation, lin.f, kink, escape_average)
+        SampleModel {
+            jacobian: SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k]),
+            innovation,
+            thrust_command: lin.f,
+            kink,
+            escape_average,
+        }
     }
 
     /// The extended Kalman filter step: drift, cap, one-sided kink, update, bounds, change
@@ -935,7 +948,13 @@ impl Identifier {
         let curvature = drag_curvature(s, m, &Gains::from_array(&x_pred.into()).wind, &p);
         let mut escape_average = [0.0; 4];
         for _ in 0..s.iterations.max(1) {
-            let (h, prediction, f, kink, escape) = self.model_at(m, command, &x_i, &p, &r);
+            let SampleModel {
+                jacobian: h,
+                innovation: prediction,
+                thrust_command: f,
+                kink,
+                escape_average: escape,
+            } = self.model_at(m, command, &x_i, &p, &r);
             let nu = nalgebra::Vector4::from(prediction) + h * (x_i - x_pred);
             let pht = p * h.transpose();
             let mut sm = h * pht + curvature + kink;
@@ -1023,7 +1042,7 @@ impl Identifier {
 /// `E[max(u, 0)^2] = (mu^2 + s^2) Phi + mu s phi`, `Phi` and `phi` the normal distribution and
 /// density at `mu / s`. For `s` = 0 it is the hard kink.
 pub(crate) fn rectified(mu: f64, s: f64) -> (f64, f64, f64) {
-    if !(s > 1e-12 * (1.0 + mu.abs())) {
+    if s.is_nan() || s <= 1e-12 * (1.0 + mu.abs()) {
         return if mu > 0.0 {
             (1.0, mu, 0.0)
         } else {

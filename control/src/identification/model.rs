@@ -326,10 +326,10 @@ impl Gains {
     /// `f`: `df = (g f + c) / g_r - f` with `g_r = clamp(g, G_MIN, 1)`. Inside, it is `c / g`.
     pub fn theta_at(&self, f: &[f64; 4]) -> Theta {
         let mut theta = self.theta();
-        for i in 0..4 {
+        for (i, df) in theta.df.iter_mut().enumerate() {
             let g = self.g[i];
             if g > 1.0 {
-                theta.df[i] = (g * f[i] + self.c[i]) - f[i];
+                *df = (g * f[i] + self.c[i]) - f[i];
             }
         }
         theta
