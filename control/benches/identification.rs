@@ -6,7 +6,9 @@
 //! 200 s at Ts = 0.01 s, 20 000 samples) are recorded once, then replayed through a fresh
 //! identifier `REPEATS` times; each replay is timed and the median time per update printed,
 //! with the fastest and slowest replay. The excitation (`Excitation::probe`, which re-plans every
-//! half period) is timed the same way on the same samples.
+//! half period) is timed the same way on the same samples. Last, the whole loop (plant RK4 at
+//! 1 ms, controller, and the identifier or not) is timed over the scenario, best of
+//! `LOOP_REPEATS`, and its real-time factor printed.
 //!
 //! `cargo bench -p control --bench identification`
 
@@ -22,9 +24,12 @@ use plant::{Aerostat, Command, Faults, Params, State};
 const TS: f64 = 0.01;
 const SAMPLES: usize = 20_000;
 const REPEATS: usize = 15;
+const LOOP_REPEATS: usize = 3;
 const WIND: [f64; 3] = [2.0, -1.0, 0.0];
 
-fn record() -> Vec<(Measurement, Command)> {
+/// Records the scenario's measurements; with `identify`, an identifier runs alongside. Returns
+/// the samples and the wall time of the loop, s.
+fn run_loop(identify: bool) -> (Vec<(Measurement, Command)>, f64) {
     let params = Params::default();
     let mut plant = Aerostat::new(params.clone(), State::default()).expect("valid plant");
     let settings = ControllerSettings {
@@ -36,6 +41,8 @@ fn record() -> Vec<(Measurement, Command)> {
     let mut actuation = plant::actuate(&Command::default(), &Faults::default(), &params);
     let mut last: Option<Command> = None;
     let mut out = Vec::with_capacity(SAMPLES);
+    let mut id = Identifier::new(IdentificationSettings::default()).expect("valid settings");
+    let start = Instant::now();
     for k in 0..SAMPLES {
         let faults = paper_faults(k as f64 * TS);
         let wind = if k == 0 { [0.0; 3] } else { WIND };
@@ -45,6 +52,9 @@ fn record() -> Vec<(Measurement, Command)> {
             mu: actuation.mu,
         };
         if let Some(c) = last {
+            if identify {
+                id.update(&m, &c).expect("finite samples");
+            }
             out.push((m, c));
         }
         let step = controller
@@ -55,7 +65,7 @@ fn record() -> Vec<(Measurement, Command)> {
             .expect("the scenario is well defined");
         last = Some(step.command);
     }
-    out
+    (out, start.elapsed().as_secs_f64())
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -64,7 +74,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let samples = record();
+    let samples = run_loop(false).0;
     let n = samples.len() as f64;
     let mut settings = IdentificationSettings::default();
     if let Ok(v) = std::env::var("ITER") {
@@ -131,6 +141,20 @@ fn main() {
     println!(
         "Excitation::probe (re-plans every half period): median {:.3} us per sample (fastest {:.3}, slowest {:.3})",
         median(probe_us), plo, phi
+    );
+    let best = |identify: bool| {
+        (0..LOOP_REPEATS)
+            .map(|_| run_loop(identify).1)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (without, with) = (best(false), best(true));
+    let simulated = SAMPLES as f64 * TS;
+    println!(
+        "closed loop (plant, qp with actuator compensation): {:.2} us per sample, real-time factor {:.0}; with the identifier {:.2} us, {:.0} (best of {LOOP_REPEATS})",
+        without * 1e6 / SAMPLES as f64,
+        simulated / without,
+        with * 1e6 / SAMPLES as f64,
+        simulated / with
     );
     println!("(checksum {checksum:.3e})");
 }
