@@ -160,9 +160,10 @@ pub const DEFAULT_PRIOR_DF: f64 = 5.0;
 /// Default `prior_e`: 0.05. A healthy propeller's efficiency is within a few per cent of
 /// nominal, and an offset and a loss can only be told apart while the thrust varies: with a
 /// wider prior a loss is "found" whenever the thrust commands move a little under noise (with
-/// 0.1 the healthy losses of the paper scenario reach 0.15-0.2 at 0.02 m/s^2 of accelerometer
-/// noise, with 0.05 below 0.1), and a real loss is still found as soon as the data show it (the
-/// prior's information, 400, is that of a few seconds of a 1 N thrust modulation).
+/// 0.1 the healthy losses of the paper scenario reached 0.15-0.2 at 0.02 m/s^2 of accelerometer
+/// noise; with 0.05 they stay at 0.05-0.10 with the excitation, 0.13-0.15 without), and a real
+/// loss is still found as soon as the data show it (the prior's information, 400, is that of a
+/// few seconds of a 1 N thrust modulation).
 pub const DEFAULT_PRIOR_E: f64 = 0.05;
 /// Default `prior_wind`, m/s: 3 m/s, the strongest wind of the soak schedule.
 pub const DEFAULT_PRIOR_WIND: f64 = 3.0;
@@ -175,23 +176,35 @@ pub const DEFAULT_PRIOR_WIND_Z: f64 = 0.5;
 /// Default `drift_df`, N / sqrt(s): 0.01, so an offset that is seen at every sample settles
 /// with a time constant of about 20 s between changes (the change detector handles steps).
 pub const DEFAULT_DRIFT_DF: f64 = 0.01;
-/// Default `drift_e`, 1 / sqrt(s).
+/// Default `drift_e`, 1 / sqrt(s): 0.001. A loss is a slow fault between changes (wear, icing):
+/// its variance grows to the prior's 0.05^2 in 2500 s without data, so what was learnt is kept
+/// through long hovers, while the change detector re-opens it at a step.
 pub const DEFAULT_DRIFT_E: f64 = 0.001;
-/// Default `drift_wind`, m/s / sqrt(s).
+/// Default `drift_wind`, m/s / sqrt(s): 0.005. The soak's wind changes by up to 0.01 m/s per
+/// second; a random walk of 0.005 m/s / sqrt(s) follows that within a few tenths of a m/s over
+/// the minutes the wind needs to change, while at a fault step (where the offsets are re-opened
+/// to 3 N) the wind, which grows by only 2.5e-5 (m/s)^2 per second, takes almost none of the
+/// change: it does not jump.
 pub const DEFAULT_DRIFT_WIND: f64 = 0.005;
-/// Default `change_window`, s: half a second, 50 samples at Ts = 0.01 s.
+/// Default `change_window`, s: half a second, 50 samples at Ts = 0.01 s. At 0.02 m/s^2 of
+/// noise a single axis measures a force to 1.7 N per sample, 0.24 N over the window, so a 1 N
+/// step of an offset shows within it, while the window is short against the 45 s the issue
+/// allows for re-convergence.
 pub const DEFAULT_CHANGE_WINDOW: f64 = 0.5;
 /// Default `change_threshold`: 40, far in the tail of chi-square(4) (p about 1e-7 per
 /// independent window).
 pub const DEFAULT_CHANGE_THRESHOLD: f64 = 40.0;
-/// Default `boost_df`, N: 3 N.
+/// Default `boost_df`, N: 3 N: the paper's steps change an offset by up to 7 N (propeller 4 at
+/// 50 s), within 2.5 standard deviations.
 pub const DEFAULT_BOOST_DF: f64 = 3.0;
-/// Default `boost_e`: 0.1.
+/// Default `boost_e`: 0.05, the prior's: a step re-opens a loss to what nothing is known of it.
 pub const DEFAULT_BOOST_E: f64 = 0.05;
 /// Default `escape_sigma`: 3 standard deviations (with the defaults, a force of 0.3 N along
 /// the propeller's direction, held for about half a second).
 pub const DEFAULT_ESCAPE_SIGMA: f64 = 3.0;
-/// Default `kink_margin`, N: 1 N, 5 % of f_max.
+/// Default `kink_margin`, N: 1 N, 5 % of f_max: twice the thrust to which a 1 N budget of the
+/// excitation may lower a propeller, and well above the noise of a single thrust over a
+/// half-second (0.1-0.3 N).
 pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
 /// Default `min_on_probability`: 0, every propeller that may be on learns, statistically
 /// linearised. Not learning below 1/2 keeps a propeller that sits at its kink from claiming to
@@ -199,7 +212,8 @@ pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
 /// then leaks into the others at every sample; in the closed-loop cases the leak did more harm
 /// (see `control/README.md`).
 pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.0;
-/// Default `iterations`: 3.
+/// Default `iterations`: 3. Gauss-Newton on one sample converges in two passes wherever the
+/// drag is smooth; the third covers a propeller crossing its kink in the same sample.
 pub const DEFAULT_ITERATIONS: u32 = 3;
 /// The iterated update stops when no coordinate moved by more than this fraction of its prior
 /// standard deviation in the last pass (after the first pass: in the whole update): a step of
@@ -428,8 +442,9 @@ impl IdentificationMemory {
         }
     }
 
-    /// Refuses a memory with a non-finite number, an estimate outside its bounds (`g = 1 - e`
-    /// in [0, 1], `|c| <= 10 f_max`, `|wind| <= 50 m/s`), a covariance that is not symmetric,
+    /// Refuses a memory with a non-finite number, an estimate outside its bounds (the gain
+    /// `g = 1 - e` in [`GAIN_RANGE`], `|c| <= 10 f_max`, `|wind| <= 50 m/s`, the last thrust
+    /// command in [0, f_max]), a covariance that is not symmetric,
     /// not positive semi-definite or above the prior cap, an angle outside (-pi, pi] or a
     /// negative evidence; the error names the field (1-based indices).
     pub fn validate(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
