@@ -716,6 +716,16 @@ fn the_memory_round_trips_and_refuses_what_no_run_produces() {
             ..
         })
     ));
+    assert!(matches!(
+        Identifier::new(IdentificationSettings {
+            min_on_probability: f64::NAN,
+            ..settings.clone()
+        }),
+        Err(IdentificationError::Setting {
+            field: "min_on_probability",
+            ..
+        })
+    ));
     let mut m = measure(&state, &Command::default(), &faults, &[0.0; 3]);
     m.nu_dot[2] = f64::NAN;
     assert!(matches!(

@@ -289,6 +289,20 @@ impl IdentificationSettings {
                 });
             }
         }
+        if !(0.0..=1.0).contains(&self.min_on_probability) {
+            return Err(IdentificationError::Setting {
+                field: "min_on_probability",
+                value: self.min_on_probability,
+                reason: "a probability must lie in [0, 1]",
+            });
+        }
+        if self.iterations == 0 {
+            return Err(IdentificationError::Setting {
+                field: "iterations",
+                value: 0.0,
+                reason: "at least one pass of the update",
+            });
+        }
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
                 field: "change_window",
