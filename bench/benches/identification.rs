@@ -10,7 +10,7 @@
 //! 1 ms, controller, and the identifier or not) is timed over the scenario, best of
 //! `LOOP_REPEATS`, and its real-time factor printed.
 //!
-//! `cargo bench -p control --bench identification`
+//! `cargo bench -p bench --bench identification`
 
 use std::time::Instant;
 
