@@ -27,7 +27,15 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 /// Python packages of the test and demo venv, pinned where the project depends on behaviour.
-const PYTHON_PACKAGES: &[&str] = &["fmpy==0.3.32", "pytest", "numpy", "matplotlib", "ecospy"];
+const PYTHON_PACKAGES: &[&str] = &[
+    "fmpy==0.3.32",
+    "pytest",
+    "numpy",
+    "matplotlib",
+    "ecospy",
+    "dask[distributed]==2026.8.0",
+    "tqdm==4.70.1",
+];
 
 fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
@@ -41,6 +49,7 @@ fn main() -> ExitCode {
         "demo" => demo(),
         "fuzz" => fuzz(args.get(1).map(String::as_str)),
         "valgrind" => valgrind(),
+        "campaign" => campaign(&args[1..]),
         "help" | "--help" | "-h" => {
             print_help();
             Ok(())
@@ -67,7 +76,8 @@ fn print_help() {
          soak [S]   S simulated seconds (default 24 h) of AerostatFTC under changing faults\n  \
          demo       run the main job, writing results to out/\n  \
          fuzz [N]   the C-API fuzzers with N cases per model (default {FUZZ_CASES}), release\n  \
-         valgrind   the full paper scenario of the three FMUs under valgrind memcheck\n"
+         valgrind   the full paper scenario of the three FMUs under valgrind memcheck\n  \
+         campaign [N] [--scheduler ADDRESS]  N fault scenarios, pinv against qp, on Dask\n"
     );
 }
 
@@ -409,6 +419,21 @@ fn demo() -> Result<(), String> {
         .arg(&out))?;
     eprintln!("xtask: plots and summary in {}", out.display());
     Ok(())
+}
+
+/// `cargo xtask campaign [N] [options]`: the fault campaign (`campaign/`, Python on Dask): N
+/// seeded fault scenarios (default 200) through `AerostatFTC.fmu` for each configuration of
+/// `campaign/configurations.json`, on a local Dask cluster of every core, or on an existing
+/// cluster with `--scheduler ADDRESS`; resumable results, summary and plots in `out/campaign/`.
+/// Extra arguments go to `python -m campaign` (a `--fmu` among them wins over the built one).
+fn campaign(extra: &[String]) -> Result<(), String> {
+    let built = fmu()?;
+    let python = venv_python()?;
+    run(Command::new(python)
+        .args(["-m", "campaign", "--fmu"])
+        .arg(built.fmu_dir.join("AerostatFTC.fmu"))
+        .args(extra)
+        .current_dir(root()))
 }
 
 /// The project's Python venv (`.venv/`), created with the test and demo packages if missing.
