@@ -206,7 +206,12 @@ def plot_distributions(rows, names, path):
         if len(positive) and max(positive) / max(min(positive), 1e-12) > 100:
             # Spans decades (runaway runs beside sub-metre ones): a symmetric log axis keeps both
             # visible and keeps zeros.
-            ax.set_yscale("symlog", linthresh=max(min(positive), 1e-3))
+            # Every metric is >= 0: the axis starts at 0, linear up to the decade of the
+            # smallest positive value.
+            linthresh = 10.0 ** math.floor(math.log10(max(min(positive), 1e-3)))
+            ax.set_yscale("symlog", linthresh=linthresh)
+            # A decade of headroom, so a box or whisker at the largest value stays visible.
+            ax.set_ylim(0.0, 10.0 * max(positive))
         ax.grid(True, alpha=0.3, axis="y")
     for ax in list(axes.flat)[len(METRICS):]:
         ax.axis("off")
@@ -273,6 +278,8 @@ def plot_held(rows, names, hold, path):
                                  ("2+", lambda r: r["n_stuck"] >= 2)]] if names else [0, 0, 0]
     ax2.set_xticks(range(3), [f"{g} stuck\n({c} sc.)" for g, c in zip(["0", "1", "2+"], stuck_counts)])
     ax2.set_ylabel("held rate (95 % Wilson interval)")
+    ax2.set_xlabel("stuck propellers in the scenario")
+    ax2.legend(fontsize=8)
     ax2.set_ylim(-0.02, 1.02)
     ax2.grid(True, alpha=0.3)
     fig.suptitle(f"held: final error and every {hold['window_s']:.0f} s window of the last "

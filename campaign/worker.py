@@ -190,6 +190,7 @@ def run_spec(spec, blob, root=None):
     `unzip_root()`)."""
     row = dict(spec["row"])
     wall = time.perf_counter()
+    cpu = time.process_time()
     try:
         unzipdir = extracted_fmu(blob, root or unzip_root())
         result = simulate(unzipdir, spec["start_values"], spec["duration_s"], spec["output_interval_s"])
@@ -200,6 +201,7 @@ def run_spec(spec, blob, root=None):
         row.update(settled_windows_above=None, held=None)
         row["error"] = f"{type(e).__name__}: {e}".strip() or traceback.format_exc(limit=1)
     row["wall_s"] = time.perf_counter() - wall
+    row["cpu_s"] = time.process_time() - cpu
     row["worker"] = f"{os.uname().nodename}:{os.getpid()}"
     return row
 
