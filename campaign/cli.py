@@ -166,6 +166,7 @@ def main(argv=None):
     memory = schedule.MemoryLog(args.memory_log, args.memory_every) if args.memory_log else None
     bar = schedule.progress_bar(total, done_before, args.quiet)
     t0 = time.perf_counter()
+    cpu0 = time.process_time()
     failed = 0
     try:
         with contextlib.ExitStack() as stack:
@@ -195,11 +196,12 @@ def main(argv=None):
             memory.close()
     bar.close()
     wall = time.perf_counter() - t0
+    client_cpu = time.process_time() - cpu0
     load = os.getloadavg()
     print(f"campaign: ran {len(todo)} runs in {wall:.1f} s wall"
           + (f" ({len(todo) / wall:.2f} runs/s)" if todo and wall > 0 else "")
-          + f", {failed} failed; load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}",
-          file=sys.stderr)
+          + f", {failed} failed; CPU of this process {client_cpu:.1f} s;"
+          f" load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}", file=sys.stderr)
     if args.no_summary:
         return 0
     rows = summary.select(results.read(ctx["results_path"]), args.scenarios, ctx["names"])

@@ -138,7 +138,7 @@ def markdown(summary):
     for n in names:
         c = conf[n]
         rate = "-" if c["held_rate"] is None else (
-            f"{100 * c['held_rate']:.1f} % ({100 * c['held_ci95'][0]:.1f} - "
+            f"{100 * c['held_rate']:.1f} % ({100 * c['held_ci95'][0]:.1f} to "
             f"{100 * c['held_ci95'][1]:.1f} %)"
         )
         lines.append(f"| {n} | {c['runs']} | {c['failed']} | {c['held']} | {rate} |")
@@ -163,7 +163,7 @@ def markdown(summary):
             d = p["metrics"][m]
             label, unit = LABELS[m]
             lines.append(
-                f"| {label} ({unit}) | {fmt(d['median'])} | {fmt(d['p5'])} - {fmt(d['p95'])} | "
+                f"| {label} ({unit}) | {fmt(d['median'])} | {fmt(d['p5'])} to {fmt(d['p95'])} | "
                 f"{d['qp_lower']} : {d['qp_higher']} : {d['ties']} | {p_value(d['sign_test_p'])} |"
             )
         h = p["held"]
