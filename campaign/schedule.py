@@ -23,8 +23,10 @@ from .results import key
 from .scenarios import describe, draw, scenario_seed
 
 # How long `--scheduler` waits for the scheduler to answer, and then for a worker (s): the
-# issue's bad-input rule is a clear failure within 10 s, including Python's start.
-SCHEDULER_TIMEOUT_S = 5.0
+# issue's bad-input rule is a clear failure within 10 s, including Python's start, the imports
+# and reading the FMU (2-3 s on the loaded 2-core machine, more under heavy load); a scheduler
+# that is up answers a connection in milliseconds, even across a network.
+SCHEDULER_TIMEOUT_S = 3.0
 WORKER_WAIT_S = 30.0
 
 
