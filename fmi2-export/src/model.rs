@@ -32,8 +32,13 @@ pub trait Model: Send {
     /// (Re)builds the model from the parameter and start values and writes every output.
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError>;
 
-    /// Rewrites the outputs for the current internal state and the current inputs.
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
+    /// Rewrites the outputs for the current internal state and the current inputs. The
+    /// default does nothing: right for a model without direct feedthrough, whose outputs change
+    /// only by stepping.
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        let _ = values;
+        Ok(())
+    }
 
     /// Advances from `time` by `step` with the inputs of `values` held, then writes the outputs
     /// (unless [`Model::outputs_lazy_after_step`]). On error the model must leave itself and
@@ -48,13 +53,26 @@ pub trait Model: Send {
         false
     }
 
-    /// Internal state not visible in `values` (e.g. integrator memories), as bytes. Models whose
-    /// whole state is in their variables return an empty vector.
-    fn save_internal(&self) -> Vec<u8>;
+    /// Internal state not visible in `values` (e.g. integrator memories), as bytes. The default,
+    /// for a model whose whole state is in its variables, is empty.
+    fn save_internal(&self) -> Vec<u8> {
+        Vec::new()
+    }
 
     /// Restores what [`Model::save_internal`] wrote, after `values` has been restored. Must not
-    /// change `self` when it returns an error.
-    fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError>;
+    /// change `self` when it returns an error. The default accepts only the empty internal part
+    /// of the default `save_internal`.
+    fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
+        let _ = values;
+        if bytes.is_empty() {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidState(format!(
+                "{} bytes of internal state for a model that keeps none",
+                bytes.len()
+            )))
+        }
+    }
 }
 
 /// A model the shared library serves: its table and a constructor.
