@@ -13,7 +13,7 @@
 //! FMUs (`cargo xtask bench-fmu` does both).
 
 use std::collections::HashMap;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -80,20 +80,57 @@ unsafe extern "C" {
     fn libc_free(p: *mut c_void);
 }
 
-/// The FMI functions the master calls.
+/// The FMI functions the master calls, all present (checked at load).
 struct Api {
     _lib: Library,
-    instantiate: fmi2InstantiateTYPE,
-    free: fmi2FreeInstanceTYPE,
-    setup: fmi2SetupExperimentTYPE,
-    enter: fmi2EnterInitializationModeTYPE,
-    exit: fmi2ExitInitializationModeTYPE,
-    set_real: fmi2SetRealTYPE,
-    set_integer: fmi2SetIntegerTYPE,
-    get_real: fmi2GetRealTYPE,
-    get_boolean: fmi2GetBooleanTYPE,
-    do_step: fmi2DoStepTYPE,
+    instantiate: Instantiate,
+    free: unsafe extern "C" fn(fmi2Component),
+    setup: unsafe extern "C" fn(
+        fmi2Component,
+        fmi2Boolean,
+        fmi2Real,
+        fmi2Real,
+        fmi2Boolean,
+        fmi2Real,
+    ) -> fmi2Status,
+    enter: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    exit: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    set_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+    ) -> fmi2Status,
+    set_integer: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Integer,
+    ) -> fmi2Status,
+    get_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Real,
+    ) -> fmi2Status,
+    get_boolean: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Boolean,
+    ) -> fmi2Status,
+    do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
 }
+
+type Instantiate = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    fmi2Boolean,
+    fmi2Boolean,
+) -> fmi2Component;
 
 fn load(path: &Path) -> Result<Api, String> {
     // SAFETY: loading the FMU's library runs no initialisers of ours; the symbols have the
@@ -102,10 +139,8 @@ fn load(path: &Path) -> Result<Api, String> {
         let lib = Library::new(path).map_err(|e| format!("{}: {e}", path.display()))?;
         macro_rules! sym {
             ($name:literal) => {
-                Some(
-                    *lib.get(concat!($name, "\0").as_bytes())
-                        .map_err(|e| format!("{}: {e}", $name))?,
-                )
+                *lib.get(concat!($name, "\0").as_bytes())
+                    .map_err(|e| format!("{}: {e}", $name))?
             };
         }
         Ok(Api {
@@ -164,6 +199,62 @@ fn check(status: fmi2Status, what: &str) -> Result<(), String> {
     }
 }
 
+/// A value reference of `d` by name.
+fn vr(d: &Description, name: &str) -> Result<u32, String> {
+    d.vrs
+        .get(name)
+        .copied()
+        .ok_or(format!("no variable `{name}`"))
+}
+
+/// An initialised instance with `allocator` and `compensation` and the paper's first-phase
+/// thrust offsets.
+fn start(
+    api: &Api,
+    d: &Description,
+    allocator: &str,
+    compensation: &str,
+    callbacks: &fmi2CallbackFunctions,
+) -> Result<fmi2Component, String> {
+    let item = |n: &str| d.items.get(n).copied().ok_or(format!("no item `{n}`"));
+    let guid = CString::new(d.guid.as_str()).map_err(|e| e.to_string())?;
+    let switches = [vr(d, "allocator")?, vr(d, "compensation")?];
+    let items = [item(allocator)?, item(compensation)?];
+    let df: Vec<u32> = (1..=4)
+        .map(|i| vr(d, &format!("fault.df[{i}]")))
+        .collect::<Result<_, _>>()?;
+    // SAFETY: the calls follow the FMI 2.0 sequence with valid pointers and lengths.
+    unsafe {
+        let c = (api.instantiate)(
+            c"bench".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            c"file:///tmp".as_ptr(),
+            callbacks,
+            0,
+            0,
+        );
+        if c.is_null() {
+            return Err("fmi2Instantiate failed".into());
+        }
+        check(
+            (api.setup)(c, 0, 0.0, 0.0, 1, f64::from(STEPS) * STEP),
+            "fmi2SetupExperiment",
+        )?;
+        check((api.enter)(c), "fmi2EnterInitializationMode")?;
+        check(
+            (api.set_integer)(c, switches.as_ptr(), 2, items.as_ptr()),
+            "fmi2SetInteger",
+        )?;
+        check((api.exit)(c), "fmi2ExitInitializationMode")?;
+        check(
+            (api.set_real)(c, df.as_ptr(), 4, [3.0, 1.0, -5.0, -4.0].as_ptr()),
+            "fmi2SetReal",
+        )?;
+        Ok(c)
+    }
+}
+
 /// One run: microseconds per doStep and the final position.
 fn run(
     api: &Api,
@@ -171,8 +262,6 @@ fn run(
     allocator: &str,
     compensation: &str,
 ) -> Result<(f64, [f64; 3]), String> {
-    let vr = |n: &str| d.vrs.get(n).copied().ok_or(format!("no variable `{n}`"));
-    let item = |n: &str| d.items.get(n).copied().ok_or(format!("no item `{n}`"));
     // SAFETY: see `logger`.
     let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
     let callbacks = fmi2CallbackFunctions {
@@ -182,86 +271,32 @@ fn run(
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
     };
-    let (name, guid) = (
-        CString::new("bench").unwrap_or_default(),
-        CString::new(d.guid.as_str()).map_err(|e| e.to_string())?,
-    );
-    let resources: *const c_char = c"file:///tmp".as_ptr();
-    let (Some(instantiate), Some(setup), Some(enter), Some(exit)) =
-        (api.instantiate, api.setup, api.enter, api.exit)
-    else {
-        return Err("missing symbol".into());
-    };
-    let (Some(set_real), Some(set_integer), Some(get_real), Some(get_boolean)) =
-        (api.set_real, api.set_integer, api.get_real, api.get_boolean)
-    else {
-        return Err("missing symbol".into());
-    };
-    let (Some(do_step), Some(free_instance)) = (api.do_step, api.free) else {
-        return Err("missing symbol".into());
-    };
-    // SAFETY: the calls follow the FMI 2.0 sequence with valid pointers and lengths.
-    unsafe {
-        let c = instantiate(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            resources,
-            &callbacks,
-            0,
-            0,
-        );
-        if c.is_null() {
-            return Err("fmi2Instantiate failed".into());
-        }
+    let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
+    names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
+    names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
+    let outputs: Vec<u32> = names.iter().map(|n| vr(d, n)).collect::<Result<_, _>>()?;
+    let saturated = [vr(d, "saturated")?];
+    let mut values = vec![0.0; outputs.len()];
+    let mut sat: fmi2Boolean = 0;
+    let c = start(api, d, allocator, compensation, &callbacks)?;
+    let t0 = Instant::now();
+    // SAFETY: `c` is a live instance; the arrays have the lengths passed.
+    let stepped = (0..STEPS).try_for_each(|k| unsafe {
+        check((api.do_step)(c, f64::from(k) * STEP, STEP, 1), "fmi2DoStep")?;
         check(
-            setup(c, 0, 0.0, 0.0, 1, STEPS as f64 * STEP),
-            "fmi2SetupExperiment",
+            (api.get_real)(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()),
+            "fmi2GetReal",
         )?;
-        check(enter(c), "fmi2EnterInitializationMode")?;
-        let switches = [vr("allocator")?, vr("compensation")?];
         check(
-            set_integer(
-                c,
-                switches.as_ptr(),
-                2,
-                [item(allocator)?, item(compensation)?].as_ptr(),
-            ),
-            "fmi2SetInteger",
-        )?;
-        check(exit(c), "fmi2ExitInitializationMode")?;
-        // The paper's first-phase thrust offsets, held constant.
-        let df: Vec<u32> = (1..=4)
-            .map(|i| vr(&format!("fault.df[{i}]")))
-            .collect::<Result<_, _>>()?;
-        check(
-            set_real(c, df.as_ptr(), 4, [3.0, 1.0, -5.0, -4.0].as_ptr()),
-            "fmi2SetReal",
-        )?;
-        let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
-        names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
-        names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
-        let outputs: Vec<u32> = names.iter().map(|n| vr(n)).collect::<Result<_, _>>()?;
-        let saturated = [vr("saturated")?];
-        let mut values = vec![0.0; outputs.len()];
-        let mut sat: fmi2Boolean = 0;
-        let t0 = Instant::now();
-        for k in 0..STEPS {
-            let t = f64::from(k) * STEP;
-            check(do_step(c, t, STEP, 1), "fmi2DoStep")?;
-            check(
-                get_real(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()),
-                "fmi2GetReal",
-            )?;
-            check(
-                get_boolean(c, saturated.as_ptr(), 1, &mut sat),
-                "fmi2GetBoolean",
-            )?;
-        }
-        let per_step = t0.elapsed().as_secs_f64() / f64::from(STEPS) * 1e6;
-        free_instance(c);
-        Ok((per_step, [values[0], values[1], values[2]]))
-    }
+            (api.get_boolean)(c, saturated.as_ptr(), 1, &mut sat),
+            "fmi2GetBoolean",
+        )
+    });
+    let per_step = t0.elapsed().as_secs_f64() / f64::from(STEPS) * 1e6;
+    // SAFETY: `c` is live and freed once.
+    unsafe { (api.free)(c) };
+    stepped?;
+    Ok((per_step, [values[0], values[1], values[2]]))
 }
 
 /// Unzips `<dir>/AerostatFTC.fmu` into a temporary folder: (library, modelDescription.xml).

@@ -242,159 +242,188 @@ fn legal(op: &Op, s: Shadow) -> Option<bool> {
     })
 }
 
-/// Runs `ops` on a fresh instance of `model`, checking the invariants.
-fn run_sequence(model: &str, ops: &[Op]) -> Result<(), TestCaseError> {
-    let f = Fmu::new(model);
-    let mut shadow = Shadow::Instantiated;
-    let mut slots: [fmi2FMUstate; SLOTS] = [null_mut(); SLOTS];
-    let mut slot_shadow = [Shadow::Unknown; SLOTS];
-    let mut time = 0.0;
-    for (n, op) in ops.iter().enumerate() {
+/// One fuzzed instance: the instance, what the state machine should be in, the saved-state
+/// slots and their states, and the instance's time as the calls so far have set it.
+struct Session {
+    f: Fmu,
+    shadow: Shadow,
+    slots: [fmi2FMUstate; SLOTS],
+    slot_shadow: [Shadow; SLOTS],
+    time: f64,
+}
+
+impl Session {
+    fn new(model: &str) -> Self {
+        Self {
+            f: Fmu::new(model),
+            shadow: Shadow::Instantiated,
+            slots: [null_mut(); SLOTS],
+            slot_shadow: [Shadow::Unknown; SLOTS],
+            time: 0.0,
+        }
+    }
+
+    /// Makes the call of `op`; returns its status and the Reals it read.
+    fn call(&mut self, op: &Op) -> Result<(fmi2Status, Vec<f64>), TestCaseError> {
+        let c = self.f.c;
         let mut reals: Vec<f64> = Vec::new();
-        // SAFETY: `f.c` is live; every array has the length passed with it; the state
+        // SAFETY: `c` is live; every array has the length passed with it; the state
         // pointers are null or made by this library and freed only through it.
         let status = unsafe {
             match op {
                 Op::Setup { start, stop } => {
                     let (def, t) = (i32::from(stop.is_some()), stop.map_or(0.0, |s| start + s));
-                    let st = fmi2SetupExperiment(f.c, 0, 0.0, *start, def, t);
+                    let st = fmi2SetupExperiment(c, 0, 0.0, *start, def, t);
                     if st == OK {
-                        time = *start;
+                        self.time = *start;
                     }
                     st
                 }
-                Op::Enter => fmi2EnterInitializationMode(f.c),
-                Op::Exit => fmi2ExitInitializationMode(f.c),
-                Op::Terminate => fmi2Terminate(f.c),
-                Op::Reset => fmi2Reset(f.c),
+                Op::Enter => fmi2EnterInitializationMode(c),
+                Op::Exit => fmi2ExitInitializationMode(c),
+                Op::Terminate => fmi2Terminate(c),
+                Op::Reset => fmi2Reset(c),
                 Op::SetReal(pairs) => {
                     let (v, x): (Vec<u32>, Vec<f64>) = pairs.iter().copied().unzip();
-                    fmi2SetReal(f.c, v.as_ptr(), v.len(), x.as_ptr())
+                    fmi2SetReal(c, v.as_ptr(), v.len(), x.as_ptr())
                 }
                 Op::GetReal(v) => {
                     reals = vec![0.0; v.len()];
-                    fmi2GetReal(f.c, v.as_ptr(), v.len(), reals.as_mut_ptr())
+                    fmi2GetReal(c, v.as_ptr(), v.len(), reals.as_mut_ptr())
                 }
                 Op::SetInteger(pairs) => {
                     let (v, x): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
-                    fmi2SetInteger(f.c, v.as_ptr(), v.len(), x.as_ptr())
+                    fmi2SetInteger(c, v.as_ptr(), v.len(), x.as_ptr())
                 }
                 Op::GetInteger(v) => {
                     let mut x = vec![0; v.len()];
-                    fmi2GetInteger(f.c, v.as_ptr(), v.len(), x.as_mut_ptr())
+                    fmi2GetInteger(c, v.as_ptr(), v.len(), x.as_mut_ptr())
                 }
                 Op::SetBoolean(pairs) => {
                     let (v, x): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
-                    fmi2SetBoolean(f.c, v.as_ptr(), v.len(), x.as_ptr())
+                    fmi2SetBoolean(c, v.as_ptr(), v.len(), x.as_ptr())
                 }
                 Op::GetBoolean(v) => {
                     let mut x = vec![0; v.len()];
-                    fmi2GetBoolean(f.c, v.as_ptr(), v.len(), x.as_mut_ptr())
+                    fmi2GetBoolean(c, v.as_ptr(), v.len(), x.as_mut_ptr())
                 }
                 Op::GetString(v) => {
                     let mut x = vec![std::ptr::null(); v.len()];
-                    fmi2GetString(f.c, v.as_ptr(), v.len(), x.as_mut_ptr())
+                    fmi2GetString(c, v.as_ptr(), v.len(), x.as_mut_ptr())
                 }
                 Op::DoStep { at_time, t, h } => {
-                    let t = if *at_time { time } else { *t };
-                    let st = fmi2DoStep(f.c, t, *h, 0);
+                    let t = if *at_time { self.time } else { *t };
+                    let st = fmi2DoStep(c, t, *h, 0);
                     if st == OK {
-                        time = t + h;
+                        self.time = t + h;
                     }
                     st
                 }
-                Op::GetState(k) => fmi2GetFMUstate(f.c, &mut slots[*k]),
-                Op::SetState(k) => fmi2SetFMUstate(f.c, slots[*k]),
-                Op::FreeState(k) => fmi2FreeFMUstate(f.c, &mut slots[*k]),
-                Op::Reserialise { from, to, m } => {
-                    let mut size = 0;
-                    let st = fmi2SerializedFMUstateSize(f.c, slots[*from], &mut size);
-                    if st != OK {
-                        st
-                    } else {
-                        let mut blob = vec![0u8; size];
-                        let st = fmi2SerializeFMUstate(
-                            f.c,
-                            slots[*from],
-                            blob.as_mut_ptr().cast(),
-                            size,
-                        );
-                        prop_assert_eq!(st, OK, "serialising a live state");
-                        let bad = mutate(&blob, m);
-                        let before = slots[*to];
-                        let st = fmi2DeSerializeFMUstate(
-                            f.c,
-                            bad.as_ptr().cast(),
-                            bad.len(),
-                            &mut slots[*to],
-                        );
-                        if st != OK {
-                            prop_assert_eq!(slots[*to], before, "a refused blob changed a slot");
-                        }
-                        st
-                    }
-                }
+                Op::GetState(k) => fmi2GetFMUstate(c, &mut self.slots[*k]),
+                Op::SetState(k) => fmi2SetFMUstate(c, self.slots[*k]),
+                Op::FreeState(k) => fmi2FreeFMUstate(c, &mut self.slots[*k]),
+                Op::Reserialise { from, to, m } => self.reserialise(*from, *to, m)?,
                 Op::DebugLogging { on, categories } => {
-                    let c: Vec<CString> = categories
+                    let c_str: Vec<CString> = categories
                         .iter()
                         .map(|s| CString::new(s.as_str()).unwrap())
                         .collect();
-                    let p: Vec<fmi2String> = c.iter().map(|s| s.as_ptr()).collect();
-                    fmi2SetDebugLogging(f.c, i32::from(*on), p.len(), p.as_ptr())
+                    let p: Vec<fmi2String> = c_str.iter().map(|s| s.as_ptr()).collect();
+                    fmi2SetDebugLogging(c, i32::from(*on), p.len(), p.as_ptr())
                 }
                 Op::Fmi2Status(kind) => {
                     let mut x = 0.0;
-                    fmi2GetRealStatus(f.c, *kind, &mut x)
+                    fmi2GetRealStatus(c, *kind, &mut x)
                 }
             }
         };
-        f.messages();
-        let what = format!("{model}, call {n}: {op:?} in {shadow:?}");
+        Ok((status, reals))
+    }
+
+    /// Serialises slot `from`, mutates the bytes by `m` and deserialises them into slot `to`;
+    /// a refused blob must leave the slot as it was.
+    fn reserialise(
+        &mut self,
+        from: usize,
+        to: usize,
+        m: &Mutation,
+    ) -> Result<fmi2Status, TestCaseError> {
+        let c = self.f.c;
+        let mut size = 0;
+        // SAFETY: live instance; the slots are null or states of this instance; the buffers
+        // have the sizes passed.
+        unsafe {
+            let st = fmi2SerializedFMUstateSize(c, self.slots[from], &mut size);
+            if st != OK {
+                return Ok(st);
+            }
+            let mut blob = vec![0u8; size];
+            let st = fmi2SerializeFMUstate(c, self.slots[from], blob.as_mut_ptr().cast(), size);
+            prop_assert_eq!(st, OK, "serialising a live state");
+            let bad = mutate(&blob, m);
+            let before = self.slots[to];
+            let st =
+                fmi2DeSerializeFMUstate(c, bad.as_ptr().cast(), bad.len(), &mut self.slots[to]);
+            if st != OK {
+                prop_assert_eq!(self.slots[to], before, "a refused blob changed a slot");
+            }
+            Ok(st)
+        }
+    }
+
+    /// The invariants of every call: never `fmi2Fatal`, only the statuses the call may
+    /// return, illegal calls refused, every Real read finite.
+    fn check(
+        &self,
+        what: &str,
+        op: &Op,
+        status: fmi2Status,
+        reals: &[f64],
+    ) -> Result<(), TestCaseError> {
         prop_assert_ne!(status, fmi2Status_fmi2Fatal, "{}: fmi2Fatal", what);
         let allowed = match op {
             Op::Fmi2Status(_) => [OK, ERROR, fmi2Status_fmi2Discard].contains(&status),
             _ => [OK, ERROR, fmi2Status_fmi2Warning].contains(&status),
         };
         prop_assert!(allowed, "{}: status {}", what, status);
-        if legal(op, shadow) == Some(false) {
+        if legal(op, self.shadow) == Some(false) {
             prop_assert_eq!(status, ERROR, "{}: an illegal call was not refused", what);
         }
         if status == OK {
-            for x in &reals {
+            for x in reals {
                 prop_assert!(x.is_finite(), "{}: read {}", what, x);
             }
         }
-        // Follow the state machine.
-        shadow = match (op, status) {
+        Ok(())
+    }
+
+    /// Follows the state machine through the outcome of `op`.
+    fn follow(&mut self, op: &Op, status: fmi2Status) {
+        let shadow = self.shadow;
+        self.shadow = match (op, status) {
             (Op::Enter, OK) => Shadow::Init,
             (Op::Exit, OK) => Shadow::StepComplete,
             (Op::Terminate, OK) => Shadow::Terminated,
             (Op::Reset, OK) => {
-                time = 0.0;
+                self.time = 0.0;
                 Shadow::Instantiated
             }
             (Op::GetState(k), OK) => {
-                slot_shadow[*k] = shadow;
+                self.slot_shadow[*k] = shadow;
                 shadow
             }
-            (Op::Reserialise { from, to, .. }, OK) => {
+            (Op::Reserialise { from, to, m }, OK) => {
                 // A forged blob may carry another state than the one it was made from.
-                slot_shadow[*to] = if matches!(
-                    op,
-                    Op::Reserialise {
-                        m: Mutation::None,
-                        ..
-                    }
-                ) {
-                    slot_shadow[*from]
+                self.slot_shadow[*to] = if matches!(m, Mutation::None) {
+                    self.slot_shadow[*from]
                 } else {
                     Shadow::Unknown
                 };
                 shadow
             }
             (Op::SetState(k), OK) => {
-                time = f64::NAN; // read back below when it is readable
-                slot_shadow[*k]
+                self.time = f64::NAN; // read back below when it is readable
+                self.slot_shadow[*k]
             }
             // A model failure at initialisation or in a step with valid arguments: the Error
             // state (refused arguments leave the state as it was).
@@ -409,31 +438,49 @@ fn run_sequence(model: &str, ops: &[Op]) -> Result<(), TestCaseError> {
             }
             _ => shadow,
         };
-        if time.is_nan() {
+        if self.time.is_nan() {
             let mut t = 0.0;
             // SAFETY: live instance, a writable local.
-            let st =
-                unsafe { fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) };
-            time = if st == OK { t } else { 0.0 };
+            let st = unsafe {
+                fmi2GetRealStatus(self.f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            };
+            self.time = if st == OK { t } else { 0.0 };
         }
     }
-    for slot in &mut slots {
-        // SAFETY: null or a state of this instance.
-        let st = unsafe { fmi2FreeFMUstate(f.c, slot) };
-        prop_assert!(st == OK || st == ERROR);
+
+    /// Frees the slots, resets, and checks the instance then runs like a fresh one.
+    fn finish(mut self, model: &str) -> Result<(), TestCaseError> {
+        for slot in &mut self.slots {
+            // SAFETY: null or a state of this instance.
+            let st = unsafe { fmi2FreeFMUstate(self.f.c, slot) };
+            prop_assert!(st == OK || st == ERROR);
+        }
+        // SAFETY: live instance.
+        prop_assert_eq!(unsafe { fmi2Reset(self.f.c) }, OK, "{}: reset", model);
+        self.f.messages();
+        self.f.init(None);
+        let after: Vec<Vec<u64>> = (0..5).map(|k| self.f.drive_step(k)).collect();
+        prop_assert_eq!(
+            after,
+            reference_run(model, 5),
+            "{}: not fresh after reset",
+            model
+        );
+        Ok(())
     }
-    // SAFETY: live instance.
-    prop_assert_eq!(unsafe { fmi2Reset(f.c) }, OK, "{}: reset", model);
-    f.messages();
-    f.init(None);
-    let after: Vec<Vec<u64>> = (0..5).map(|k| f.drive_step(k)).collect();
-    prop_assert_eq!(
-        after,
-        reference_run(model, 5),
-        "{}: not fresh after reset",
-        model
-    );
-    Ok(())
+}
+
+/// Runs `ops` on a fresh instance of `model`, checking the invariants.
+fn run_sequence(model: &str, ops: &[Op]) -> Result<(), TestCaseError> {
+    let mut session = Session::new(model);
+    for (n, op) in ops.iter().enumerate() {
+        let (status, reals) = session.call(op)?;
+        session.f.messages();
+        let what = format!("{model}, call {n}: {op:?} in {:?}", session.shadow);
+        session.check(&what, op, status, &reals)?;
+        session.follow(op, status);
+    }
+    session.finish(model)
 }
 
 #[test]

@@ -97,6 +97,74 @@ fn row(name: &str, unit: &str, exact: f64, lin: f64) {
     );
 }
 
+/// The exact and linearised fault forces of one case, propeller by propeller and through T.
+fn print_case(case: &Case, cmd: &Command, params: &Params) {
+    let mut faults = Faults::default();
+    faults[0] = case.fault;
+    let a = actuate(cmd, &faults, params);
+    let mut lin_h = [0.0; 4];
+    let mut lin_v = [0.0; 4];
+    for i in 0..4 {
+        (lin_h[i], lin_v[i]) = paper_form(case.equation, cmd.f[i], cmd.mu[i], &faults[i]);
+    }
+    let lin_direct = direct_forces(params.rp, &lin_h, &lin_v);
+    println!();
+    println!("{}   [linearised: {}]", case.title, case.equation);
+    println!(
+        "  propeller 1 actual: thrust {:.4} N, angle {:.4} rad ({:.2} deg)",
+        a.f[0],
+        a.mu[0],
+        a.mu[0].to_degrees()
+    );
+    let header = |what: &str| {
+        println!(
+            "  {what:<13}{:>12}{:>12}{:>12}",
+            "exact", "linearised", "difference"
+        )
+    };
+    header("indirect");
+    for (i, (exact, lin)) in a.df_h.iter().zip(&lin_h).enumerate() {
+        row(&format!("dfH{}", i + 1), "[N]", *exact, *lin);
+    }
+    for (i, (exact, lin)) in a.df_v.iter().zip(&lin_v).enumerate() {
+        row(&format!("dfV{}", i + 1), "[N]", *exact, *lin);
+    }
+    header("direct");
+    let names = [
+        ("dFx", "[N]"),
+        ("dFy", "[N]"),
+        ("dFz", "[N]"),
+        ("dMpsi", "[N m]"),
+    ];
+    for (j, (name, unit)) in names.iter().enumerate() {
+        row(name, unit, a.fault_forces[j], lin_direct[j]);
+    }
+}
+
+/// How far eq 6 holds: the angle offset of propeller 1 growing from 1 to 90 degrees.
+fn print_angle_sweep(cmd: &Command, params: &Params) {
+    println!();
+    println!("angle offset dmu_1 at the same condition: exact against eq 6, propeller 1 [N]");
+    println!(
+        "  {:>8}{:>12}{:>12}{:>12}{:>12}",
+        "dmu[deg]", "dfH1 exact", "dfH1 eq 6", "dfV1 exact", "dfV1 eq 6"
+    );
+    for deg in [1.0, 5.0, 10.0, 30.0, 60.0, 90.0] {
+        let fault = PropellerFault::angle_offset(f64::to_radians(deg));
+        let mut faults = Faults::default();
+        faults[0] = fault;
+        let a = actuate(cmd, &faults, params);
+        let (lh, lv) = linearised::angle_offset(cmd.f[0], cmd.mu[0], fault.dmu);
+        println!(
+            "  {deg:>8.0}{}{}{}{}",
+            num(a.df_h[0]),
+            num(lh),
+            num(a.df_v[0]),
+            num(lv)
+        );
+    }
+}
+
 fn main() {
     let params = Params::default();
     let cmd = Command {
@@ -119,70 +187,8 @@ fn main() {
     );
     println!("exact = actuator with faults (eq 10, 12; thrust never reverses);");
     println!("linearised = the paper's first-order form named in each title.");
-
     for case in cases() {
-        let mut faults = Faults::default();
-        faults[0] = case.fault;
-        let a = actuate(&cmd, &faults, &params);
-        let mut lin_h = [0.0; 4];
-        let mut lin_v = [0.0; 4];
-        for i in 0..4 {
-            (lin_h[i], lin_v[i]) = paper_form(case.equation, cmd.f[i], cmd.mu[i], &faults[i]);
-        }
-        let lin_direct = direct_forces(params.rp, &lin_h, &lin_v);
-
-        println!();
-        println!("{}   [linearised: {}]", case.title, case.equation);
-        println!(
-            "  propeller 1 actual: thrust {:.4} N, angle {:.4} rad ({:.2} deg)",
-            a.f[0],
-            a.mu[0],
-            a.mu[0].to_degrees()
-        );
-        println!(
-            "  {:<13}{:>12}{:>12}{:>12}",
-            "indirect", "exact", "linearised", "difference"
-        );
-        for (i, (exact, lin)) in a.df_h.iter().zip(&lin_h).enumerate() {
-            row(&format!("dfH{}", i + 1), "[N]", *exact, *lin);
-        }
-        for (i, (exact, lin)) in a.df_v.iter().zip(&lin_v).enumerate() {
-            row(&format!("dfV{}", i + 1), "[N]", *exact, *lin);
-        }
-        println!(
-            "  {:<13}{:>12}{:>12}{:>12}",
-            "direct", "exact", "linearised", "difference"
-        );
-        let names = [
-            ("dFx", "[N]"),
-            ("dFy", "[N]"),
-            ("dFz", "[N]"),
-            ("dMpsi", "[N m]"),
-        ];
-        for (j, (name, unit)) in names.iter().enumerate() {
-            row(name, unit, a.fault_forces[j], lin_direct[j]);
-        }
+        print_case(&case, &cmd, &params);
     }
-
-    // How far eq 6 holds: the angle offset of propeller 1 growing from 1 to 90 degrees.
-    println!();
-    println!("angle offset dmu_1 at the same condition: exact against eq 6, propeller 1 [N]");
-    println!(
-        "  {:>8}{:>12}{:>12}{:>12}{:>12}",
-        "dmu[deg]", "dfH1 exact", "dfH1 eq 6", "dfV1 exact", "dfV1 eq 6"
-    );
-    for deg in [1.0, 5.0, 10.0, 30.0, 60.0, 90.0] {
-        let fault = PropellerFault::angle_offset(f64::to_radians(deg));
-        let mut faults = Faults::default();
-        faults[0] = fault;
-        let a = actuate(&cmd, &faults, &params);
-        let (lh, lv) = linearised::angle_offset(cmd.f[0], cmd.mu[0], fault.dmu);
-        println!(
-            "  {deg:>8.0}{}{}{}{}",
-            num(a.df_h[0]),
-            num(lh),
-            num(a.df_v[0]),
-            num(lv)
-        );
-    }
+    print_angle_sweep(&cmd, &params);
 }

@@ -39,101 +39,30 @@ fn refused_field(p: &Params) -> &'static str {
     }
 }
 
+/// A default parameter set with one field changed.
+fn with(set: fn(&mut Params, f64), x: f64) -> Params {
+    let mut p = Params::default();
+    set(&mut p, x);
+    p
+}
+
 #[test]
 fn invalid_values_are_refused_naming_the_field() {
     let base = Params::default();
-    let cases: Vec<(&str, Params)> = vec![
-        (
-            "m",
-            Params {
-                m: 0.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "m",
-            Params {
-                m: -72.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "iz",
-            Params {
-                iz: 0.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "m33",
-            Params {
-                m33: -1.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "m66",
-            Params {
-                m66: f64::NAN,
-                ..base.clone()
-            },
-        ),
-        (
-            "area_h",
-            Params {
-                area_h: -0.1,
-                ..base.clone()
-            },
-        ),
-        (
-            "area_v",
-            Params {
-                area_v: f64::INFINITY,
-                ..base.clone()
-            },
-        ),
-        (
-            "rp",
-            Params {
-                rp: 0.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "f_max",
-            Params {
-                f_max: -20.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "rho",
-            Params {
-                rho: f64::NAN,
-                ..base.clone()
-            },
-        ),
-        (
-            "c_r2",
-            Params {
-                c_r2: -5.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "h_int",
-            Params {
-                h_int: 0.0,
-                ..base.clone()
-            },
-        ),
-        (
-            "buoyancy",
-            Params {
-                buoyancy: f64::NEG_INFINITY,
-                ..base.clone()
-            },
-        ),
+    let cases: [(&str, Params); 13] = [
+        ("m", with(|p, x| p.m = x, 0.0)),
+        ("m", with(|p, x| p.m = x, -72.0)),
+        ("iz", with(|p, x| p.iz = x, 0.0)),
+        ("m33", with(|p, x| p.m33 = x, -1.0)),
+        ("m66", with(|p, x| p.m66 = x, f64::NAN)),
+        ("area_h", with(|p, x| p.area_h = x, -0.1)),
+        ("area_v", with(|p, x| p.area_v = x, f64::INFINITY)),
+        ("rp", with(|p, x| p.rp = x, 0.0)),
+        ("f_max", with(|p, x| p.f_max = x, -20.0)),
+        ("rho", with(|p, x| p.rho = x, f64::NAN)),
+        ("c_r2", with(|p, x| p.c_r2 = x, -5.0)),
+        ("h_int", with(|p, x| p.h_int = x, 0.0)),
+        ("buoyancy", with(|p, x| p.buoyancy = x, f64::NEG_INFINITY)),
     ];
     for (want, p) in cases {
         assert_eq!(refused_field(&p), want);
