@@ -10,7 +10,8 @@
 //! runs, each on a fresh instance. Prints microseconds per step and the real-time factor.
 //!
 //! `cargo bench -p bench --bench native_master` with `FMU_DIR` set to the folder of the built
-//! FMUs (`cargo xtask bench-fmu` does both).
+//! FMUs (`cargo xtask bench-fmu` does both); `NATIVE_MASTER_ONLY=qp+actuator` runs one
+//! configuration.
 
 use std::collections::HashMap;
 use std::ffi::{c_void, CStr, CString};
@@ -324,7 +325,15 @@ fn main() -> ExitCode {
         let d = describe(&xml)?;
         let api = load(&lib)?;
         println!("native C-ABI master, AerostatFTC.fmu: {STEPS} doSteps of {STEP} s, paper target, first-phase offsets held; best of {REPEATS}");
+        // `NATIVE_MASTER_ONLY=qp+actuator` (say) runs one configuration, for a profiler.
+        let only = std::env::var("NATIVE_MASTER_ONLY").ok();
         for (allocator, compensation) in [("pinv", "force"), ("qp", "force"), ("qp", "actuator")] {
+            if only
+                .as_ref()
+                .is_some_and(|o| *o != format!("{allocator}+{compensation}"))
+            {
+                continue;
+            }
             let mut best = f64::INFINITY;
             let mut last = [0.0; 3];
             for _ in 0..REPEATS {

@@ -1,6 +1,6 @@
 //! The plant with its actuators: state, faults, zero-order hold and RK4 sub-steps.
 
-use crate::dynamics::{derivatives, rk4_step, State};
+use crate::dynamics::{Dynamics, State};
 use crate::error::PlantError;
 use crate::fault::{validate_faults, Faults};
 use crate::params::Params;
@@ -19,6 +19,8 @@ pub const MAX_SUBSTEPS: f64 = 1e7;
 #[derive(Clone, Debug)]
 pub struct Aerostat {
     params: Params,
+    /// The state-independent part of eq (2), from `params`.
+    dynamics: Dynamics,
     state: State,
 }
 
@@ -28,6 +30,7 @@ impl Aerostat {
         params.validate()?;
         initial.validate()?;
         Ok(Aerostat {
+            dynamics: Dynamics::new(&params),
             params,
             state: initial,
         })
@@ -95,22 +98,24 @@ impl Aerostat {
         if whole >= 1.0 && (ratio - whole).abs() <= WHOLE_STEPS_TOL * whole {
             let hs = dt / whole;
             for _ in 0..whole as u64 {
-                state = rk4_step(&self.params, &state, &act.forces, wind, hs);
+                state = self.dynamics.rk4_step(&state, &act.forces, wind, hs);
             }
         } else {
             let full = ratio.floor();
             for _ in 0..full as u64 {
-                state = rk4_step(&self.params, &state, &act.forces, wind, h);
+                state = self.dynamics.rk4_step(&state, &act.forces, wind, h);
             }
             let rest = dt - full * h;
             if rest > 0.0 {
-                state = rk4_step(&self.params, &state, &act.forces, wind, rest);
+                state = self.dynamics.rk4_step(&state, &act.forces, wind, rest);
             }
         }
         // Absurd but finite parameters or inputs (say a 1e300 N thrust offset) overflow the
         // integration; such a step is refused like a non-finite input and changes nothing.
         state.validate()?;
-        derivatives(&self.params, &state, &act.forces, wind).validate()?;
+        self.dynamics
+            .derivatives(&state, &act.forces, wind)
+            .validate()?;
         self.state = state;
         Ok(act)
     }
@@ -118,6 +123,8 @@ impl Aerostat {
     /// Body accelerations `X_dot = [u_dot v_dot w_dot r_dot]` at the current state under the
     /// given actuation (its `forces`) and wind: eq (2) solved for `X_dot`.
     pub fn acceleration(&self, actuation: &Actuation, wind: &[f64; 3]) -> [f64; 4] {
-        derivatives(&self.params, &self.state, &actuation.forces, wind).nu
+        self.dynamics
+            .derivatives(&self.state, &actuation.forces, wind)
+            .nu
     }
 }

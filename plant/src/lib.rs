@@ -35,7 +35,7 @@ pub mod params;
 pub mod propeller;
 
 pub use aerostat::Aerostat;
-pub use dynamics::{derivatives, rk4_step, State};
+pub use dynamics::{derivatives, rk4_step, Dynamics, State};
 pub use error::PlantError;
 pub use fault::{Faults, PropellerFault};
 pub use params::Params;
