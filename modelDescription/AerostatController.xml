@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{4cd51359-82c8-0aff-cfa0-9ad7ab26e128}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{2b998675-092a-f01e-900d-84919c161216}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -75,6 +75,12 @@
       <Enumeration>
         <Item name="fixed" value="1" description="psi_c is the setpoint's yaw"/>
         <Item name="toward_target" value="2" description="psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FaultKnowledge" description="Where the controller's knowledge of the faults comes from">
+      <Enumeration>
+        <Item name="told" value="1" description="Told through the fault.e, fault.stuck and fault.mu_stuck inputs; thrust offsets from the paper's observer (eq 18-21)"/>
+        <Item name="estimated" value="2" description="Estimated by the fault identifier (offsets, losses, stuck angles, wind); no fault input is read"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -259,197 +265,323 @@
     <ScalarVariable name="Ts" valueReference="56" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="m" valueReference="57" description="Mass m (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="fault_knowledge" valueReference="57" description="Where the fault knowledge comes from: told (the fault.* inputs and the paper's observer) or estimated (the fault identifier; no fault.* input is read)" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKnowledge" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel_noise_assumed" valueReference="58" description="Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="1e-6" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="excitation_budget" valueReference="59" description="Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="60" description="Mass m (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" start="72.0"/>
     </ScalarVariable>
-    <ScalarVariable name="m11" valueReference="58" description="Added mass along x, m11 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="m11" valueReference="61" description="Added mass along x, m11 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" start="10.8147"/>
     </ScalarVariable>
-    <ScalarVariable name="m22" valueReference="59" description="Added mass along y, m22 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="m22" valueReference="62" description="Added mass along y, m22 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" start="10.8147"/>
     </ScalarVariable>
-    <ScalarVariable name="m33" valueReference="60" description="Added mass along z, m33 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="m33" valueReference="63" description="Added mass along z, m33 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" start="38.9521"/>
     </ScalarVariable>
-    <ScalarVariable name="m66" valueReference="61" description="Added yaw inertia m66 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="m66" valueReference="64" description="Added yaw inertia m66 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Iz" valueReference="62" description="Yaw moment of inertia Iz (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Iz" valueReference="65" description="Yaw moment of inertia Iz (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" min="0.0" start="34.5941"/>
     </ScalarVariable>
-    <ScalarVariable name="Rp" valueReference="63" description="Propeller arm Rp, enters T of eq 4 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Rp" valueReference="66" description="Propeller arm Rp, enters T of eq 4 (Table 1) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="m" min="0.0" start="2.81"/>
     </ScalarVariable>
-    <ScalarVariable name="f_max" valueReference="64" description="Largest commanded thrust of one propeller (section 2.3) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="f_max" valueReference="67" description="Largest commanded thrust of one propeller (section 2.3) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="N" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="g" valueReference="65" description="Gravitational acceleration (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="g" valueReference="68" description="Gravitational acceleration (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="buoyancy" valueReference="66" description="Buoyancy B, upward (default m g: neutral) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="buoyancy" valueReference="69" description="Buoyancy B, upward (default m g: neutral) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="N" min="0.0" start="706.32"/>
     </ScalarVariable>
-    <ScalarVariable name="rho" valueReference="67" description="Air density (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rho" valueReference="70" description="Air density (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="kg/m3" min="0.0" start="1.225"/>
     </ScalarVariable>
-    <ScalarVariable name="cd_h" valueReference="68" description="Horizontal drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cd_h" valueReference="71" description="Horizontal drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real min="0.0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="area_h" valueReference="69" description="Horizontal drag reference area (side silhouette) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="area_h" valueReference="72" description="Horizontal drag reference area (side silhouette) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="m2" min="0.0" start="14.883797851206218"/>
     </ScalarVariable>
-    <ScalarVariable name="cd_v" valueReference="70" description="Vertical drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cd_v" valueReference="73" description="Vertical drag coefficient of the hull (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real min="0.0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="area_v" valueReference="71" description="Vertical drag reference area (plan-view disc) (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="area_v" valueReference="74" description="Vertical drag reference area (plan-view disc) (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="m2" min="0.0" start="24.806329752010367"/>
     </ScalarVariable>
-    <ScalarVariable name="c_r1" valueReference="72" description="Linear yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="c_r1" valueReference="75" description="Linear yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="N.m.s" min="0.0" start="0.5393957843651835"/>
     </ScalarVariable>
-    <ScalarVariable name="c_r2" valueReference="73" description="Quadratic yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="c_r2" valueReference="76" description="Quadratic yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2" min="0.0" start="5.393957843651835"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[1]" valueReference="74" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[1]" valueReference="77" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[2]" valueReference="75" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[2]" valueReference="78" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[3]" valueReference="76" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[3]" valueReference="79" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[4]" valueReference="77" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[4]" valueReference="80" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[1]" valueReference="78" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[1]" valueReference="81" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[2]" valueReference="79" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[2]" valueReference="82" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[3]" valueReference="80" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[3]" valueReference="83" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[4]" valueReference="81" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[4]" valueReference="84" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[1]" valueReference="82" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[1]" valueReference="85" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[2]" valueReference="83" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[2]" valueReference="86" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[3]" valueReference="84" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[3]" valueReference="87" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[4]" valueReference="85" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[4]" valueReference="88" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[1]" valueReference="86" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[1]" valueReference="89" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[2]" valueReference="87" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[2]" valueReference="90" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[3]" valueReference="88" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[3]" valueReference="91" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[4]" valueReference="89" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[4]" valueReference="92" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="U[1]" valueReference="90" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[1]" valueReference="93" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[2]" valueReference="91" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[2]" valueReference="94" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[3]" valueReference="92" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[3]" valueReference="95" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[4]" valueReference="93" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[4]" valueReference="96" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[1]" valueReference="94" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[1]" valueReference="97" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[2]" valueReference="95" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[2]" valueReference="98" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[3]" valueReference="96" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[3]" valueReference="99" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[4]" valueReference="97" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[4]" valueReference="100" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_error" valueReference="98" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
+    <ScalarVariable name="alloc_error" valueReference="101" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_status" valueReference="99" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_status" valueReference="102" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_iterations" valueReference="100" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_iterations" valueReference="103" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="saturated" valueReference="101" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
+    <ScalarVariable name="saturated" valueReference="104" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[1]" valueReference="102" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[1]" valueReference="105" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[2]" valueReference="103" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[2]" valueReference="106" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[3]" valueReference="104" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[3]" valueReference="107" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[4]" valueReference="105" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[4]" valueReference="108" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="observer_sigma_min" valueReference="106" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
+    <ScalarVariable name="observer_sigma_min" valueReference="109" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat[1]" valueReference="110" description="Efficiency-loss estimate of propeller 1 (told: the fault.e input)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat[2]" valueReference="111" description="Efficiency-loss estimate of propeller 2 (told: the fault.e input)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat[3]" valueReference="112" description="Efficiency-loss estimate of propeller 3 (told: the fault.e input)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat[4]" valueReference="113" description="Efficiency-loss estimate of propeller 4 (told: the fault.e input)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_hat[1]" valueReference="114" description="Propeller 1 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_hat[2]" valueReference="115" description="Propeller 2 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_hat[3]" valueReference="116" description="Propeller 3 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_hat[4]" valueReference="117" description="Propeller 4 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_stuck_hat[1]" valueReference="118" description="Stuck angle of propeller 1 while stuck_hat[1], else its measured angle" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_stuck_hat[2]" valueReference="119" description="Stuck angle of propeller 2 while stuck_hat[2], else its measured angle" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_stuck_hat[3]" valueReference="120" description="Stuck angle of propeller 3 while stuck_hat[3], else its measured angle" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_stuck_hat[4]" valueReference="121" description="Stuck angle of propeller 4 while stuck_hat[4], else its measured angle" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_x" valueReference="122" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_y" valueReference="123" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_z" valueReference="124" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat_std[1]" valueReference="125" description="Standard deviation of d_hat[1], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat_std[2]" valueReference="126" description="Standard deviation of d_hat[2], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat_std[3]" valueReference="127" description="Standard deviation of d_hat[3], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_hat_std[4]" valueReference="128" description="Standard deviation of d_hat[4], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat_std[1]" valueReference="129" description="Standard deviation of e_hat[1], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat_std[2]" valueReference="130" description="Standard deviation of e_hat[2], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat_std[3]" valueReference="131" description="Standard deviation of e_hat[3], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="e_hat_std[4]" valueReference="132" description="Standard deviation of e_hat[4], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_std_x" valueReference="133" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_std_y" valueReference="134" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind_hat_std_z" valueReference="135" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_evidence[1]" valueReference="136" description="Commanded angle travel that propeller 1's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_evidence[2]" valueReference="137" description="Commanded angle travel that propeller 2's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_evidence[3]" valueReference="138" description="Commanded angle travel that propeller 3's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="stuck_evidence[4]" valueReference="139" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+      <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="83" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="84" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="85" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="86" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="87" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="88" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="89" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="90" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="91" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="92" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="93" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
       <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="103" dependencies="17"/>
-      <Unknown index="104" dependencies="18"/>
-      <Unknown index="105" dependencies="19"/>
-      <Unknown index="106" dependencies="20"/>
-      <Unknown index="107" dependencies="17 18 19 20 21 22 23 24"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="106" dependencies="17"/>
+      <Unknown index="107" dependencies="18"/>
+      <Unknown index="108" dependencies="19"/>
+      <Unknown index="109" dependencies="20"/>
+      <Unknown index="110" dependencies="17 18 19 20 21 22 23 24"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
       <Unknown index="78"/>
       <Unknown index="79"/>
       <Unknown index="80"/>
@@ -480,6 +612,39 @@
       <Unknown index="105"/>
       <Unknown index="106"/>
       <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -9,15 +9,17 @@ previous step (the controller's sample for its held, one step old, measurement),
 AerostatFTC (and the Gauss-Seidel master of test_ftc_fmpy.py, bit for bit) feeds each sample
 the measurement of the same instant. The delay also shifts the observer's bookkeeping (the
 command it assumes held is not quite the one the plant applied), which matters most while the
-propellers saturate and right after a fault change. Measured over the paper's 200 s run with
-pinv (ecospy 0.7.2, fmpy 0.3.32): the trajectories part from the second step on, differ by at most
-0.18 m in position (at 54 s, after the 50 s fault change) and 0.32 rad in yaw (at 18 s, saturated
-approach), and end 1.2 mm apart, both within 0.5 m of the target. The bounds below are those
-figures with about 30 % margin; a wrong connection or a broken timing contract (a lost or
-doubled sample) moves the aerostat by metres and fails them.
+propellers saturate and right after a fault change.
 
 Ecos cannot set Enumeration variables (`set_integer` finds no int property), so the controller
-runs with the default allocator, pinv."""
+runs with the defaults: allocator pinv, fault_knowledge estimated (the fault identifier, which
+takes the delayed command for the one that acted, and is disturbed by it more than the paper's
+observer was). Measured over the paper's 200 s run (ecospy 0.7.2, fmpy 0.3.32): the
+trajectories part from the second step on, differ by at most 0.40 m in position (at 21 s,
+saturated approach) and 0.21 rad in yaw (at 5 s), and end 8.5 mm apart, both within 9 mm of the
+target (with the paper's observer, fault_knowledge told: 0.18 m, 0.32 rad, 1.2 mm). The bounds
+below are those figures with about 30 % margin; a wrong connection or a broken timing contract
+(a lost or doubled sample) moves the aerostat by metres and fails them."""
 
 import numpy as np
 from ecospy import EcosSimulation, EcosSimulationStructure
@@ -71,8 +73,8 @@ def test_ecos_coupling_by_name_agrees_with_the_ftc(aerostat_fmu, controller_fmu,
     yaw = np.abs(ecos[:, 3] - ftc[:, 3])
     # Jacobi, not Gauss-Seidel: the runs part from the second step on.
     assert distance[1] > 1e-9
-    assert distance.max() < 0.25, f"largest position difference {distance.max()} m"
+    assert distance.max() < 0.52, f"largest position difference {distance.max()} m"
     assert yaw.max() < 0.4, f"largest yaw difference {yaw.max()} rad"
-    assert distance[-1] < 0.01, f"final positions {distance[-1]} m apart"
+    assert distance[-1] < 0.011, f"final positions {distance[-1]} m apart"
     error = np.sqrt(((ecos[-1, :3] - np.array(TARGET)) ** 2).sum())
     assert error < 0.5, f"Ecos run ends {error} m from the target"

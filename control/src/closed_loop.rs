@@ -1,7 +1,7 @@
 //! The closed loop of Fig. 8: the plant with its faulty actuators and the controller sampled
 //! every `Ts`.
 
-use plant::{actuate, Actuation, Aerostat, Command, Faults, Params, State};
+use plant::{actuate, AccelNoise, Actuation, Aerostat, Command, Faults, NoiseState, Params, State};
 
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,8 @@ pub struct ClosedLoopMemory {
     pub actuation: Actuation,
     /// The wind of the last plant step.
     pub wind: [f64; 3],
+    /// The accelerometer noise generator and its current sample.
+    pub noise: NoiseState,
 }
 
 /// Plant and controller; the controller samples at multiples of `Ts` and its command is held
@@ -58,13 +60,24 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    /// A closed loop starting at rest-or-moving `initial`, time 0, zero commands.
+    /// A closed loop starting at rest-or-moving `initial`, time 0, zero commands, with a
+    /// perfect accelerometer.
     pub fn new(
         plant_params: Params,
         initial: State,
         settings: ControllerSettings,
     ) -> Result<Self, ControlError> {
-        let plant = Aerostat::new(plant_params, initial)?;
+        Self::with_noise(plant_params, initial, settings, AccelNoise::default())
+    }
+
+    /// [`ClosedLoop::new`] with accelerometer noise on the measured accelerations.
+    pub fn with_noise(
+        plant_params: Params,
+        initial: State,
+        settings: ControllerSettings,
+        noise: AccelNoise,
+    ) -> Result<Self, ControlError> {
+        let plant = Aerostat::with_noise(plant_params, initial, noise)?;
         let controller = Controller::new(settings)?;
         let command = Command::default();
         let actuation = actuate(&command, &Faults::default(), plant.params());
@@ -91,6 +104,7 @@ impl ClosedLoop {
             command: self.command,
             actuation: self.actuation,
             wind: self.wind,
+            noise: *self.plant.noise_state(),
         }
     }
 
@@ -104,6 +118,7 @@ impl ClosedLoop {
                 reason: "must be finite and non-negative",
             });
         }
+        memory.noise.validate()?;
         // The controller checks its part before changing anything.
         self.controller.restore_memory(&memory.controller)?;
         self.restore_loop(memory);
@@ -114,6 +129,8 @@ impl ClosedLoop {
     /// Restores everything but the controller's memory and the last output.
     fn restore_loop(&mut self, memory: &ClosedLoopMemory) {
         self.plant.set_state(memory.state);
+        // Checked by `restore_memory`, or taken from this loop.
+        let _ = self.plant.set_noise_state(memory.noise);
         self.time = memory.time;
         self.samples = memory.samples;
         self.command = memory.command;
@@ -157,11 +174,13 @@ impl ClosedLoop {
     }
 
     /// What the sensors read now: state, body accelerations under the actuation of the last
-    /// step, measured propeller angles.
+    /// step (with the accelerometer's noise), measured propeller angles.
     pub fn measurement(&self) -> Measurement {
         Measurement {
             state: *self.plant.state(),
-            nu_dot: self.plant.acceleration(&self.actuation, &self.wind),
+            nu_dot: self
+                .plant
+                .measured_acceleration(&self.actuation, &self.wind),
             mu: self.actuation.mu,
         }
     }

@@ -7,6 +7,11 @@ use allocator::{Allocation, Allocator, AllocatorMemory, Health, Mode, Settings};
 use plant::{Command, Params, State, N_PROPELLERS};
 
 use crate::error::ControlError;
+use crate::identification::excitation::{Excitation, ExcitationSettings};
+use crate::identification::{
+    Confidence, Estimate, IdentificationMemory, IdentificationSettings, Identifier,
+    DEFAULT_ACCEL_NOISE,
+};
 use crate::observer::{Observer, ObserverSettings, ObserverUpdate};
 use crate::pid::{body_force, Gains, Pid, YawMode};
 
@@ -33,6 +38,21 @@ pub enum Compensation {
     /// angles, and realises `F_des = U` with them (the `Qp` allocator also shrinks each thrust
     /// cone to what the faulty propeller can still deliver).
     Actuator,
+}
+
+/// Where the controller's fault knowledge comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FaultKnowledge {
+    /// Told: the efficiency losses and stuck angles come from outside ([`KnownHealth`], a fault
+    /// detection and isolation result or a schedule) and the paper's observer (eq 18-21)
+    /// estimates the thrust offsets. The paper's controller.
+    #[default]
+    Told,
+    /// Estimated: nothing is told; the fault identifier ([`Identifier`]) estimates the thrust
+    /// offsets, efficiency losses, stuck angles and the wind from the measurements and the
+    /// commands, and with `qp` the allocator excites what it cannot see
+    /// ([`ControllerSettings::excitation`]).
+    Estimated,
 }
 
 /// What the controller is told of the faults besides what it estimates: efficiency loss and
@@ -77,6 +97,16 @@ pub struct ControllerSettings {
     pub ts: f64,
     /// Yaw command mode.
     pub yaw: YawMode,
+    /// Where the fault knowledge comes from.
+    pub fault_knowledge: FaultKnowledge,
+    /// Accelerometer noise the identifier assumes (its measurement noise), m/s^2, > 0; a
+    /// weighting of each sample against the faults' drift, keep it at or above the actual
+    /// noise. Used with [`FaultKnowledge::Estimated`].
+    pub accel_noise: f64,
+    /// The null-space excitation of the identifier with `qp` ([`FaultKnowledge::Estimated`]);
+    /// its `budget` (N per propeller, 0 turns it off) bounds what it may change of any
+    /// propeller's force.
+    pub excitation: ExcitationSettings,
 }
 
 impl Default for ControllerSettings {
@@ -90,6 +120,9 @@ impl Default for ControllerSettings {
             weights: [1.0; 4],
             ts: 0.01,
             yaw: YawMode::Fixed,
+            fault_knowledge: FaultKnowledge::Told,
+            accel_noise: DEFAULT_ACCEL_NOISE,
+            excitation: ExcitationSettings::default(),
         }
     }
 }
@@ -107,7 +140,24 @@ impl ControllerSettings {
                 reason: "the sample period must be finite and positive",
             });
         }
+        if self.fault_knowledge == FaultKnowledge::Estimated {
+            self.identification_settings().validate()?;
+            self.excitation.validate()?;
+        }
         Ok(())
+    }
+
+    /// The identifier's settings: its defaults with this nominal model, sample period and
+    /// assumed accelerometer noise; the change detector's memory is at least one sample.
+    pub fn identification_settings(&self) -> IdentificationSettings {
+        let defaults = IdentificationSettings::default();
+        IdentificationSettings {
+            nominal: self.nominal.clone(),
+            ts: self.ts,
+            accel_noise: self.accel_noise,
+            change_window: defaults.change_window.max(self.ts),
+            ..defaults
+        }
     }
 
     fn allocator_settings(&self) -> Result<Settings, ControlError> {
@@ -132,6 +182,12 @@ pub struct ControllerMemory {
     pub last_shortfall: [f64; 4],
     /// The allocator's memory (previous forces and angles).
     pub allocator: AllocatorMemory,
+    /// The fault identifier's memory ([`FaultKnowledge::Estimated`] only).
+    pub identification: Option<IdentificationMemory>,
+    /// The excitation's plan.
+    pub excitation: Excitation,
+    /// Samples taken (the excitation's clock).
+    pub samples: u64,
 }
 
 /// The result of one controller step.
@@ -152,8 +208,14 @@ pub struct ControlOutput {
     /// The allocator's result.
     pub allocation: Allocation,
     /// The observer update of this sample (`None` at the first sample, when no command of
-    /// this controller has acted yet).
+    /// this controller has acted yet, and with [`FaultKnowledge::Estimated`]).
     pub observer: Option<ObserverUpdate>,
+    /// What the controller takes the faults to be after this sample, with its confidence:
+    /// with [`FaultKnowledge::Estimated`] the identifier's estimate (its prior at the first
+    /// sample); with [`FaultKnowledge::Told`] the told losses and stuck angles (standard
+    /// deviation 0), the observer's offsets and no wind, whose standard deviations are the
+    /// identifier's priors (nothing is estimated of them).
+    pub estimate: Estimate,
 }
 
 /// The fault-tolerant tracking controller: observer, PID and allocator with their states.
@@ -166,6 +228,10 @@ pub struct Controller {
     last_command: Option<Command>,
     /// Demanded minus achieved force of the last allocation, in inertial axes.
     last_shortfall: [f64; 4],
+    /// The fault identifier ([`FaultKnowledge::Estimated`] only).
+    identifier: Option<Identifier>,
+    excitation: Excitation,
+    samples: u64,
 }
 
 fn check_finite(field: &'static str, values: &[f64]) -> Result<(), ControlError> {
@@ -186,6 +252,10 @@ impl Controller {
         let t = settings.nominal.allocation_matrix();
         let rows: Vec<Vec<f64>> = t.iter().map(|r| r.to_vec()).collect();
         let allocator = Allocator::new(&rows, settings.allocator_settings()?)?;
+        let identifier = match settings.fault_knowledge {
+            FaultKnowledge::Told => None,
+            FaultKnowledge::Estimated => Some(Identifier::new(settings.identification_settings())?),
+        };
         Ok(Self {
             settings,
             allocator,
@@ -193,6 +263,9 @@ impl Controller {
             pid: Pid::default(),
             last_command: None,
             last_shortfall: [0.0; 4],
+            identifier,
+            excitation: Excitation::default(),
+            samples: 0,
         })
     }
 
@@ -251,6 +324,9 @@ impl Controller {
             last_command: self.last_command,
             last_shortfall: self.last_shortfall,
             allocator: self.allocator.memory(),
+            identification: self.identifier.as_ref().map(Identifier::memory),
+            excitation: self.excitation,
+            samples: self.samples,
         }
     }
 
@@ -271,11 +347,28 @@ impl Controller {
                 reason: "holds a number that is not finite",
             });
         }
+        let identifier = match (&self.identifier, &memory.identification) {
+            (None, None) => None,
+            (Some(id), Some(m)) => {
+                let mut id = id.clone();
+                id.restore_memory(m)?;
+                Some(id)
+            }
+            _ => {
+                return Err(ControlError::Memory {
+                    field: "identification",
+                    reason: "does not match the controller's fault knowledge",
+                })
+            }
+        };
         self.allocator.restore_memory(&memory.allocator)?;
         self.observer = memory.observer;
         self.pid = memory.pid;
         self.last_command = memory.last_command;
         self.last_shortfall = memory.last_shortfall;
+        self.identifier = identifier;
+        self.excitation = memory.excitation;
+        self.samples = memory.samples;
         Ok(())
     }
 
@@ -286,45 +379,135 @@ impl Controller {
         self.pid = Pid::default();
         self.last_command = None;
         self.last_shortfall = [0.0; 4];
+        if let Some(id) = &mut self.identifier {
+            id.reset();
+        }
+        self.excitation = Excitation::default();
+        self.samples = 0;
     }
 
-    /// One sample: update the observer with the measurement (the effect of the command held
-    /// since the last sample), run the PID toward `setpoint = [x_c y_c z_c psi_c]`, compensate
-    /// and allocate. Refuses non-finite or out-of-range inputs without changing any state.
+    /// One sample: update the observer (told) or the identifier (estimated) with the
+    /// measurement, the effect of the command held since the last sample; run the PID toward
+    /// `setpoint = [x_c y_c z_c psi_c]`, compensate, allocate, and with the identifier and `qp`
+    /// add the null-space excitation. `known` is read only when the fault knowledge is told.
+    /// Refuses non-finite or out-of-range inputs without changing any state.
     pub fn step(
         &mut self,
         setpoint: &[f64; 4],
         measurement: &Measurement,
         known: &[KnownHealth; N_PROPELLERS],
     ) -> Result<ControlOutput, ControlError> {
-        let e = check_inputs(setpoint, measurement, known)?;
-        // Work on copies so that a refusal by the allocator leaves the controller unchanged.
+        check_measurement(setpoint, measurement)?;
+        // Work on copies so that a refusal leaves the controller unchanged.
         let mut observer = self.observer;
         let mut pid = self.pid;
-        let seen = self.observe(&mut observer, measurement, &e);
+        let mut identifier = self.identifier.clone();
+        let (seen, believed, estimate) = match &mut identifier {
+            None => {
+                let e = check_known(known)?;
+                let seen = self.observe(&mut observer, measurement, &e);
+                let believed = Believed::told(known, &observer.d_hat);
+                (seen, believed, None)
+            }
+            Some(id) => self.identify(id, measurement)?,
+        };
         let U = self.track(&mut pid, setpoint, measurement);
-        let (F_des, health) = self.compensate(&U, &seen, &observer, known, &e);
+        let (F_des, health) = self.compensate(&U, &seen, &believed);
         let allocation = self
             .allocator
             .allocate(self.settings.allocator, &F_des, &health)?;
-        let command = Command {
+        let mut command = Command {
             f: std::array::from_fn(|i| allocation.f_cmd[i]),
             mu: std::array::from_fn(|i| allocation.mu_cmd[i]),
         };
+        let mut excitation = self.excitation;
+        if let (Some(id), Some(est)) = (&identifier, &estimate) {
+            if self.settings.allocator == Mode::Qp && self.settings.excitation.budget > 0.0 {
+                let t = self.samples as f64 * self.settings.ts;
+                command = excite(
+                    id,
+                    &self.settings.excitation,
+                    &mut excitation,
+                    t,
+                    est,
+                    &seen.dmu,
+                    &command,
+                );
+            }
+        }
+        let estimate = match (&identifier, estimate) {
+            (_, Some(est)) => est,
+            (Some(id), None) => id.estimate(),
+            (None, _) => self.told_estimate(&believed, &measurement.mu),
+        };
         self.observer = observer;
         self.pid = pid;
+        self.identifier = identifier;
+        self.excitation = excitation;
+        self.samples += 1;
         self.last_command = Some(command);
         self.last_shortfall = shortfall(&F_des, &allocation.achieved, measurement.state.eta[3]);
         Ok(ControlOutput {
             command,
-            d_hat: observer.d_hat,
+            d_hat: believed.df,
             dmu: seen.dmu,
             D: seen.D,
             U,
             F_des,
             allocation,
             observer: seen.update,
+            estimate,
         })
+    }
+
+    /// The told faults in the identifier's terms (see [`ControlOutput::estimate`]).
+    fn told_estimate(&self, believed: &Believed, mu: &[f64; 4]) -> Estimate {
+        let prior = self.settings.identification_settings();
+        let f_max = self.settings.nominal.f_max;
+        let last = self.last_command.unwrap_or_default();
+        Estimate {
+            df_hat: believed.df,
+            e_hat: believed.e,
+            stuck_hat: believed.stuck.map(|s| s.is_some()),
+            mu_stuck_hat: std::array::from_fn(|i| believed.stuck[i].unwrap_or(mu[i])),
+            wind_hat: [0.0; 3],
+            thrust_hat: std::array::from_fn(|i| {
+                (1.0 - believed.e[i]) * (last.f[i].clamp(0.0, f_max) + believed.df[i]).max(0.0)
+            }),
+            confidence: Confidence {
+                df_std: [prior.prior_df; 4],
+                e_std: [0.0; 4],
+                wind_std: [prior.prior_wind, prior.prior_wind, prior.prior_wind_z],
+                stuck_evidence: [0.0; 4],
+            },
+            change: false,
+            nis: 0.0,
+        }
+    }
+
+    /// The identifier's update with the effect of the last command: what it makes of each
+    /// propeller, the measured angle offsets and the fault force of the last command with the
+    /// estimates (eq 21 with `df_hat` and `e_hat`); nothing before the first command.
+    fn identify(
+        &self,
+        id: &mut Identifier,
+        m: &Measurement,
+    ) -> Result<(Observation, Believed, Option<Estimate>), ControlError> {
+        let Some(last) = &self.last_command else {
+            return Ok((Observation::default(), Believed::default(), None));
+        };
+        let est = id.update(m, last)?;
+        let believed = Believed::estimated(&est);
+        let dmu =
+            std::array::from_fn(|i| plant::wrap_angle(m.mu[i] - plant::wrap_angle(last.mu[i])));
+        let offsets = Observer { d_hat: est.df_hat };
+        let D = offsets.fault_force(&self.settings.nominal, last, &m.mu, &believed.e);
+        let seen = Observation {
+            update: None,
+            dmu,
+            D,
+        };
+        Ok((seen, believed, Some(est)))
     }
 
     /// Eq (18)-(21): the observer update with the effect of the last command, the measured
@@ -382,9 +565,7 @@ impl Controller {
         &self,
         U: &[f64; 4],
         seen: &Observation,
-        observer: &Observer,
-        known: &[KnownHealth; N_PROPELLERS],
-        e: &[f64; 4],
+        believed: &Believed,
     ) -> ([f64; 4], [Health; N_PROPELLERS]) {
         match self.settings.compensation {
             Compensation::None => (*U, [Health::default(); N_PROPELLERS]),
@@ -395,21 +576,21 @@ impl Controller {
             Compensation::Actuator => (
                 *U,
                 std::array::from_fn(|i| Health {
-                    e: e[i],
-                    df: observer.d_hat[i],
-                    dmu: if known[i].stuck.is_some() {
+                    e: believed.e[i],
+                    df: believed.df[i],
+                    dmu: if believed.stuck[i].is_some() {
                         0.0
                     } else {
                         seen.dmu[i]
                     },
-                    stuck: known[i].stuck,
+                    stuck: believed.stuck[i],
                 }),
             ),
         }
     }
 }
 
-/// What the observer saw at one sample.
+/// What the observer (or the identifier) saw at one sample.
 #[derive(Clone, Copy, Debug, Default)]
 struct Observation {
     /// The observer update (`None` before the first command has acted).
@@ -420,17 +601,17 @@ struct Observation {
     D: [f64; 4],
 }
 
-/// Refuses non-finite inputs and efficiency losses outside [0, 1]; returns the losses.
-fn check_inputs(
-    setpoint: &[f64; 4],
-    m: &Measurement,
-    known: &[KnownHealth; N_PROPELLERS],
-) -> Result<[f64; 4], ControlError> {
+/// Refuses a non-finite setpoint or measurement.
+fn check_measurement(setpoint: &[f64; 4], m: &Measurement) -> Result<(), ControlError> {
     check_finite("setpoint", setpoint)?;
     check_finite("eta", &m.state.eta)?;
     check_finite("nu", &m.state.nu)?;
     check_finite("nu_dot", &m.nu_dot)?;
-    check_finite("mu", &m.mu)?;
+    check_finite("mu", &m.mu)
+}
+
+/// Refuses non-finite fault reports and efficiency losses outside [0, 1]; returns the losses.
+fn check_known(known: &[KnownHealth; N_PROPELLERS]) -> Result<[f64; 4], ControlError> {
     let e: [f64; 4] = std::array::from_fn(|i| known[i].e);
     check_finite("known.e", &e)?;
     if let Some(i) = e.iter().position(|e| !(0.0..=1.0).contains(e)) {
@@ -444,6 +625,87 @@ fn check_inputs(
     let stuck: Vec<f64> = known.iter().filter_map(|k| k.stuck).collect();
     check_finite("known.mu_stuck", &stuck)?;
     Ok(e)
+}
+
+/// What the controller takes each propeller's faults to be: told (losses and stuck angles
+/// from outside, offsets from the observer) or estimated (everything from the identifier).
+#[derive(Clone, Copy, Debug, Default)]
+struct Believed {
+    df: [f64; 4],
+    e: [f64; 4],
+    stuck: [Option<f64>; 4],
+}
+
+impl Believed {
+    fn told(known: &[KnownHealth; N_PROPELLERS], d_hat: &[f64; 4]) -> Self {
+        Self {
+            df: *d_hat,
+            e: known.map(|k| k.e),
+            stuck: known.map(|k| k.stuck),
+        }
+    }
+
+    fn estimated(est: &Estimate) -> Self {
+        Self {
+            df: est.df_hat,
+            e: est.e_hat,
+            stuck: std::array::from_fn(|i| est.stuck_hat[i].then_some(est.mu_stuck_hat[i])),
+        }
+    }
+}
+
+/// Adds the identifier's null-space excitation to `command`: each propeller's intended actual
+/// force from the command and the identified faults (offset, loss, the measured angle offset
+/// `dmu`, the stuck angle), plus the probe's `dy` (`T dy = 0`: the net force does not change),
+/// back to commands by eq (26) and the same faults; a propeller believed off gets the
+/// probe's non-negative thrust modulation instead, one flagged stuck its angle dither.
+fn excite(
+    id: &Identifier,
+    settings: &ExcitationSettings,
+    state: &mut Excitation,
+    t: f64,
+    est: &Estimate,
+    dmu: &[f64; 4],
+    command: &Command,
+) -> Command {
+    let f_max = id.settings().nominal.f_max;
+    let g: [f64; 4] = std::array::from_fn(|i| (1.0 - est.e_hat[i]).max(0.05));
+    let movable: [bool; 4] = std::array::from_fn(|i| !est.stuck_hat[i]);
+    let y: [[f64; 2]; 4] = std::array::from_fn(|i| {
+        let f = command.f[i].clamp(0.0, f_max);
+        let a = g[i] * (f + est.df_hat[i]).max(0.0);
+        let angle = if movable[i] {
+            command.mu[i] + dmu[i]
+        } else {
+            est.mu_stuck_hat[i]
+        };
+        [a * angle.sin(), -a * angle.cos()]
+    });
+    let probe = state.probe(
+        id.settings(),
+        settings,
+        t,
+        &id.theta(),
+        &id.theta_covariance(),
+        &y,
+        &movable,
+    );
+    let mut out = *command;
+    for i in 0..N_PROPELLERS {
+        if !movable[i] {
+            out.mu[i] = plant::wrap_angle(out.mu[i] + probe.angle[i]);
+        } else if probe.thrust[i] > 0.0 {
+            out.f[i] = (out.f[i] + probe.thrust[i]).clamp(0.0, f_max);
+        } else {
+            let (h, v) = (y[i][0] + probe.dy[i], y[i][1] + probe.dy[N_PROPELLERS + i]);
+            let a = h.hypot(v);
+            if a > 1e-9 {
+                out.mu[i] = plant::wrap_angle(h.atan2(-v) - dmu[i]);
+                out.f[i] = (a / g[i] - est.df_hat[i]).clamp(0.0, f_max);
+            }
+        }
+    }
+    out
 }
 
 /// Demanded minus achieved force, rotated from body into inertial axes.

@@ -58,4 +58,7 @@ pub enum ControlError {
     /// The allocator refused its settings or input.
     #[error("allocator: {0}")]
     Allocator(#[from] allocator::AllocError),
+    /// The fault identifier refused its settings, an input or a memory.
+    #[error("identification: {0}")]
+    Identification(#[from] crate::identification::IdentificationError),
 }

@@ -18,8 +18,8 @@ pub mod scenario;
 pub use allocator::{AllocStatus, Allocation, Mode};
 pub use closed_loop::{known_health, ClosedLoop, ClosedLoopMemory, MAX_SAMPLES_PER_STEP};
 pub use controller::{
-    Compensation, ControlOutput, Controller, ControllerMemory, ControllerSettings, KnownHealth,
-    Measurement,
+    Compensation, ControlOutput, Controller, ControllerMemory, ControllerSettings, FaultKnowledge,
+    KnownHealth, Measurement,
 };
 pub use error::ControlError;
 pub use identification::{Estimate, IdentificationError, IdentificationSettings, Identifier};

@@ -18,7 +18,7 @@ use std::sync::LazyLock;
 use fmi2_export::prelude::*;
 use plant::{actuate, Aerostat, Params};
 
-use crate::plant_io::{self, Commands, FaultInputs, InitialState, PlantOutputs, Wind};
+use crate::plant_io::{self, Commands, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
 /// The variables of `Aerostat`.
 #[derive(Debug, Clone)]
@@ -33,6 +33,8 @@ pub struct Vars {
     pub params: Fields<Params>,
     /// `x0 ... r0`.
     pub initial: InitialState,
+    /// The accelerometer's noise.
+    pub sensors: Sensors,
     /// Everything the plant reports.
     pub outputs: PlantOutputs,
 }
@@ -44,6 +46,7 @@ fn declare(t: &mut TableBuilder) -> Vars {
         wind: t.block(),
         params: t.add(plant_io::plant_parameters()),
         initial: t.block(),
+        sensors: t.block(),
         outputs: t.block(),
     };
     let o = &v.outputs;
@@ -115,7 +118,7 @@ impl AerostatModel {
             &v.faults.read(values)?,
             plant.params(),
         );
-        let accel = plant.acceleration(&act, &values.get(&v.wind.wind)?);
+        let accel = plant.measured_acceleration(&act, &values.get(&v.wind.wind)?);
         let state = plant.state();
         if let Some((vr, x)) = v.outputs.first_non_finite(state, &accel, &act) {
             let name = &TABLE.info.description.variables[vr as usize].name;
@@ -127,9 +130,11 @@ impl AerostatModel {
     }
 
     fn build(values: &Values, state: &Reals<8>) -> Result<Aerostat, ModelError> {
-        let params = values.get(&vars().params)?;
+        let v = vars();
+        let params = values.get(&v.params)?;
         let state = plant_io::state_of(values.get(state)?);
-        Aerostat::new(params, state).map_err(|e| ModelError::InvalidParameters(e.to_string()))
+        Aerostat::with_noise(params, state, v.sensors.read(values)?)
+            .map_err(|e| ModelError::InvalidParameters(e.to_string()))
     }
 }
 
@@ -156,26 +161,47 @@ impl Model for AerostatModel {
     }
 
     fn save_internal(&self) -> Vec<u8> {
-        // The plant's whole state is in the outputs x..r and its parameters in the parameter
-        // variables; only whether it exists is internal.
-        vec![u8::from(self.plant.is_some())]
+        // The plant's state is in the outputs x..r and its parameters in the parameter
+        // variables; internal are whether it exists and the accelerometer noise's generator
+        // and sample (so a restored state replays the same noise).
+        let Some(plant) = &self.plant else {
+            return vec![0];
+        };
+        let noise = plant.noise_state();
+        let mut bytes = vec![1];
+        bytes.extend(noise.rng.to_le_bytes());
+        for x in noise.sample {
+            bytes.extend(x.to_le_bytes());
+        }
+        bytes
     }
 
     fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
-        match bytes {
-            [0] => {
+        let bad = |why: String| ModelError::InvalidState(format!("the Aerostat part {why}"));
+        match bytes.split_first() {
+            Some((0, [])) => {
                 self.plant = None;
                 Ok(())
             }
-            [1] => {
-                let plant = Self::build(values, &vars().outputs.state)
-                    .map_err(|e| ModelError::InvalidState(e.to_string()))?;
+            Some((1, rest)) if rest.len() == 40 => {
+                let word = |k: usize| {
+                    let mut w = [0u8; 8];
+                    w.copy_from_slice(&rest[8 * k..8 * k + 8]);
+                    w
+                };
+                let noise = plant::NoiseState {
+                    rng: u64::from_le_bytes(word(0)),
+                    sample: std::array::from_fn(|j| f64::from_le_bytes(word(j + 1))),
+                };
+                let mut plant =
+                    Self::build(values, &vars().outputs.state).map_err(|e| bad(e.to_string()))?;
+                plant
+                    .set_noise_state(noise)
+                    .map_err(|e| bad(e.to_string()))?;
                 self.plant = Some(plant);
                 Ok(())
             }
-            _ => Err(ModelError::InvalidState(
-                "the Aerostat part of the state is not one flag byte".into(),
-            )),
+            _ => Err(bad("is not a flag byte and the noise state".into())),
         }
     }
 }

@@ -5,9 +5,10 @@
 //! Names are the contract (`docs/architecture.md`); i = 1..4 is a propeller, j = 1..4 an axis
 //! (x/u, y/v, z/w, psi/r for gains; Fx, Fy, Fz, Mpsi for forces).
 
+use control::identification::excitation::ExcitationSettings;
 use control::{
-    Compensation, ControlOutput, Controller, ControllerSettings, Gains, KnownHealth, Measurement,
-    Mode, ObserverSettings, YawMode,
+    Compensation, ControlOutput, Controller, ControllerSettings, FaultKnowledge, Gains,
+    KnownHealth, Measurement, Mode, ObserverSettings, YawMode,
 };
 use fmi2_export::block;
 use fmi2_export::description::DefaultExperiment;
@@ -15,7 +16,7 @@ use fmi2_export::prelude::*;
 use fmi2_export::values::VarError;
 use plant::Params;
 
-use crate::enums::{ALLOCATOR, COMPENSATION, YAW_MODE};
+use crate::enums::{ALLOCATOR, COMPENSATION, FAULT_KNOWLEDGE, YAW_MODE};
 use crate::plant_io::{self, ACCELERATIONS, ACCELERATION_DOC, DIRECT, MU_DOC, STATE};
 
 /// The paper's tracking scenario (section 4.2.3): 200 s at the 0.01 s sample period.
@@ -122,6 +123,12 @@ block! {
             .docs(per_force_axis("Allocation weight W of axis {a}; tunable, not all zero")) => "Allocation weights",
         ts: Real = parameter("Ts", defaults().ts).unit("s").min(0.0)
             => "Controller sample period; masters should step the controller with h = Ts",
+        fault_knowledge: Enum<FaultKnowledge> = FAULT_KNOWLEDGE.parameter("fault_knowledge", FaultKnowledge::Estimated)
+            => "Where the fault knowledge comes from: told (the fault.* inputs and the paper's observer) or estimated (the fault identifier; no fault.* input is read)",
+        accel_noise_assumed: Real = parameter("accel_noise_assumed", defaults().accel_noise).unit("m/s2").min(1e-6)
+            => "Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)",
+        excitation_budget: Real = parameter("excitation_budget", defaults().excitation.budget).unit("N").min(0.0)
+            => "Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)",
     }
 }
 
@@ -147,6 +154,20 @@ block! {
             => "Measured angle offset of propeller {i}: mu[{i}] minus the last angle command, wrapped (0 at the first sample)",
         sigma_min: Real = output("observer_sigma_min")
             => "Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)",
+        e_hat: Reals<4> = output("e_hat") => "Efficiency-loss estimate of propeller {i} (told: the fault.e input)",
+        stuck_hat: Booleans<4> = output("stuck_hat") => "Propeller {i} is taken as stuck (estimated: its measured angle does not follow its command)",
+        mu_stuck_hat: Reals<4> = output("mu_stuck_hat").unit("rad") => "Stuck angle of propeller {i} while stuck_hat[{i}], else its measured angle",
+        wind_hat: Reals<3> = output("wind_hat_x").names(["wind_hat_x", "wind_hat_y", "wind_hat_z"]).unit("m/s")
+            .docs(["x", "y", "z"].map(|a| format!("Wind estimate along inertial {a} (0 when told: nothing is estimated of it)")))
+            => "Wind estimate, inertial frame",
+        d_hat_std: Reals<4> = output("d_hat_std").unit("N")
+            => "Standard deviation of d_hat[{i}], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)",
+        e_hat_std: Reals<4> = output("e_hat_std") => "Standard deviation of e_hat[{i}], at most the prior (0.05): at the prior nothing is known of it (told: 0)",
+        wind_hat_std: Reals<3> = output("wind_hat_std_x").names(["wind_hat_std_x", "wind_hat_std_y", "wind_hat_std_z"]).unit("m/s")
+            .docs(["x", "y", "z"].map(|a| format!("Standard deviation of wind_hat_{a}, at most the prior (3 m/s horizontally, 0.5 m/s vertically)")))
+            => "Standard deviations of the wind estimate",
+        stuck_evidence: Reals<4> = output("stuck_evidence").unit("rad")
+            => "Commanded angle travel that propeller {i}'s measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)",
     }
 }
 
@@ -278,6 +299,12 @@ impl ControlParams {
             weights: t.weights,
             ts: values.get(&self.ts)?,
             yaw: values.get(&self.yaw_mode)?,
+            fault_knowledge: values.get(&self.fault_knowledge)?,
+            accel_noise: values.get(&self.accel_noise_assumed)?,
+            excitation: ExcitationSettings {
+                budget: values.get(&self.excitation_budget)?,
+                ..ExcitationSettings::default()
+            },
         };
         settings
             .validate()
@@ -310,6 +337,18 @@ impl ControlOutputs {
             values.set(&self.alloc_status, &STATUS_NO_SAMPLE)?;
             values.set(&self.alloc_iterations, &0)?;
             values.set(&self.saturated, &false)?;
+            for h in [
+                &self.e_hat,
+                &self.mu_stuck_hat,
+                &self.d_hat_std,
+                &self.e_hat_std,
+                &self.stuck_evidence,
+            ] {
+                values.set(h, &[0.0; 4])?;
+            }
+            values.set(&self.stuck_hat, &[false; 4])?;
+            values.set(&self.wind_hat, &[0.0; 3])?;
+            values.set(&self.wind_hat_std, &[0.0; 3])?;
             return values.set(&self.sigma_min, &0.0);
         };
         let a = &o.allocation;
@@ -327,6 +366,20 @@ impl ControlOutputs {
         )?;
         values.set(&self.saturated, &a.saturated)?;
         values.set(&self.dmu_meas, &o.dmu)?;
-        values.set(&self.sigma_min, &o.observer.map_or(0.0, |u| u.sigma_min))
+        values.set(&self.sigma_min, &o.observer.map_or(0.0, |u| u.sigma_min))?;
+        self.write_estimate(values, &o.estimate)
+    }
+
+    /// The fault estimate and its confidence.
+    fn write_estimate(&self, values: &mut Values, est: &control::Estimate) -> Result<(), VarError> {
+        let c = &est.confidence;
+        values.set(&self.e_hat, &est.e_hat)?;
+        values.set(&self.stuck_hat, &est.stuck_hat)?;
+        values.set(&self.mu_stuck_hat, &est.mu_stuck_hat)?;
+        values.set(&self.wind_hat, &est.wind_hat)?;
+        values.set(&self.d_hat_std, &c.df_std)?;
+        values.set(&self.e_hat_std, &c.e_std)?;
+        values.set(&self.wind_hat_std, &c.wind_std)?;
+        values.set(&self.stuck_evidence, &c.stuck_evidence)
     }
 }

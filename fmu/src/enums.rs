@@ -1,7 +1,7 @@
 //! The enumeration types of the controller's switches, declared once: their item numbers
 //! (1, 2, ... in this order), names and descriptions all come from these lists.
 
-use control::{Compensation, Mode, YawMode};
+use control::{Compensation, FaultKnowledge, Mode, YawMode};
 use fmi2_export::table::Enumeration;
 
 /// `allocator`: the control allocation method.
@@ -55,6 +55,24 @@ pub static YAW_MODE: Enumeration<YawMode> = Enumeration::new(
             YawMode::TowardTarget,
             "toward_target",
             "psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target",
+        ),
+    ],
+);
+
+/// `fault_knowledge`: where the controller's knowledge of the faults comes from.
+pub static FAULT_KNOWLEDGE: Enumeration<FaultKnowledge> = Enumeration::new(
+    "FaultKnowledge",
+    "Where the controller's knowledge of the faults comes from",
+    &[
+        (
+            FaultKnowledge::Told,
+            "told",
+            "Told through the fault.e, fault.stuck and fault.mu_stuck inputs; thrust offsets from the paper's observer (eq 18-21)",
+        ),
+        (
+            FaultKnowledge::Estimated,
+            "estimated",
+            "Estimated by the fault identifier (offsets, losses, stuck angles, wind); no fault input is read",
         ),
     ],
 );

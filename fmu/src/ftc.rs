@@ -22,7 +22,7 @@ use fmi2_export::prelude::*;
 use plant::Params;
 
 use crate::control_io::{self, ControlOutputs, ControlParams, Setpoint, Tunables};
-use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Wind};
+use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
 /// The variables of `AerostatFTC`.
 #[derive(Debug, Clone)]
@@ -37,6 +37,8 @@ pub struct Vars {
     pub params: Fields<Params>,
     /// `x0 ... r0`.
     pub initial: InitialState,
+    /// The accelerometer's noise.
+    pub sensors: Sensors,
     /// The controller parameters.
     pub control: ControlParams,
     /// The plant's outputs.
@@ -53,6 +55,7 @@ fn declare(t: &mut TableBuilder) -> Vars {
         wind: t.block(),
         params: t.add(params),
         initial: t.block(),
+        sensors: t.block(),
         control: t.block(),
         plant: t.block(),
         outputs: t.block(),
@@ -94,9 +97,12 @@ fn write_outputs(cl: &ClosedLoop, values: &mut Values) -> Result<(), ModelError>
 fn build(values: &Values) -> Result<ClosedLoop, ModelError> {
     let v = vars();
     let params = values.get(&v.params)?;
-    let settings = v.control.settings(values, params.clone())?;
+    let mut settings = v.control.settings(values, params.clone())?;
     let initial = plant_io::state_of(values.get(&v.initial.state0)?);
-    ClosedLoop::new(params, initial, settings)
+    let noise = v.sensors.read(values)?;
+    // The identifier assumes at least the noise the plant makes: the two stay in step.
+    settings.accel_noise = settings.accel_noise.max(noise.std);
+    ClosedLoop::with_noise(params, initial, settings, noise)
         .map_err(|e| ModelError::InvalidParameters(e.to_string()))
 }
 

@@ -263,6 +263,26 @@ block! {
 }
 
 block! {
+    /// The accelerometer: white noise on `udot ... rdot`, deterministic for its seed.
+    pub struct Sensors {
+        accel_noise: Real = parameter("accel_noise", 0.0).unit("m/s2").min(0.0)
+            => "Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer",
+        noise_seed: Integer = parameter("noise_seed", 1) => "Seed of the accelerometer noise (the same seed gives the same noise)",
+    }
+}
+
+impl Sensors {
+    /// The accelerometer held in `values`.
+    pub fn read(&self, values: &Values) -> Result<plant::AccelNoise, VarError> {
+        Ok(plant::AccelNoise {
+            std: values.get(&self.accel_noise)?,
+            // The seed as its bits: every Integer names one sequence.
+            seed: u64::from(values.get(&self.noise_seed)? as u32),
+        })
+    }
+}
+
+block! {
     /// What the plant reports: state, accelerations, actuation and fault forces.
     pub struct PlantOutputs {
         state: Reals<8> = output("x").names(state_names("")).units(&state_units()).docs(STATE.map(|s| s.2))

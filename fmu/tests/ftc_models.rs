@@ -11,7 +11,9 @@
 
 use std::sync::{Arc, Mutex};
 
-use control::{known_health, ClosedLoop, Controller, ControllerSettings, Measurement, Mode};
+use control::{
+    known_health, ClosedLoop, Controller, ControllerSettings, FaultKnowledge, Measurement, Mode,
+};
 use fmi2_export::description::{Causality, Value, VarType};
 use fmi2_export::instance::{Fmi2Status, Instance, LogSink, MachineState};
 use fmi2_export::ModelEntry;
@@ -268,8 +270,10 @@ fn expected(out: &control::ControlOutput) -> Vec<f64> {
 #[test]
 fn controller_outputs_are_the_sample_of_the_inputs_set_and_a_long_step_takes_every_sample() {
     let mut f = Fmu::new(controller_entry(), &[qp()]);
+    // The FMU's default fault knowledge is `estimated`: the identifier runs in both.
     let settings = ControllerSettings {
         allocator: Mode::Qp,
+        fault_knowledge: FaultKnowledge::Estimated,
         ..ControllerSettings::default()
     };
     let mut c = Controller::new(settings).unwrap();
@@ -332,8 +336,10 @@ fn a_nan_input_is_refused_by_name_and_changes_nothing() {
 }
 
 fn closed_loop(mode: Mode) -> ClosedLoop {
+    // As the FMU by default: `fault_knowledge = estimated`.
     let settings = ControllerSettings {
         allocator: mode,
+        fault_knowledge: FaultKnowledge::Estimated,
         ..ControllerSettings::default()
     };
     ClosedLoop::new(Params::default(), State::default(), settings).unwrap()

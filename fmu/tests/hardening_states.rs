@@ -112,17 +112,20 @@ fn truncated_flipped_versioned_and_forged_blobs_are_refused_and_change_nothing()
         let x = v.max.unwrap() + 1.0;
         outside[at..at + 8].copy_from_slice(&x.to_le_bytes());
         refused(&f, &rechecksum(outside), "outside its range", model);
-        // Forged: the model's internal part broken (its last byte changed). The plant keeps
-        // no internal bytes, so only the controller models have one to break.
+        // Forged: the model's internal part broken. The controller models keep JSON there
+        // (its last byte changed breaks it); the plant its noise generator and sample, the
+        // last f64 of which is set to NaN.
         let n = blob.len();
         let len_at = slots + 9 * f.desc.variables.len();
         let internal_len = u32::from_le_bytes(blob[len_at..len_at + 4].try_into().unwrap());
         assert_eq!(len_at + 4 + internal_len as usize, n - 8, "{model}: layout");
-        if internal_len > 0 {
-            let mut broken = blob.clone();
+        let mut broken = blob.clone();
+        if model == "Aerostat" {
+            broken[n - 16..n - 8].copy_from_slice(&f64::NAN.to_le_bytes());
+        } else {
             broken[n - 9] = b'#';
-            refused(&f, &rechecksum(broken), "refused", model);
         }
+        refused(&f, &rechecksum(broken), "refused", model);
         // The instance, after all these refusals, continues exactly like an uninterrupted run.
         let went_on: Vec<Vec<u64>> = (BEFORE..BEFORE + AFTER).map(|k| f.drive_step(k)).collect();
         assert_eq!(went_on, reference, "{model}: a refusal changed the run");

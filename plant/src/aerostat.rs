@@ -5,6 +5,7 @@ use crate::error::PlantError;
 use crate::fault::{validate_faults, Faults};
 use crate::params::Params;
 use crate::propeller::{actuate, check_finite, Actuation, Command};
+use crate::sensors::{AccelNoise, NoiseState};
 
 /// Relative tolerance under which `dt / h_int` counts as a whole number of sub-steps, so
 /// that `dt = 0.01` with `h_int = 1e-3` makes ten equal steps instead of ten and a sliver.
@@ -22,18 +23,52 @@ pub struct Aerostat {
     /// The state-independent part of eq (2), from `params`.
     dynamics: Dynamics,
     state: State,
+    /// The accelerometer and its noise, one sample per step.
+    noise: AccelNoise,
+    noise_state: NoiseState,
 }
 
 impl Aerostat {
-    /// A plant with validated parameters and a finite initial state.
+    /// A plant with validated parameters and a finite initial state, and a perfect
+    /// accelerometer.
     pub fn new(params: Params, initial: State) -> Result<Self, PlantError> {
+        Self::with_noise(params, initial, AccelNoise::default())
+    }
+
+    /// [`Aerostat::new`] with accelerometer noise (see [`Aerostat::measured_acceleration`]).
+    pub fn with_noise(
+        params: Params,
+        initial: State,
+        noise: AccelNoise,
+    ) -> Result<Self, PlantError> {
         params.validate()?;
         initial.validate()?;
+        noise.validate()?;
         Ok(Aerostat {
             dynamics: Dynamics::new(&params),
             params,
             state: initial,
+            noise,
+            noise_state: NoiseState::new(&noise),
         })
+    }
+
+    /// The accelerometer noise settings.
+    pub fn noise(&self) -> &AccelNoise {
+        &self.noise
+    }
+
+    /// The noise generator's state and the sample it holds (for saved states).
+    pub fn noise_state(&self) -> &NoiseState {
+        &self.noise_state
+    }
+
+    /// Restores a noise state taken from a plant with the same noise settings; refuses a
+    /// non-finite sample and then changes nothing.
+    pub fn set_noise_state(&mut self, state: NoiseState) -> Result<(), PlantError> {
+        state.validate()?;
+        self.noise_state = state;
+        Ok(())
     }
 
     /// The parameters.
@@ -117,6 +152,7 @@ impl Aerostat {
             .derivatives(&state, &act.forces, wind)
             .validate()?;
         self.state = state;
+        self.noise_state.draw(self.noise.std);
         Ok(act)
     }
 
@@ -126,5 +162,12 @@ impl Aerostat {
         self.dynamics
             .derivatives(&self.state, &actuation.forces, wind)
             .nu
+    }
+
+    /// What the accelerometer reads: [`Aerostat::acceleration`] plus the noise sample of this
+    /// step (drawn at construction and after every step, white, deterministic for the seed).
+    pub fn measured_acceleration(&self, actuation: &Actuation, wind: &[f64; 3]) -> [f64; 4] {
+        let a = self.acceleration(actuation, wind);
+        std::array::from_fn(|j| a[j] + self.noise_state.sample[j])
     }
 }

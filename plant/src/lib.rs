@@ -33,6 +33,7 @@ pub mod fault;
 pub mod linearised;
 pub mod params;
 pub mod propeller;
+pub mod sensors;
 
 pub use aerostat::Aerostat;
 pub use dynamics::{derivatives, rk4_step, Dynamics, State};
@@ -42,6 +43,7 @@ pub use params::Params;
 pub use propeller::{
     actuate, allocation_matrix, direct_forces, propeller_forces, wrap_angle, Actuation, Command,
 };
+pub use sensors::{AccelNoise, NoiseState};
 
 /// Number of vectored propellers.
 pub const N_PROPELLERS: usize = 4;
