@@ -412,7 +412,7 @@ impl Controller {
             Some(id) => self.identify(id, measurement)?,
         };
         let U = self.track(&mut pid, setpoint, measurement);
-        let (F_des, health) = self.compensate(&U, &seen, &believed);
+        let (F_des, health) = self.compensate(&U, &seen, &believed, measurement);
         let allocation = self
             .allocator
             .allocate(self.settings.allocator, &F_des, &health)?;
@@ -561,20 +561,31 @@ impl Controller {
 
     /// Eq (24) and its alternatives: the demand handed to the allocator and the propeller
     /// health it allocates with.
+    ///
+    /// With an estimated wind, both compensations also take the drag the wind adds,
+    /// `F_A(X, psi, w_hat) - F_A(X, psi, 0)`, off the demand (the PID of eq 23 assumes still
+    /// air): a steady wind then leaves no proportional offset. Told, the wind is 0 and this
+    /// term vanishes exactly.
     fn compensate(
         &self,
         U: &[f64; 4],
         seen: &Observation,
         believed: &Believed,
+        m: &Measurement,
     ) -> ([f64; 4], [Health; N_PROPELLERS]) {
+        let nominal = &self.settings.nominal;
+        let (psi, nu) = (m.state.eta[3], &m.state.nu);
+        let with = plant::dynamics::aerodynamic(nominal, psi, nu, &believed.wind);
+        let still = plant::dynamics::aerodynamic(nominal, psi, nu, &[0.0; 3]);
+        let U: [f64; 4] = std::array::from_fn(|j| U[j] + still[j] - with[j]);
         match self.settings.compensation {
-            Compensation::None => (*U, [Health::default(); N_PROPELLERS]),
+            Compensation::None => (U, [Health::default(); N_PROPELLERS]),
             Compensation::Force => (
                 std::array::from_fn(|j| U[j] - seen.D[j]),
                 [Health::default(); N_PROPELLERS],
             ),
             Compensation::Actuator => (
-                *U,
+                U,
                 std::array::from_fn(|i| Health {
                     e: believed.e[i],
                     df: believed.df[i],
@@ -634,6 +645,8 @@ struct Believed {
     df: [f64; 4],
     e: [f64; 4],
     stuck: [Option<f64>; 4],
+    /// The wind, inertial, m/s (0 when told: nothing is known of it).
+    wind: [f64; 3],
 }
 
 impl Believed {
@@ -642,6 +655,7 @@ impl Believed {
             df: *d_hat,
             e: known.map(|k| k.e),
             stuck: known.map(|k| k.stuck),
+            wind: [0.0; 3],
         }
     }
 
@@ -650,6 +664,7 @@ impl Believed {
             df: est.df_hat,
             e: est.e_hat,
             stuck: std::array::from_fn(|i| est.stuck_hat[i].then_some(est.mu_stuck_hat[i])),
+            wind: est.wind_hat,
         }
     }
 }

@@ -8,4 +8,5 @@
 //! - `src/bin/valgrind_scenario.rs`: the paper scenario through the three built FMUs, loaded by
 //!   the Rust `fmi` importer, for valgrind (`cargo xtask valgrind`).
 
+pub mod ftc;
 pub mod soak;
