@@ -5,6 +5,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::input::{check_demand, check_health, effectiveness_matrix};
 use crate::kkt::Cut;
 use crate::kkt::{self, Kind};
 use crate::qp::{
@@ -124,27 +125,8 @@ impl Allocator {
     /// `effectiveness` is T (eq 4): `n_axes` rows of `2 n_propellers` entries, columns in the
     /// order `[H_1..H_n, V_1..V_n]`, so that the direct force is `T f_HV`.
     pub fn new(effectiveness: &[Vec<f64>], settings: Settings) -> Result<Self, AllocError> {
-        let (m, n) = (settings.n_axes, settings.n_propellers);
-        if effectiveness.len() != m {
-            return Err(AllocError::Length {
-                field: "effectiveness",
-                expected: m,
-                got: effectiveness.len(),
-            });
-        }
-        for (row, r) in effectiveness.iter().enumerate() {
-            if r.len() != 2 * n {
-                return Err(AllocError::EffectivenessRow {
-                    row,
-                    expected: 2 * n,
-                    got: r.len(),
-                });
-            }
-            if let Some((col, &value)) = r.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(AllocError::EffectivenessEntry { row, col, value });
-            }
-        }
-        let t = DMatrix::from_fn(m, 2 * n, |r, c| effectiveness[r][c]);
+        let n = settings.n_propellers;
+        let t = effectiveness_matrix(effectiveness, settings.n_axes, n)?;
         // SVD pseudo-inverse: defined for any T, also rank-deficient ones (eq 25).
         let t_pinv = t
             .clone()
@@ -314,25 +296,8 @@ impl Allocator {
     }
 
     fn check_input(&self, demand: &[f64], health: &[Health]) -> Result<(), AllocError> {
-        let (m, n) = (self.settings.n_axes, self.settings.n_propellers);
-        if demand.len() != m {
-            return Err(AllocError::Length {
-                field: "demand",
-                expected: m,
-                got: demand.len(),
-            });
-        }
-        if let Some((axis, &value)) = demand.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(AllocError::Demand { axis, value });
-        }
-        if health.len() != n {
-            return Err(AllocError::Length {
-                field: "health",
-                expected: n,
-                got: health.len(),
-            });
-        }
-        health.iter().enumerate().try_for_each(|(i, h)| h.check(i))
+        check_demand(demand, self.settings.n_axes)?;
+        check_health(health, self.settings.n_propellers)
     }
 
     /// Eq (25): `f_HV = pinv(T) F`, on the whole T (health is ignored here, as in the paper).

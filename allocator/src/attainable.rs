@@ -88,6 +88,8 @@ use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
 
+use crate::command::DEAD_CAPACITY;
+use crate::input::{check_demand, check_health, effectiveness_matrix};
 use crate::{AllocError, Health, Settings};
 use socp::{Cut, Kind, MarginSolver, Outcome};
 use track::{Role, Warm};
@@ -123,10 +125,6 @@ pub const LOCAL_MAX_TURN: f64 = 0.1;
 
 /// Number of constraint structures whose solvers an [`Attainable`] keeps.
 pub const SOLVER_CACHE: usize = 4;
-
-/// Below this fraction of f_max a propeller's capacity counts as zero (dead), as in the
-/// allocator (copied from `command.rs` `DEAD_CAPACITY`, crate-private there).
-const DEAD_CAPACITY: f64 = 1e-9;
 
 /// Floors below this fraction of f_max are ignored (the disk is used): they are below the
 /// solver's feasibility tolerance, so the solver could not tell them from 0.
@@ -250,26 +248,7 @@ impl Attainable {
     /// (its weights, effort and tolerance are the allocator's and play no part here).
     pub fn new(effectiveness: &[Vec<f64>], settings: &Settings) -> Result<Self, AllocError> {
         let (m, n) = (settings.n_axes(), settings.n_propellers());
-        if effectiveness.len() != m {
-            return Err(AllocError::Length {
-                field: "effectiveness",
-                expected: m,
-                got: effectiveness.len(),
-            });
-        }
-        for (row, r) in effectiveness.iter().enumerate() {
-            if r.len() != 2 * n {
-                return Err(AllocError::EffectivenessRow {
-                    row,
-                    expected: 2 * n,
-                    got: r.len(),
-                });
-            }
-            if let Some((col, &value)) = r.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(AllocError::EffectivenessEntry { row, col, value });
-            }
-        }
-        let t = DMatrix::from_fn(m, 2 * n, |r, c| effectiveness[r][c]);
+        let t = effectiveness_matrix(effectiveness, m, n)?;
         let block_norm = (0..n)
             .map(|i| {
                 let b = DMatrix::from_fn(m, 2, |r, k| t[(r, k * n + i)]);
@@ -331,38 +310,19 @@ impl Attainable {
         Ok(self.margin_of(demand, &kinds))
     }
 
+    /// Refuse a demand of the wrong length or with a non-finite entry.
     pub(crate) fn check_demand(&self, demand: &[f64]) -> Result<(), AllocError> {
-        if demand.len() != self.n_axes() {
-            return Err(AllocError::Length {
-                field: "demand",
-                expected: self.n_axes(),
-                got: demand.len(),
-            });
-        }
-        if let Some((axis, &value)) = demand.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(AllocError::Demand { axis, value });
-        }
-        Ok(())
+        check_demand(demand, self.n_axes())
     }
 
     /// Each propeller's reachable set, from its health (checked).
     pub(crate) fn kinds(&self, health: &[Health]) -> Result<Vec<Kind>, AllocError> {
-        if health.len() != self.n_propellers() {
-            return Err(AllocError::Length {
-                field: "health",
-                expected: self.n_propellers(),
-                got: health.len(),
-            });
-        }
-        health
+        check_health(health, self.n_propellers())?;
+        Ok(health
             .iter()
             .zip(&self.f_max)
-            .enumerate()
-            .map(|(i, (h, &f_max))| {
-                check_health(h, i)?;
-                Ok(kind_of(h, f_max))
-            })
-            .collect()
+            .map(|(h, &f_max)| kind_of(h, f_max))
+            .collect())
     }
 
     /// The margin for checked data (tracking from, and updating, this object's last call).
@@ -468,43 +428,14 @@ fn direction(y: [f64; 2]) -> Option<[f64; 2]> {
     (n > 1e-12).then(|| [y[0] / n, y[1] / n])
 }
 
-/// Check one health record (the rules of the allocator's `Health::check`, crate-private in
-/// `command.rs`, copied here).
-fn check_health(h: &Health, propeller: usize) -> Result<(), AllocError> {
-    let bad = |field, value, reason| {
-        Err(AllocError::Health {
-            propeller,
-            field,
-            value,
-            reason,
-        })
-    };
-    if !h.e.is_finite() || !(0.0..=1.0).contains(&h.e) {
-        return bad("e", h.e, "efficiency loss must be in [0, 1]");
-    }
-    if !h.df.is_finite() {
-        return bad("df", h.df, "thrust offset must be finite");
-    }
-    if !h.dmu.is_finite() {
-        return bad("dmu", h.dmu, "angle offset must be finite");
-    }
-    if let Some(mu) = h.stuck {
-        if !mu.is_finite() {
-            return bad("stuck", mu, "stuck angle must be finite");
-        }
-    }
-    Ok(())
-}
-
 /// The reachable set of one propeller (module docs). The angle offset `dmu` does not change
 /// it: a free propeller reaches every direction anyway.
 fn kind_of(h: &Health, f_max: f64) -> Kind {
-    let g = 1.0 - h.e;
-    let r = (g * (f_max + h.df)).max(0.0);
+    let r = h.capacity(f_max);
     if r <= DEAD_CAPACITY * f_max {
         return Kind::Dead;
     }
-    let floor = g * h.df.max(0.0);
+    let floor = (1.0 - h.e) * h.df.max(0.0);
     match h.stuck {
         Some(mu) => Kind::Stuck { mu, lo: floor, r },
         None if floor > MIN_FLOOR * f_max => Kind::Floored { floor, r },

@@ -40,6 +40,7 @@ mod allocator;
 mod attainable;
 mod command;
 mod error;
+mod input;
 mod kkt;
 mod qp;
 mod settings;
