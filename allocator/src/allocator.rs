@@ -1,6 +1,6 @@
 //! The allocator: one object, two modes chosen per call.
 
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
+use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -9,9 +9,9 @@ use crate::input::{check_demand, check_health, effectiveness_matrix};
 use crate::kkt::Cut;
 use crate::kkt::{self, Kind};
 use crate::qp::{
-    cone_offset, constraint_matrix, constraint_rhs, constraint_values, hessian_csc,
-    hessian_pattern, structure, tuned_settings, QpProblem, QpSolver, SolverSlot, OBJECTIVE_SCALE,
-    SCREENING_TOLERANCE,
+    cone_offset, constraint_matrix, constraint_rhs, constraint_values, fallback_settings,
+    hessian_csc, hessian_pattern, stage_settings, structure, QpProblem, QpSolver, SolverSlot,
+    OBJECTIVE_SCALE,
 };
 use crate::settings::check_weights;
 use crate::{AllocError, Health, Mode, Settings};
@@ -164,11 +164,7 @@ impl Allocator {
     /// [`crate::SCREENING_TOLERANCE`]) and the accurate one (the configured tolerance). For
     /// benchmarks that time Clarabel alone on [`Allocator::qp_problem`].
     pub fn clarabel_settings(&self) -> (DefaultSettings<f64>, DefaultSettings<f64>) {
-        let tol = self.settings.tolerance;
-        (
-            tuned_settings(&self.settings, tol.max(SCREENING_TOLERANCE)),
-            tuned_settings(&self.settings, tol),
-        )
+        stage_settings(&self.settings)
     }
 
     /// The settings in force.
@@ -597,19 +593,7 @@ impl Allocator {
         health: &[Health],
     ) -> (Option<Vec<f64>>, u32, Option<SolverStatus>) {
         let problem = self.problem(health);
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: self.settings.max_iter,
-            ..DefaultSettings::default()
-        };
-        let Ok(mut fresh) = DefaultSolver::new(
-            &problem.P,
-            &problem.q,
-            &problem.A,
-            &problem.b,
-            &problem.cones,
-            settings,
-        ) else {
+        let Ok(mut fresh) = problem.solver(fallback_settings(self.settings.max_iter)) else {
             return (None, 0, None);
         };
         fresh.solve();

@@ -16,7 +16,9 @@
 //!   `r_k = (1 - e_k)(f_max_k + df_k)^+` (the convex upper bound of the actual thrust).
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, SolverError, SupportedConeT,
+};
 
 use crate::kkt::Cut;
 use crate::{AllocError, Health, Settings};
@@ -39,6 +41,17 @@ pub struct QpProblem {
     pub force_scale: f64,
 }
 
+impl QpProblem {
+    /// A Clarabel solver for this problem with `settings`: the allocator's own (reused with
+    /// its tuned settings, or fresh with Clarabel's defaults), or one a benchmark times alone.
+    pub fn solver(
+        &self,
+        settings: DefaultSettings<f64>,
+    ) -> Result<DefaultSolver<f64>, SolverError> {
+        DefaultSolver::new(&self.P, &self.q, &self.A, &self.b, &self.cones, settings)
+    }
+}
+
 /// Largest diagonal entry of the scaled Hessian (the cone rows stay at unit scale: radii
 /// `r_k / s <= 1`). Clarabel's iteration count depends on the balance between the objective
 /// and the constraint scaling; measured over 300 random faulty saturated demands (paper's T,
@@ -57,23 +70,46 @@ pub const OBJECTIVE_SCALE: f64 = 10.0;
 /// saves iterations but costs more in the polish: 1.7x the instructions per call at 1e-2.
 pub const SCREENING_TOLERANCE: f64 = 1e-3;
 
-/// Tuned Clarabel settings for the small, repeatedly updated allocation problem: no presolve
-/// and no zero dropping (both would forbid in-place updates), no equilibration and no iterative
-/// refinement (the problem is pre-scaled; both cost time on every call), quiet, tolerance `tol`.
-pub(crate) fn tuned_settings(s: &Settings, tol: f64) -> DefaultSettings<f64> {
+/// Tuned Clarabel settings for the small, repeatedly updated problems of the allocator and of
+/// the attainable set: no presolve and no zero dropping (both would forbid in-place updates),
+/// no equilibration and no iterative refinement (the problems are pre-scaled to order 1; both
+/// cost time on every call), quiet, iteration limit `max_iter`, gap and feasibility tolerance
+/// `tol`.
+pub(crate) fn tuned_settings(max_iter: u32, tol: f64) -> DefaultSettings<f64> {
     let mut b = DefaultSettingsBuilder::default();
     b.verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
         .equilibrate_enable(false)
         .iterative_refinement_enable(false)
-        .max_iter(s.max_iter)
+        .max_iter(max_iter)
         .tol_gap_abs(tol)
         .tol_gap_rel(tol)
         .tol_feas(tol)
         .direct_solve_method("qdldl".to_string());
     // The builder only fails on missing fields, and every field has a default.
     b.build().unwrap_or_default()
+}
+
+/// The tuned settings of the two Clarabel stages of a `Qp` call: the screening solve (gap and
+/// feasibility tolerance at least [`SCREENING_TOLERANCE`]) and the accurate one (the configured
+/// tolerance).
+pub(crate) fn stage_settings(s: &Settings) -> (DefaultSettings<f64>, DefaultSettings<f64>) {
+    (
+        tuned_settings(s.max_iter, s.tolerance.max(SCREENING_TOLERANCE)),
+        tuned_settings(s.max_iter, s.tolerance),
+    )
+}
+
+/// Clarabel's own defaults (equilibration and iterative refinement on), quiet, iteration limit
+/// `max_iter`: the settings of the fresh solver that both solvers try last, when the tuned one
+/// neither solves nor proves infeasibility.
+pub(crate) fn fallback_settings(max_iter: u32) -> DefaultSettings<f64> {
+    DefaultSettings {
+        verbose: false,
+        max_iter,
+        ..DefaultSettings::default()
+    }
 }
 
 /// Upper-triangular sparsity pattern of `T' W T + d I`: entry (j, k), j <= k, is structurally
@@ -240,17 +276,10 @@ impl QpSolver {
         p_version: u64,
         settings: &Settings,
     ) -> Result<Self, AllocError> {
-        let accurate = tuned_settings(settings, settings.tolerance);
-        let screening = tuned_settings(settings, settings.tolerance.max(SCREENING_TOLERANCE));
-        let solver = DefaultSolver::new(
-            &problem.P,
-            &problem.q,
-            &problem.A,
-            &problem.b,
-            &problem.cones,
-            screening.clone(),
-        )
-        .map_err(|e| AllocError::Solver(e.to_string()))?;
+        let (screening, accurate) = stage_settings(settings);
+        let solver = problem
+            .solver(screening.clone())
+            .map_err(|e| AllocError::Solver(e.to_string()))?;
         Ok(Self {
             solver,
             screening,

@@ -26,11 +26,10 @@
 //! force is reachable at all (with floors it need not be), and its optimum is `sigma_cap`.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DMatrix;
 
+use crate::qp::{fallback_settings, tuned_settings};
 use crate::AllocError;
 
 /// What one propeller can do, for a known health (see [`crate::attainable`]).
@@ -98,24 +97,6 @@ pub(crate) enum Outcome {
 /// the attained force with an upper bound computed from the solver's multipliers, so it needs
 /// a duality gap well below [`crate::MARGIN_TOLERANCE`]: 1e-8 leaves a factor 100.
 pub(crate) const SOLVE_TOLERANCE: f64 = 1e-8;
-
-/// Tuned settings: no presolve, no zero dropping (both forbid in-place updates), no
-/// equilibration and no iterative refinement (the data is pre-scaled to order 1), quiet.
-fn tuned(max_iter: u32) -> DefaultSettings<f64> {
-    let mut b = DefaultSettingsBuilder::default();
-    b.verbose(false)
-        .presolve_enable(false)
-        .input_sparse_dropzeros(false)
-        .equilibrate_enable(false)
-        .iterative_refinement_enable(false)
-        .max_iter(max_iter)
-        .tol_gap_abs(SOLVE_TOLERANCE)
-        .tol_gap_rel(SOLVE_TOLERANCE)
-        .tol_feas(SOLVE_TOLERANCE)
-        .direct_solve_method("qdldl".to_string());
-    // The builder fails only on missing fields, and every field has a default.
-    b.build().unwrap_or_default()
-}
 
 /// Problem data of one structure: fixed sparsity, values refilled before each solve.
 pub(crate) struct Layout {
@@ -366,7 +347,7 @@ impl MarginSolver {
             &layout.matrix(&a),
             &b,
             &layout.cones,
-            tuned(max_iter),
+            tuned_settings(max_iter, SOLVE_TOLERANCE),
         )
         .map_err(|e| AllocError::Solver(e.to_string()))?;
         Ok(Self {
@@ -406,18 +387,13 @@ impl MarginSolver {
             iterations = self.solver.solution.iterations;
         }
         let (p, q) = self.layout.objective();
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: self.max_iter,
-            ..DefaultSettings::default()
-        };
         let fresh = DefaultSolver::new(
             &p,
             &q,
             &self.layout.matrix(&self.a),
             &self.b,
             &self.layout.cones,
-            settings,
+            fallback_settings(self.max_iter),
         );
         match fresh {
             Ok(mut f) => {
