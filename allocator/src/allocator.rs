@@ -462,17 +462,7 @@ impl Allocator {
         if !call.alive_stuck && within && cuts_hold(&call.cuts, &y) {
             return Some(QpOutcome::exact(y, false));
         }
-        let guess = (GUESS_UPPER, 0.0);
-        let zeros = vec![0.0; n];
-        let y = kkt::solve_cut(
-            &cache.p_u,
-            &call.q_u,
-            &call.kinds,
-            &call.cuts,
-            &y,
-            guess,
-            &zeros,
-        )?;
+        let y = call.kkt_point(&cache.p_u, &y, (GUESS_UPPER, 0.0), &vec![0.0; n])?;
         let active = upper_active(&call.kinds, &y, SATURATION_TOL) || floor_active(&call.cuts, &y);
         Some(QpOutcome::exact(y, active))
     }
@@ -633,15 +623,7 @@ impl Allocator {
                 }
             })
             .collect();
-        match kkt::solve_cut(
-            &cache.p_u,
-            &call.q_u,
-            &call.kinds,
-            &call.cuts,
-            &y,
-            guess,
-            &nu0,
-        ) {
+        match call.kkt_point(&cache.p_u, &y, guess, &nu0) {
             Some(p) => (p, true),
             None => (y, false),
         }
@@ -788,6 +770,22 @@ struct QpCall {
     q_u: Vec<f64>,
     /// Some live propeller is stuck (the unconstrained minimiser cannot be feasible).
     alive_stuck: bool,
+}
+
+impl QpCall {
+    /// The optimum of this call's problem by the active-set method on the KKT conditions
+    /// (`kkt::solve_cut`, verified), started from the forces `start` with the thrust limits
+    /// guessed active by `guess` (upper, lower: fractions of a limit) and the cone multipliers
+    /// `nu0`; `None` when it does not verify. `p_u` is the unscaled Hessian.
+    fn kkt_point(
+        &self,
+        p_u: &DMatrix<f64>,
+        start: &[f64],
+        guess: (f64, f64),
+        nu0: &[f64],
+    ) -> Option<Vec<f64>> {
+        kkt::solve_cut(p_u, &self.q_u, &self.kinds, &self.cuts, start, guess, nu0)
+    }
 }
 
 /// Polished forces if Clarabel solved, iterations, last status.
