@@ -80,9 +80,7 @@ mod heading;
 mod socp;
 mod track;
 
-pub use heading::{
-    HeadingChoice, HeadingChooser, HeadingError, HeadingOptions, MAX_PEAKS, PEAK_BAND,
-};
+pub use heading::{HeadingChoice, HeadingChooser, HeadingOptions, MAX_PEAKS, PEAK_BAND};
 
 use std::f64::consts::PI;
 

@@ -1,7 +1,8 @@
 //! Errors of setup and of bad input. An allocation that cannot meet the demand is not an error:
 //! it is an outcome, reported in [`crate::Allocation`].
 
-/// Why a setting, an effectiveness matrix, a demand or a health record was refused.
+/// Why a setting, an effectiveness matrix, a demand, a health record or a heading-search
+/// parameter was refused.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
 pub enum AllocError {
     /// The problem has no axes or no propellers.
@@ -99,6 +100,18 @@ pub enum AllocError {
         /// Offending field (`y_prev`, `mu_prev`).
         field: &'static str,
         /// What is wrong with it.
+        reason: &'static str,
+    },
+    /// An option of the heading search ([`crate::HeadingOptions`]), the current heading or the
+    /// number of axes of a [`crate::HeadingChooser`] is out of range.
+    #[error("{field} = {value}: {reason}")]
+    Parameter {
+        /// Field name (`grid`, `refine_steps`, `tie`, `evaluations_per_call`,
+        /// `shape_tolerance`, `health_tolerance`, `psi`, `n_axes`).
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// The rule it breaks.
         reason: &'static str,
     },
     /// Clarabel refused the problem at setup.

@@ -49,7 +49,7 @@ use serde::{Deserialize, Serialize};
 
 pub use allocator::{AllocStatus, Allocation, Allocator, AllocatorMemory, CUT_MIN_FLOOR};
 pub use attainable::{
-    Attainable, HeadingChoice, HeadingChooser, HeadingError, HeadingOptions, Margin, MarginStatus,
+    Attainable, HeadingChoice, HeadingChooser, HeadingOptions, Margin, MarginStatus,
     BNB_MAX_SOLVES, LOCAL_MAX_AGE, LOCAL_MAX_TURN, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS,
     PEAK_BAND, SOLVER_CACHE,
 };

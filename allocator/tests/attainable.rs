@@ -725,7 +725,7 @@ fn tracking_agrees_with_fresh_solves() {
 // ---------------------------------------------------------------------------------------------
 // The heading choice.
 
-use allocator::{HeadingChoice, HeadingChooser, HeadingError, HeadingOptions};
+use allocator::{HeadingChoice, HeadingChooser, HeadingOptions};
 
 fn chooser() -> HeadingChooser {
     let s = Settings::builder(4, 4).build().unwrap();
@@ -888,7 +888,7 @@ fn heading_degenerate_cases() {
 fn heading_bad_input() {
     let s = Settings::builder(4, 4).build().unwrap();
     let bad = |o: HeadingOptions| match HeadingChooser::new(&paper_t(), &s, o) {
-        Err(HeadingError::Parameter { field, .. }) => field,
+        Err(AllocError::Parameter { field, .. }) => field,
         other => panic!("{other:?}"),
     };
     let d = HeadingOptions::default();
@@ -944,7 +944,7 @@ fn heading_bad_input() {
     let one = Settings::builder(1, 1).build().unwrap();
     assert!(matches!(
         HeadingChooser::new(&[vec![1.0, 0.0]], &one, d),
-        Err(HeadingError::Parameter {
+        Err(AllocError::Parameter {
             field: "n_axes",
             ..
         })
@@ -953,18 +953,18 @@ fn heading_bad_input() {
     let h = common::healthy();
     assert!(matches!(
         c.choose(&[1.0; 4], f64::NAN, &h),
-        Err(HeadingError::Parameter { field: "psi", .. })
+        Err(AllocError::Parameter { field: "psi", .. })
     ));
     assert!(matches!(
         c.choose(&[1.0, f64::NAN, 0.0, 0.0], 0.0, &h),
-        Err(HeadingError::Alloc(AllocError::Demand { axis: 1, .. }))
+        Err(AllocError::Demand { axis: 1, .. })
     ));
     assert!(matches!(
         c.choose(&[1.0; 4], 0.0, &h[..2]),
-        Err(HeadingError::Alloc(AllocError::Length {
+        Err(AllocError::Length {
             field: "health",
             ..
-        }))
+        })
     ));
 }
 

@@ -94,29 +94,10 @@ impl Default for HeadingOptions {
     }
 }
 
-/// Why a heading input or option was refused.
-#[derive(thiserror::Error, Debug, Clone, PartialEq)]
-pub enum HeadingError {
-    /// The demand, the health or the effectiveness matrix was refused.
-    #[error(transparent)]
-    Alloc(#[from] AllocError),
-    /// An option or the current heading is out of range.
-    #[error("{field} = {value}: {reason}")]
-    Parameter {
-        /// Field name (`grid`, `refine_steps`, `tie`, `evaluations_per_call`,
-        /// `shape_tolerance`, `health_tolerance`, `psi`, `n_axes`).
-        field: &'static str,
-        /// Value given.
-        value: f64,
-        /// The rule it breaks.
-        reason: &'static str,
-    },
-}
-
 impl HeadingOptions {
-    fn check(&self) -> Result<(), HeadingError> {
+    fn check(&self) -> Result<(), AllocError> {
         let bad = |field, value, reason| {
-            Err(HeadingError::Parameter {
+            Err(AllocError::Parameter {
                 field,
                 value,
                 reason,
@@ -215,14 +196,17 @@ impl HeadingChooser {
     /// Set up for T (eq 4; its first two rows must be the horizontal forces Fx, Fy, which the
     /// heading rotates; the other rows do not rotate), the thrust limits of `settings`, and
     /// the options.
+    ///
+    /// Errors: an option out of range or fewer than two axes ([`AllocError::Parameter`] names
+    /// the field); the effectiveness errors of [`Attainable::new`].
     pub fn new(
         effectiveness: &[Vec<f64>],
         settings: &Settings,
         options: HeadingOptions,
-    ) -> Result<Self, HeadingError> {
+    ) -> Result<Self, AllocError> {
         options.check()?;
         if settings.n_axes() < 2 {
-            return Err(HeadingError::Parameter {
+            return Err(AllocError::Parameter {
                 field: "n_axes",
                 value: settings.n_axes() as f64,
                 reason: "the heading rotates the first two axes (Fx, Fy): need >= 2",
@@ -256,15 +240,16 @@ impl HeadingChooser {
     /// entry per axis, e.g. `[Fx, Fy, Fz, 0]`) at the current heading `psi` (rad) for the known
     /// `health`, and the best heading (module docs).
     ///
-    /// Errors: the demand and health errors of [`Attainable::margin`]; a non-finite `psi`.
+    /// Errors: the demand and health errors of [`Attainable::margin`]; a non-finite `psi`
+    /// ([`AllocError::Parameter`]).
     pub fn choose(
         &mut self,
         demand: &[f64],
         psi: f64,
         health: &[Health],
-    ) -> Result<HeadingChoice, HeadingError> {
+    ) -> Result<HeadingChoice, AllocError> {
         if !psi.is_finite() {
-            return Err(HeadingError::Parameter {
+            return Err(AllocError::Parameter {
                 field: "psi",
                 value: psi,
                 reason: "the current heading must be finite",
