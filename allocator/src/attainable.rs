@@ -333,7 +333,7 @@ impl Attainable {
             .map(|(_, d)| d.clone());
         let warm = self.warm.take();
         let r = self.max_force(&u, kinds, hint.as_deref(), warm.as_ref());
-        if r.lo.is_some() && kinds.iter().any(|k| k.code() == 1) {
+        if r.lo.is_some() && kinds.iter().any(|k| matches!(k, Kind::Floored { .. })) {
             self.hint = Some((kinds.to_vec(), r.dirs.clone()));
         }
         self.warm = r.warm.clone();

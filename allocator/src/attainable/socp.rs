@@ -45,14 +45,20 @@ pub(crate) enum Kind {
     Dead,
 }
 
+/// Structure codes ([`Kind::code`]).
+const DISK: u8 = 0;
+const FLOORED: u8 = 1;
+const STUCK: u8 = 2;
+const DEAD: u8 = 3;
+
 impl Kind {
     /// Structure code: the solver is rebuilt when the codes change.
     pub(crate) fn code(&self) -> u8 {
         match self {
-            Kind::Disk { .. } => 0,
-            Kind::Floored { .. } => 1,
-            Kind::Stuck { .. } => 2,
-            Kind::Dead => 3,
+            Kind::Disk { .. } => DISK,
+            Kind::Floored { .. } => FLOORED,
+            Kind::Stuck { .. } => STUCK,
+            Kind::Dead => DEAD,
         }
     }
     /// Largest thrust, N (0 when dead).
@@ -116,90 +122,22 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    /// The layout for T and the structure `codes` ([`Kind::code`], one per propeller).
     pub(crate) fn new(t: &DMatrix<f64>, codes: &[u8]) -> Self {
         let (m, n) = (t.nrows(), codes.len());
-        let t_cols: Vec<Vec<(usize, f64)>> = (0..2 * n)
-            .map(|j| {
-                (0..m)
-                    .filter(|&r| t[(r, j)] != 0.0)
-                    .map(|r| (r, t[(r, j)]))
-                    .collect()
-            })
-            .collect();
-        // Rows of each propeller's extra constraints.
-        let mut zero_row = vec![usize::MAX; n];
-        let mut nonneg_row = vec![usize::MAX; n];
-        let mut soc_row = vec![usize::MAX; n];
-        let mut n_zero = m;
-        for (i, &k) in codes.iter().enumerate() {
-            match k {
-                2 => {
-                    zero_row[i] = n_zero;
-                    n_zero += 1;
-                }
-                3 => {
-                    zero_row[i] = n_zero;
-                    n_zero += 2;
-                }
-                _ => {}
-            }
-        }
-        let mut n_nonneg = 2;
-        for (i, &k) in codes.iter().enumerate() {
-            if k == 1 || k == 2 {
-                nonneg_row[i] = n_zero + n_nonneg;
-                n_nonneg += 1;
-            }
-        }
-        let mut next = n_zero + n_nonneg;
-        for (i, &k) in codes.iter().enumerate() {
-            if k != 3 {
-                soc_row[i] = next;
-                next += 3;
-            }
-        }
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
-        for part in 0..2 {
-            for i in 0..n {
-                rowval.extend(t_cols[part * n + i].iter().map(|&(r, _)| r));
-                match codes[i] {
-                    2 => rowval.push(zero_row[i]),
-                    3 => rowval.push(zero_row[i] + part),
-                    _ => {}
-                }
-                if nonneg_row[i] != usize::MAX {
-                    rowval.push(nonneg_row[i]);
-                }
-                if soc_row[i] != usize::MAX {
-                    rowval.push(soc_row[i] + 1 + part);
-                }
-                colptr.push(rowval.len());
-            }
-        }
-        rowval.extend(0..m);
-        rowval.extend([n_zero, n_zero + 1]);
-        colptr.push(rowval.len());
-        let mut cones = vec![
-            SupportedConeT::ZeroConeT(n_zero),
-            SupportedConeT::NonnegativeConeT(n_nonneg),
-        ];
-        cones.extend(
-            codes
-                .iter()
-                .filter(|&&k| k != 3)
-                .map(|_| SupportedConeT::SecondOrderConeT(3)),
-        );
+        let t_cols = sparse_columns(t);
+        let rows = Rows::new(m, codes);
+        let (colptr, rowval) = rows.pattern(codes, &t_cols);
         Self {
             n,
             m,
-            n_zero,
-            n_nonneg,
+            n_zero: rows.n_zero,
+            n_nonneg: rows.n_nonneg,
             colptr,
             rowval,
-            cones,
+            cones: rows.cones(codes),
             t_cols,
-            dead: codes.iter().map(|&k| k == 3).collect(),
+            dead: codes.iter().map(|&k| k == DEAD).collect(),
         }
     }
 
@@ -311,6 +249,121 @@ impl Layout {
             SolverStatus::PrimalInfeasible => Outcome::Infeasible { iterations },
             status => Outcome::Failed { status, iterations },
         }
+    }
+}
+
+/// Structural nonzeros of T per column: (row, value).
+fn sparse_columns(t: &DMatrix<f64>) -> Vec<Vec<(usize, f64)>> {
+    (0..t.ncols())
+        .map(|j| {
+            (0..t.nrows())
+                .filter(|&r| t[(r, j)] != 0.0)
+                .map(|r| (r, t[(r, j)]))
+                .collect()
+        })
+        .collect()
+}
+
+/// Where the rows of A are (module docs), in Clarabel's cone order: the zero cone (the `m`
+/// force rows, then one row per stuck and two per dead propeller), the nonnegative cone (the
+/// two rows of `sigma`, then one row per stuck or floored propeller), then one 3-row
+/// second-order cone per live propeller.
+struct Rows {
+    m: usize,
+    /// First zero-cone row of a stuck or dead propeller.
+    zero: Vec<Option<usize>>,
+    /// Nonnegative row of a stuck or floored propeller.
+    nonneg: Vec<Option<usize>>,
+    /// First row of a live propeller's cone.
+    soc: Vec<Option<usize>>,
+    n_zero: usize,
+    n_nonneg: usize,
+}
+
+impl Rows {
+    fn new(m: usize, codes: &[u8]) -> Self {
+        let n = codes.len();
+        let mut zero = vec![None; n];
+        let mut n_zero = m;
+        for (i, &k) in codes.iter().enumerate() {
+            let height = match k {
+                STUCK => 1,
+                DEAD => 2,
+                _ => continue,
+            };
+            zero[i] = Some(n_zero);
+            n_zero += height;
+        }
+        let mut nonneg = vec![None; n];
+        let mut n_nonneg = 2;
+        for (i, &k) in codes.iter().enumerate() {
+            if k == FLOORED || k == STUCK {
+                nonneg[i] = Some(n_zero + n_nonneg);
+                n_nonneg += 1;
+            }
+        }
+        let mut soc = vec![None; n];
+        let mut next = n_zero + n_nonneg;
+        for (i, &k) in codes.iter().enumerate() {
+            if k != DEAD {
+                soc[i] = Some(next);
+                next += 3;
+            }
+        }
+        Self {
+            m,
+            zero,
+            nonneg,
+            soc,
+            n_zero,
+            n_nonneg,
+        }
+    }
+
+    /// CSC pattern (colptr, rowval) of A: the H columns, then the V columns, each with its
+    /// rows of T, its zero-cone row (a stuck propeller's line, or a dead propeller's own row
+    /// for this component), its nonnegative row and its row in its cone; then the column of
+    /// `sigma`: the force rows and the two scale rows.
+    fn pattern(&self, codes: &[u8], t_cols: &[Vec<(usize, f64)>]) -> (Vec<usize>, Vec<usize>) {
+        let n = codes.len();
+        let mut colptr = vec![0];
+        let mut rowval = Vec::new();
+        for part in 0..2 {
+            for i in 0..n {
+                rowval.extend(t_cols[part * n + i].iter().map(|&(r, _)| r));
+                match (codes[i], self.zero[i]) {
+                    (STUCK, Some(z)) => rowval.push(z),
+                    (DEAD, Some(z)) => rowval.push(z + part),
+                    _ => {}
+                }
+                if let Some(r) = self.nonneg[i] {
+                    rowval.push(r);
+                }
+                if let Some(r) = self.soc[i] {
+                    rowval.push(r + 1 + part);
+                }
+                colptr.push(rowval.len());
+            }
+        }
+        rowval.extend(0..self.m);
+        rowval.extend([self.n_zero, self.n_zero + 1]);
+        colptr.push(rowval.len());
+        (colptr, rowval)
+    }
+
+    /// The cones, in row order.
+    fn cones(&self, codes: &[u8]) -> Vec<SupportedConeT<f64>> {
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(self.n_zero),
+            SupportedConeT::NonnegativeConeT(self.n_nonneg),
+        ];
+        cones.extend(
+            codes
+                .iter()
+                .filter(|&&k| k != DEAD)
+                .map(|_| SupportedConeT::SecondOrderConeT(3)),
+        );
+        cones
     }
 }
 
