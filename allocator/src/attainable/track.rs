@@ -136,153 +136,258 @@ pub(crate) fn roles(
 
 /// Newton's method from `warm` for the unit direction `u`; forces in N. Returns the new
 /// solution (not yet checked: the caller checks it like a solve).
-#[allow(clippy::needless_range_loop)] // propeller i indexes roles, kinds, forces and unknowns
 pub(crate) fn track(t: &DMatrix<f64>, scale: f64, warm: &Warm, u: &[f64]) -> Option<Warm> {
-    let (m, n) = (t.nrows(), warm.kinds.len());
-    // Unknowns: c (m), rho / S, then per free propeller its force / S (2) or thrust / S (1),
-    // per floor propeller its angle (1).
-    let mut at = vec![usize::MAX; n];
-    let mut nz = m + 1;
-    for i in 0..n {
-        let width = match (warm.roles[i], warm.kinds[i]) {
-            (Role::Free, Kind::Stuck { .. }) | (Role::Floor, _) => 1,
-            (Role::Free, _) => 2,
-            _ => 0,
-        };
-        if width > 0 {
-            at[i] = nz;
-            nz += width;
-        }
-    }
-    let mut z = DVector::zeros(nz);
-    for r in 0..m {
-        z[r] = warm.c[r];
-    }
-    z[m] = warm.rho / scale;
-    for i in 0..n {
-        let y = warm.y[i];
-        match (warm.roles[i], warm.kinds[i]) {
-            (Role::Free, Kind::Stuck { mu, .. }) => {
-                let d = angle_dir(mu);
-                z[at[i]] = (y[0] * d[0] + y[1] * d[1]) / scale;
-            }
-            (Role::Free, _) => {
-                z[at[i]] = y[0] / scale;
-                z[at[i] + 1] = y[1] / scale;
-            }
-            (Role::Floor, _) => z[at[i]] = y[0].atan2(-y[1]),
-            _ => {}
-        }
-    }
-    let col = |i: usize, p: usize, r: usize| t[(r, p * n + i)];
-    let mut jac = DMatrix::zeros(nz, nz);
-    let mut res = DVector::zeros(nz);
+    let unknowns = Unknowns::new(warm, t.nrows());
+    let mut z = unknowns.start(warm, scale);
+    let nz = z.len();
+    let mut system = System::new(t.nrows(), nz);
     let mut work = vec![0.0; nz * (nz + 1)];
     for _ in 0..NEWTON_MAX {
-        jac.fill(0.0);
-        res.fill(0.0);
+        system.linearise(t, scale, warm, &unknowns, &z, u)?;
+        if system.res.amax() <= NEWTON_TOL {
+            return Some(unpack(t, warm, &z, &unknowns.at, scale));
+        }
+        damped_solve(&system.jac, &mut system.res, &mut work)?;
+        z -= &system.res;
+        if !z.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+    }
+    None
+}
+
+/// Where the unknowns of the Newton system are: `c` (m), `rho / S`, then per free propeller
+/// its force / S (2) or, stuck, its thrust / S (1), per floor propeller its angle (1).
+struct Unknowns {
+    m: usize,
+    /// Index of propeller i's first unknown (`usize::MAX`: none).
+    at: Vec<usize>,
+    /// Number of unknowns (and of equations).
+    len: usize,
+}
+
+impl Unknowns {
+    fn new(warm: &Warm, m: usize) -> Self {
+        let mut at = vec![usize::MAX; warm.kinds.len()];
+        let mut len = m + 1;
+        for (i, slot) in at.iter_mut().enumerate() {
+            let width = match (warm.roles[i], warm.kinds[i]) {
+                (Role::Free, Kind::Stuck { .. }) | (Role::Floor, _) => 1,
+                (Role::Free, _) => 2,
+                _ => 0,
+            };
+            if width > 0 {
+                *slot = len;
+                len += width;
+            }
+        }
+        Self { m, at, len }
+    }
+
+    /// The unknowns at the previous solution.
+    fn start(&self, warm: &Warm, scale: f64) -> DVector<f64> {
+        let m = self.m;
+        let mut z = DVector::zeros(self.len);
+        for r in 0..m {
+            z[r] = warm.c[r];
+        }
+        z[m] = warm.rho / scale;
+        for (i, &k) in self.at.iter().enumerate() {
+            let y = warm.y[i];
+            match (warm.roles[i], warm.kinds[i]) {
+                (Role::Free, Kind::Stuck { mu, .. }) => {
+                    let d = angle_dir(mu);
+                    z[k] = (y[0] * d[0] + y[1] * d[1]) / scale;
+                }
+                (Role::Free, _) => {
+                    z[k] = y[0] / scale;
+                    z[k + 1] = y[1] / scale;
+                }
+                (Role::Floor, _) => z[k] = y[0].atan2(-y[1]),
+                _ => {}
+            }
+        }
+        z
+    }
+}
+
+/// The two columns of T of one propeller.
+#[derive(Clone, Copy)]
+struct Columns<'a> {
+    t: &'a DMatrix<f64>,
+    i: usize,
+    n: usize,
+}
+
+impl Columns<'_> {
+    /// Row r of the H (p = 0) or V (p = 1) column.
+    fn at(&self, p: usize, r: usize) -> f64 {
+        self.t[(r, p * self.n + self.i)]
+    }
+
+    /// Row r of `T_i v`.
+    fn times(&self, v: [f64; 2], r: usize) -> f64 {
+        self.at(0, r) * v[0] + self.at(1, r) * v[1]
+    }
+}
+
+/// The Newton system at the current unknowns: residuals `res` of the equations (module docs)
+/// and their Jacobian `jac`. Rows: the m force rows `sum_i T_i y_i - rho u`, then `c . u - 1`,
+/// then the role equations of each propeller in turn.
+struct System {
+    m: usize,
+    jac: DMatrix<f64>,
+    res: DVector<f64>,
+}
+
+impl System {
+    fn new(m: usize, nz: usize) -> Self {
+        Self {
+            m,
+            jac: DMatrix::zeros(nz, nz),
+            res: DVector::zeros(nz),
+        }
+    }
+
+    /// Fill the system at the unknowns `z`; `None` for a role the kinds do not allow or a
+    /// saturated propeller without a direction.
+    #[allow(clippy::needless_range_loop)] // row r indexes u, the residuals and the Jacobian
+    fn linearise(
+        &mut self,
+        t: &DMatrix<f64>,
+        scale: f64,
+        warm: &Warm,
+        unknowns: &Unknowns,
+        z: &DVector<f64>,
+        u: &[f64],
+    ) -> Option<()> {
+        let (m, n) = (self.m, warm.kinds.len());
+        self.jac.fill(0.0);
+        self.res.fill(0.0);
         let c: Vec<f64> = (0..m).map(|r| z[r]).collect();
         // Force rows: sum_i T_i x_i - sigma u.
         for r in 0..m {
-            res[r] = -z[m] * u[r];
-            jac[(r, m)] = -u[r];
+            self.res[r] = -z[m] * u[r];
+            self.jac[(r, m)] = -u[r];
         }
         let mut row = m + 1;
         for i in 0..n {
             let g = g_of(t, &c, i);
+            let cols = Columns { t, i, n };
+            let k = unknowns.at[i];
             match (warm.roles[i], warm.kinds[i]) {
                 (Role::Dead, _) => {}
-                (Role::Sat, k) => {
-                    let gn = g[0].hypot(g[1]);
-                    if gn == 0.0 || !gn.is_finite() {
-                        return None;
-                    }
-                    let rr = k.radius() / scale;
-                    let gh = [g[0] / gn, g[1] / gn];
-                    for r in 0..m {
-                        res[r] += rr * (col(i, 0, r) * gh[0] + col(i, 1, r) * gh[1]);
-                    }
-                    // d x_i / d c = (r / |g|) (I - gh gh') T_i'.
-                    let pm = [
-                        [1.0 - gh[0] * gh[0], -gh[0] * gh[1]],
-                        [-gh[1] * gh[0], 1.0 - gh[1] * gh[1]],
-                    ];
-                    for a in 0..m {
-                        let ta = [col(i, 0, a), col(i, 1, a)];
-                        let dx = [
-                            rr / gn * (pm[0][0] * ta[0] + pm[0][1] * ta[1]),
-                            rr / gn * (pm[1][0] * ta[0] + pm[1][1] * ta[1]),
-                        ];
-                        for r in 0..m {
-                            jac[(r, a)] += col(i, 0, r) * dx[0] + col(i, 1, r) * dx[1];
-                        }
-                    }
-                }
+                (Role::Sat, kind) => self.saturated(cols, kind.radius() / scale, g)?,
                 (Role::End(tt), Kind::Stuck { mu, .. }) => {
-                    let d = angle_dir(mu);
-                    for r in 0..m {
-                        res[r] += tt / scale * (col(i, 0, r) * d[0] + col(i, 1, r) * d[1]);
-                    }
+                    self.stuck_at_end(cols, tt / scale, angle_dir(mu));
                 }
                 (Role::Free, Kind::Stuck { mu, .. }) => {
-                    let d = angle_dir(mu);
-                    let k = at[i];
-                    for r in 0..m {
-                        let td = col(i, 0, r) * d[0] + col(i, 1, r) * d[1];
-                        res[r] += z[k] * td;
-                        jac[(r, k)] = td;
-                        jac[(row, r)] = td;
-                    }
-                    res[row] = g[0] * d[0] + g[1] * d[1];
+                    self.stuck_free(cols, angle_dir(mu), (k, row), z[k], g);
                     row += 1;
                 }
                 (Role::Free, _) => {
-                    let k = at[i];
-                    for p in 0..2 {
-                        for r in 0..m {
-                            res[r] += z[k + p] * col(i, p, r);
-                            jac[(r, k + p)] = col(i, p, r);
-                            jac[(row, r)] = col(i, p, r);
-                        }
-                        res[row] = g[p];
-                        row += 1;
-                    }
+                    self.free(cols, (k, row), [z[k], z[k + 1]], g);
+                    row += 2;
                 }
                 (Role::Floor, Kind::Floored { floor, .. }) => {
-                    let k = at[i];
-                    let l = floor / scale;
-                    let (s, cth) = z[k].sin_cos();
-                    let (y, dy) = ([l * s, -l * cth], [l * cth, l * s]);
-                    for r in 0..m {
-                        res[r] += col(i, 0, r) * y[0] + col(i, 1, r) * y[1];
-                        jac[(r, k)] = col(i, 0, r) * dy[0] + col(i, 1, r) * dy[1];
-                    }
-                    // g parallel to y: g x y = g0 y1 - g1 y0 = 0 (scaled by 1 / l).
-                    res[row] = (g[0] * y[1] - g[1] * y[0]) / l;
-                    for r in 0..m {
-                        jac[(row, r)] = (col(i, 0, r) * y[1] - col(i, 1, r) * y[0]) / l;
-                    }
-                    jac[(row, k)] = (g[0] * dy[1] - g[1] * dy[0]) / l;
+                    self.on_floor(cols, (k, row), z[k], floor / scale, g);
                     row += 1;
                 }
                 _ => return None,
             }
         }
         // c . u = 1.
-        res[m] = (0..m).map(|r| z[r] * u[r]).sum::<f64>() - 1.0;
+        self.res[m] = (0..m).map(|r| z[r] * u[r]).sum::<f64>() - 1.0;
         for r in 0..m {
-            jac[(m, r)] = u[r];
+            self.jac[(m, r)] = u[r];
         }
-        if res.amax() <= NEWTON_TOL {
-            return Some(unpack(t, warm, &z, &at, scale));
-        }
-        damped_solve(&jac, &mut res, &mut work)?;
-        z -= &res;
-        if !z.iter().all(|v| v.is_finite()) {
+        Some(())
+    }
+
+    /// `Sat`: the force `rr g / |g|` (rr the capacity / S) in the force rows, which depends on
+    /// c through g: `d x_i / d c = (rr / |g|) (I - gh gh') T_i'`, gh = g / |g|.
+    fn saturated(&mut self, cols: Columns, rr: f64, g: [f64; 2]) -> Option<()> {
+        let m = self.m;
+        let gn = g[0].hypot(g[1]);
+        if gn == 0.0 || !gn.is_finite() {
             return None;
         }
+        let gh = [g[0] / gn, g[1] / gn];
+        for r in 0..m {
+            self.res[r] += rr * cols.times(gh, r);
+        }
+        let pm = [
+            [1.0 - gh[0] * gh[0], -gh[0] * gh[1]],
+            [-gh[1] * gh[0], 1.0 - gh[1] * gh[1]],
+        ];
+        for a in 0..m {
+            let ta = [cols.at(0, a), cols.at(1, a)];
+            let dx = [
+                rr / gn * (pm[0][0] * ta[0] + pm[0][1] * ta[1]),
+                rr / gn * (pm[1][0] * ta[0] + pm[1][1] * ta[1]),
+            ];
+            for r in 0..m {
+                self.jac[(r, a)] += cols.times(dx, r);
+            }
+        }
+        Some(())
     }
-    None
+
+    /// `End`: the fixed force `tt d` (tt the thrust / S) in the force rows.
+    fn stuck_at_end(&mut self, cols: Columns, tt: f64, d: [f64; 2]) {
+        for r in 0..self.m {
+            self.res[r] += tt * cols.times(d, r);
+        }
+    }
+
+    /// `Free`, stuck along d: the unknown thrust `zk` (unknown k) in the force rows, and the
+    /// equation `d . g = 0` (row `row`).
+    fn stuck_free(
+        &mut self,
+        cols: Columns,
+        d: [f64; 2],
+        (k, row): (usize, usize),
+        zk: f64,
+        g: [f64; 2],
+    ) {
+        for r in 0..self.m {
+            let td = cols.times(d, r);
+            self.res[r] += zk * td;
+            self.jac[(r, k)] = td;
+            self.jac[(row, r)] = td;
+        }
+        self.res[row] = g[0] * d[0] + g[1] * d[1];
+    }
+
+    /// `Free`: the unknown force `x` (unknowns k, k + 1) in the force rows, and the equations
+    /// `g = 0` (rows `row`, `row + 1`).
+    fn free(&mut self, cols: Columns, (k, row): (usize, usize), x: [f64; 2], g: [f64; 2]) {
+        for p in 0..2 {
+            for r in 0..self.m {
+                self.res[r] += x[p] * cols.at(p, r);
+                self.jac[(r, k + p)] = cols.at(p, r);
+                self.jac[(row + p, r)] = cols.at(p, r);
+            }
+            self.res[row + p] = g[p];
+        }
+    }
+
+    /// `Floor`: the force `l (sin th, -cos th)` (l the floor / S, th the unknown k) in the
+    /// force rows, and the equation `g x y = 0`, g parallel to y (row `row`, scaled by 1 / l).
+    fn on_floor(&mut self, cols: Columns, (k, row): (usize, usize), th: f64, l: f64, g: [f64; 2]) {
+        let (s, cth) = th.sin_cos();
+        let (y, dy) = ([l * s, -l * cth], [l * cth, l * s]);
+        for r in 0..self.m {
+            self.res[r] += cols.times(y, r);
+            self.jac[(r, k)] = cols.times(dy, r);
+        }
+        // g x y = g0 y1 - g1 y0.
+        self.res[row] = (g[0] * y[1] - g[1] * y[0]) / l;
+        for r in 0..self.m {
+            self.jac[(row, r)] = (cols.at(0, r) * y[1] - cols.at(1, r) * y[0]) / l;
+        }
+        self.jac[(row, k)] = (g[0] * dy[1] - g[1] * dy[0]) / l;
+    }
 }
 
 /// The forces, normal and scale of the unknown vector `z`.
