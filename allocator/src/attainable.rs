@@ -426,6 +426,16 @@ fn direction(y: [f64; 2]) -> Option<[f64; 2]> {
     (n > 1e-12).then(|| [y[0] / n, y[1] / n])
 }
 
+/// Euclidean distance between two vectors (of unit directions: about the angle between them,
+/// rad).
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
+}
+
 /// The reachable set of one propeller (module docs). The angle offset `dmu` does not change
 /// it: a free propeller reaches every direction anyway.
 fn kind_of(h: &Health, f_max: f64) -> Kind {
@@ -507,6 +517,38 @@ struct Node {
     iv: Vec<Option<(f64, f64)>>,
     bound: f64,
     y: Vec<[f64; 2]>,
+}
+
+/// The open nodes of a branch and bound, and whether some node was dropped without a proof
+/// (a failed solve, or an interval too narrow to split).
+struct Tree {
+    open: Vec<Node>,
+    unproven: bool,
+}
+
+impl Tree {
+    /// Take the open node with the largest bound (ties: the first pushed, for determinism).
+    fn pop_best(&mut self) -> Option<Node> {
+        if self.open.is_empty() {
+            return None;
+        }
+        let open = &self.open;
+        let k = (0..open.len())
+            .max_by(|&a, &b| open[a].bound.total_cmp(&open[b].bound).then(b.cmp(&a)))
+            .unwrap_or(0);
+        Some(self.open.swap_remove(k))
+    }
+}
+
+/// What a node of the branch and bound calls for.
+enum Branching {
+    /// Split the angle interval of this floored propeller.
+    On(usize),
+    /// Nothing: its solution meets every floor.
+    FloorsMet,
+    /// Nothing more: the violated floors' intervals are too narrow to split, so its bound
+    /// stays as unresolved.
+    TooNarrow,
 }
 
 /// One margin computation: the best reachable solution so far and the bounds.
@@ -766,85 +808,113 @@ impl<'a> Search<'a> {
     /// Branch and bound over the floored propellers' angles (module docs), from the relaxed
     /// solution `y` (the root).
     fn branch_and_bound(&mut self, y: Vec<[f64; 2]>) {
-        let n = self.kinds.len();
-        // Every node pruned as infeasible (by a certificate) proves the exact problem so.
-        let mut unproven = false;
-        let mut open = vec![Node {
-            iv: vec![None; n],
-            bound: self.hi,
-            y,
-        }];
-        while !open.is_empty() {
-            // Best first (ties: the first pushed, for determinism).
-            let k = (0..open.len())
-                .max_by(|&a, &b| open[a].bound.total_cmp(&open[b].bound).then(b.cmp(&a)))
-                .unwrap_or(0);
-            let node = open.swap_remove(k);
+        let mut tree = Tree {
+            open: vec![Node {
+                iv: vec![None; self.kinds.len()],
+                bound: self.hi,
+                y,
+            }],
+            unproven: false,
+        };
+        while let Some(node) = tree.pop_best() {
             if node.bound - self.best_rho() <= self.tol() {
-                open.push(node);
+                tree.open.push(node);
                 break;
             }
             if self.solves >= BNB_MAX_SOLVES {
                 self.out_of_budget = true;
-                open.push(node);
+                tree.open.push(node);
                 break;
             }
-            let viol = self.violators(&node.y);
-            // A node whose solution meets every floor is solved (its solution was offered).
-            let Some(&j) = viol
-                .iter()
-                .find(|&&j| node.iv[j].is_none_or(|(a, b)| b - a > MIN_WIDTH))
-            else {
-                if !viol.is_empty() {
-                    // Too narrow to split further: keep its bound as unresolved.
+            match self.branching(&node) {
+                Branching::On(j) => self.expand(&node, j, &mut tree),
+                // Its solution was offered.
+                Branching::FloorsMet => {}
+                Branching::TooNarrow => {
                     self.bnb_hi = self.bnb_hi.max(node.bound).min(self.hi);
-                    unproven = true;
-                }
-                continue;
-            };
-            let children: Vec<(f64, f64)> = match node.iv[j] {
-                None => {
-                    let c = angle_of(direction(node.y[j]).unwrap_or_else(|| self.helpful(j)));
-                    (0..4)
-                        .map(|q| {
-                            let m = c + q as f64 * 0.5 * PI;
-                            (m - 0.25 * PI, m + 0.25 * PI)
-                        })
-                        .collect()
-                }
-                Some((a, b)) => {
-                    let m = 0.5 * (a + b);
-                    vec![(a, m), (m, b)]
-                }
-            };
-            let mut best_child: Option<(f64, Vec<[f64; 2]>)> = None;
-            for iv_j in children {
-                let mut iv = node.iv.clone();
-                iv[j] = Some(iv_j);
-                let cuts = self.node_cuts(&iv);
-                let Some((_, y, c)) = self.solve(&cuts, false) else {
-                    unproven |= self.last_failed;
-                    continue;
-                };
-                let bound = self.certificate(&c, Some(&cuts)).min(node.bound);
-                if bound - self.best_rho() > self.tol() {
-                    if best_child.as_ref().is_none_or(|b| bound > b.0) {
-                        best_child = Some((bound, y.clone()));
-                    }
-                    open.push(Node { iv, bound, y });
-                }
-            }
-            // Lower bound: caps at full floor where the best child's forces point.
-            if let Some((_, y)) = best_child {
-                if !self.reachable(&y) && self.solves < BNB_MAX_SOLVES {
-                    let mut dirs: Vec<[f64; 2]> = (0..n)
-                        .map(|i| direction(y[i]).unwrap_or_else(|| self.helpful(i)))
-                        .collect();
-                    self.solve_caps(&mut dirs);
+                    tree.unproven = true;
                 }
             }
         }
-        if open.is_empty() && !unproven && !self.out_of_budget && self.best.is_none() {
+        self.close(&tree);
+    }
+
+    /// What to do with a node: split the interval of its most violated floored propeller
+    /// whose interval is still wider than [`MIN_WIDTH`].
+    fn branching(&self, node: &Node) -> Branching {
+        let viol = self.violators(&node.y);
+        let wide = viol
+            .iter()
+            .find(|&&j| node.iv[j].is_none_or(|(a, b)| b - a > MIN_WIDTH));
+        match wide {
+            Some(&j) => Branching::On(j),
+            None if viol.is_empty() => Branching::FloorsMet,
+            None => Branching::TooNarrow,
+        }
+    }
+
+    /// The angle intervals of propeller j in the children of `node`: at the root four quarter
+    /// circles, centred on its force (or where it helps most), else the two halves.
+    fn children(&self, node: &Node, j: usize) -> Vec<(f64, f64)> {
+        match node.iv[j] {
+            None => {
+                let c = angle_of(direction(node.y[j]).unwrap_or_else(|| self.helpful(j)));
+                (0..4)
+                    .map(|q| {
+                        let m = c + q as f64 * 0.5 * PI;
+                        (m - 0.25 * PI, m + 0.25 * PI)
+                    })
+                    .collect()
+            }
+            Some((a, b)) => {
+                let m = 0.5 * (a + b);
+                vec![(a, m), (m, b)]
+            }
+        }
+    }
+
+    /// Solve the children of `node` split on propeller j, keep those whose bound can still
+    /// beat the best reachable force, then look for a reachable force near the best child.
+    fn expand(&mut self, node: &Node, j: usize, tree: &mut Tree) {
+        let mut best_child: Option<(f64, Vec<[f64; 2]>)> = None;
+        for iv_j in self.children(node, j) {
+            let mut iv = node.iv.clone();
+            iv[j] = Some(iv_j);
+            let cuts = self.node_cuts(&iv);
+            let Some((_, y, c)) = self.solve(&cuts, false) else {
+                tree.unproven |= self.last_failed;
+                continue;
+            };
+            let bound = self.certificate(&c, Some(&cuts)).min(node.bound);
+            if bound - self.best_rho() > self.tol() {
+                if best_child.as_ref().is_none_or(|b| bound > b.0) {
+                    best_child = Some((bound, y.clone()));
+                }
+                tree.open.push(Node { iv, bound, y });
+            }
+        }
+        if let Some((_, y)) = best_child {
+            self.lower_bound_near(&y);
+        }
+    }
+
+    /// Lower bound: caps at full floor where the forces `y` point, unless `y` is reachable
+    /// already (then it was offered) or the budget is spent.
+    fn lower_bound_near(&mut self, y: &[[f64; 2]]) {
+        if !self.reachable(y) && self.solves < BNB_MAX_SOLVES {
+            let mut dirs: Vec<[f64; 2]> = (0..self.kinds.len())
+                .map(|i| direction(y[i]).unwrap_or_else(|| self.helpful(i)))
+                .collect();
+            self.solve_caps(&mut dirs);
+        }
+    }
+
+    /// The bounds a finished (or interrupted) branch and bound proves: the exact problem is
+    /// infeasible if every node was proven so; else nothing reachable beats the best open
+    /// bound, the unresolved narrow nodes' bounds, or the best reachable force.
+    fn close(&mut self, tree: &Tree) {
+        let open = &tree.open;
+        if open.is_empty() && !tree.unproven && !self.out_of_budget && self.best.is_none() {
             // The children of every node were infeasible: so is every part of the annulus.
             self.infeasible = true;
         }
@@ -869,14 +939,34 @@ impl<'a> Search<'a> {
         if warm.kinds.as_slice() != self.kinds || self.u.iter().all(|&x| x == 0.0) {
             return None;
         }
-        let floor_role = warm.roles.contains(&Role::Floor);
         if warm.age >= LOCAL_MAX_AGE {
             return None;
         }
         let w = track::track(&self.att.t, self.att.scale, warm, self.u)?;
-        let s = self.att.scale;
-        let tol = FLOOR_SLACK * s;
-        let in_set = self.kinds.iter().zip(&w.y).all(|(k, yi)| {
+        let feasible = w.rho.is_finite() && w.rho >= 0.0 && self.in_sets(&w.y);
+        if !feasible || !track::signs_ok(&self.att.t, &w) || !self.on_the_ray(&w) {
+            return None;
+        }
+        let bound = self
+            .certificate(&w.c, None)
+            .min(self.certificate(&warm.c_relaxed, None));
+        let exact = bound - w.rho <= self.tol();
+        if !exact && !warm.roles.contains(&Role::Floor) {
+            // A convex structure that does not certify: the roles changed; solve instead.
+            return None;
+        }
+        if !exact && distance(&w.u_cert, self.u) > LOCAL_MAX_TURN {
+            // Too far from where the global search ran: run it again.
+            return None;
+        }
+        Some(self.tracked(warm, w, bound, exact))
+    }
+
+    /// Whether every force is in its propeller's set (above its floor, on its stuck line),
+    /// to [`FLOOR_SLACK`] max f_max.
+    fn in_sets(&self, y: &[[f64; 2]]) -> bool {
+        let tol = FLOOR_SLACK * self.att.scale;
+        self.kinds.iter().zip(y).all(|(k, yi)| {
             let a = yi[0].hypot(yi[1]);
             match *k {
                 Kind::Dead => a == 0.0,
@@ -888,10 +978,12 @@ impl<'a> Search<'a> {
                     (yi[0] * d[1] - yi[1] * d[0]).abs() <= tol && t >= lo - tol && t <= r + tol
                 }
             }
-        });
-        if !in_set || !w.rho.is_finite() || w.rho < 0.0 || !track::signs_ok(&self.att.t, &w) {
-            return None;
-        }
+        })
+    }
+
+    /// Whether a tracked solution delivers its force along u: `T y = rho u` to
+    /// [`FLOOR_SLACK`] max f_max in every row.
+    fn on_the_ray(&self, w: &Warm) -> bool {
         let n = self.kinds.len();
         let t = &self.att.t;
         let residual = (0..self.u.len())
@@ -902,28 +994,14 @@ impl<'a> Search<'a> {
                 (ty - w.rho * self.u[r]).abs()
             })
             .fold(0.0, f64::max);
-        if residual > tol {
-            return None;
-        }
-        let bound = self
-            .certificate(&w.c, None)
-            .min(self.certificate(&warm.c_relaxed, None));
-        let exact = bound - w.rho <= self.tol();
-        if !exact && !floor_role {
-            // A convex structure that does not certify: the roles changed; solve instead.
-            return None;
-        }
-        let turned = w
-            .u_cert
-            .iter()
-            .zip(self.u)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt();
-        if !exact && turned > LOCAL_MAX_TURN {
-            // Too far from where the global search ran: run it again.
-            return None;
-        }
+        residual <= FLOOR_SLACK * self.att.scale
+    }
+
+    /// The force of a tracked solution `w` that passed the checks, with its proven `bound`:
+    /// `Exact` when the bound certifies it, else `Local` (from a certified solution) or
+    /// `Bracketed`; and the start of the next call (a certified result restarts the count of
+    /// calls tracked, a floor-binding one ages).
+    fn tracked(&self, warm: &Warm, w: Warm, bound: f64, exact: bool) -> Force {
         let status = if exact {
             MarginStatus::Exact
         } else if warm.certified {
@@ -936,13 +1014,12 @@ impl<'a> Search<'a> {
                 .map(|yi| direction(*yi).unwrap_or([1.0, 0.0]))
                 .collect();
         let mut next = w.clone();
-        // A certified result restarts the count; a floor-binding one ages.
         next.age = if exact { 0 } else { warm.age + 1 };
         next.certified = exact || warm.certified;
         if exact {
             next.u_cert = self.u.to_vec();
         }
-        Some(Force {
+        Force {
             lo: Some(w.rho),
             hi: bound.max(w.rho),
             y: w.y,
@@ -950,7 +1027,7 @@ impl<'a> Search<'a> {
             dirs,
             solves: 0,
             warm: Some(next),
-        })
+        }
     }
 
     fn finish(self) -> Force {
