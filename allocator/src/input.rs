@@ -14,13 +14,7 @@ pub(crate) fn effectiveness_matrix(
     n_propellers: usize,
 ) -> Result<DMatrix<f64>, AllocError> {
     let (m, n) = (n_axes, n_propellers);
-    if effectiveness.len() != m {
-        return Err(AllocError::Length {
-            field: "effectiveness",
-            expected: m,
-            got: effectiveness.len(),
-        });
-    }
+    check_length("effectiveness", effectiveness.len(), m)?;
     for (row, r) in effectiveness.iter().enumerate() {
         if r.len() != 2 * n {
             return Err(AllocError::EffectivenessRow {
@@ -38,13 +32,7 @@ pub(crate) fn effectiveness_matrix(
 
 /// A demand: one finite entry per axis.
 pub(crate) fn check_demand(demand: &[f64], n_axes: usize) -> Result<(), AllocError> {
-    if demand.len() != n_axes {
-        return Err(AllocError::Length {
-            field: "demand",
-            expected: n_axes,
-            got: demand.len(),
-        });
-    }
+    check_length("demand", demand.len(), n_axes)?;
     if let Some((axis, &value)) = demand.iter().enumerate().find(|(_, x)| !x.is_finite()) {
         return Err(AllocError::Demand { axis, value });
     }
@@ -53,12 +41,22 @@ pub(crate) fn check_demand(demand: &[f64], n_axes: usize) -> Result<(), AllocErr
 
 /// The health records: one per propeller, each within the rules of `Health::check`.
 pub(crate) fn check_health(health: &[Health], n_propellers: usize) -> Result<(), AllocError> {
-    if health.len() != n_propellers {
+    check_length("health", health.len(), n_propellers)?;
+    health.iter().enumerate().try_for_each(|(i, h)| h.check(i))
+}
+
+/// Refuse a per-axis or per-propeller slice `field` of `got` entries where `expected` are due.
+pub(crate) fn check_length(
+    field: &'static str,
+    got: usize,
+    expected: usize,
+) -> Result<(), AllocError> {
+    if got != expected {
         return Err(AllocError::Length {
-            field: "health",
-            expected: n_propellers,
-            got: health.len(),
+            field,
+            expected,
+            got,
         });
     }
-    health.iter().enumerate().try_for_each(|(i, h)| h.check(i))
+    Ok(())
 }

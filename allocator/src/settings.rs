@@ -1,5 +1,6 @@
 //! Validated allocation settings and their builder.
 
+use crate::input::check_length;
 use crate::AllocError;
 
 /// Default thrust limit per propeller, N: the paper's f_max = 20 N (Section 5, the initial
@@ -168,13 +169,7 @@ impl SettingsBuilder {
         let f_max = self
             .f_max
             .unwrap_or_else(|| vec![DEFAULT_F_MAX; n_propellers]);
-        if f_max.len() != n_propellers {
-            return Err(AllocError::Length {
-                field: "f_max",
-                expected: n_propellers,
-                got: f_max.len(),
-            });
-        }
+        check_length("f_max", f_max.len(), n_propellers)?;
         if let Some((propeller, &value)) = f_max
             .iter()
             .enumerate()
@@ -204,13 +199,7 @@ impl SettingsBuilder {
 
 /// Check axis weights: right length, finite, >= 0, not all zero.
 pub(crate) fn check_weights(w: &[f64], n_axes: usize) -> Result<(), AllocError> {
-    if w.len() != n_axes {
-        return Err(AllocError::Length {
-            field: "weights",
-            expected: n_axes,
-            got: w.len(),
-        });
-    }
+    check_length("weights", w.len(), n_axes)?;
     if let Some((axis, &value)) = w
         .iter()
         .enumerate()
