@@ -12,7 +12,10 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use allocator::{
     AllocError, Attainable, Health, Margin, MarginStatus, Settings, MARGIN_TOLERANCE, MAX_MARGIN,
 };
-use common::{paper_t, RP};
+use common::{
+    assert_refuses_bad_demand, assert_refuses_bad_effectiveness, assert_refuses_bad_health, dead,
+    paper_t, stuck, RP,
+};
 
 /// f_max of the paper, N.
 const F_MAX: f64 = 20.0;
@@ -23,20 +26,6 @@ fn paper() -> Attainable {
 
 fn margin(a: &mut Attainable, d: [f64; 4], h: &[Health]) -> Margin {
     a.margin(&d, h).unwrap()
-}
-
-fn dead() -> Health {
-    Health {
-        e: 1.0,
-        ..Health::default()
-    }
-}
-
-fn stuck(mu: f64) -> Health {
-    Health {
-        stuck: Some(mu),
-        ..Health::default()
-    }
 }
 
 /// Tolerance on a force, N: the certified accuracy (1e-6 max f_max) with a factor 10.
@@ -318,106 +307,19 @@ fn extreme_demands_are_finite() {
 #[test]
 fn bad_input_names_the_field() {
     let mut a = paper();
-    let h = common::healthy();
-    assert_eq!(
-        a.margin(&[1.0, 0.0, 0.0], &h),
-        Err(AllocError::Length {
-            field: "demand",
-            expected: 4,
-            got: 3
-        })
-    );
-    assert!(matches!(
-        a.margin(&[0.0, f64::NAN, 0.0, 0.0], &h),
-        Err(AllocError::Demand { axis: 1, .. })
-    ));
-    assert!(matches!(
-        a.margin(&[0.0, 0.0, f64::INFINITY, 0.0], &h),
-        Err(AllocError::Demand { axis: 2, .. })
-    ));
-    assert_eq!(
-        a.margin(&[1.0; 4], &h[..3]),
-        Err(AllocError::Length {
-            field: "health",
-            expected: 4,
-            got: 3
-        })
-    );
-    let cases: [(Health, &str); 5] = [
-        (
-            Health {
-                e: 1.5,
-                ..Health::default()
-            },
-            "e",
-        ),
-        (
-            Health {
-                e: -0.1,
-                ..Health::default()
-            },
-            "e",
-        ),
-        (
-            Health {
-                df: f64::NAN,
-                ..Health::default()
-            },
-            "df",
-        ),
-        (
-            Health {
-                dmu: f64::INFINITY,
-                ..Health::default()
-            },
-            "dmu",
-        ),
-        (stuck(f64::NAN), "stuck"),
-    ];
-    for (bad, name) in cases {
-        let mut hh = h.clone();
-        hh[2] = bad;
-        match a.margin(&[1.0; 4], &hh) {
-            Err(AllocError::Health {
-                propeller, field, ..
-            }) => assert_eq!((propeller, field), (2, name)),
-            other => panic!("{name}: {other:?}"),
-        }
-    }
+    assert_refuses_bad_demand(|d, h| a.margin(d, h));
+    assert_refuses_bad_health(|h| a.margin(&[1.0; 4], h));
     let s = Settings::builder(4, 4).build().unwrap();
-    let mut t = paper_t();
-    t[1].pop();
-    assert!(matches!(
-        Attainable::new(&t, &s),
-        Err(AllocError::EffectivenessRow { row: 1, .. })
-    ));
-    let mut t = paper_t();
-    t[3][5] = f64::NAN;
-    assert!(matches!(
-        Attainable::new(&t, &s),
-        Err(AllocError::EffectivenessEntry { row: 3, col: 5, .. })
-    ));
-    assert!(matches!(
-        Attainable::new(&paper_t()[..3], &s),
-        Err(AllocError::Length {
-            field: "effectiveness",
-            ..
-        })
-    ));
+    assert_refuses_bad_effectiveness(|t| Attainable::new(t, &s));
 }
 
 // ---------------------------------------------------------------------------------------------
 // The floor.
 
-/// A layout where the floor binds, derived by hand: axes (X, Y, Z); propeller A pushes X with
-/// its H and Y with its V, propeller B pushes Z with its H and Y with its V (columns
-/// [H_A, H_B, V_A, V_B]). A demand along Z at X = Y = 0 needs h_A = 0 and v_A = -v_B; A has a
-/// floor l = df = 12 N, so |v_A| >= 12, and B (capacity 20 N) keeps h_B <= sqrt(20^2 - 12^2)
-/// = 16 N: the margin of Z is 16 N, where the relaxation (no floor) gives 20 N. Along
-/// (1, 0, 1)/sqrt(2) A's own thrust h_A = h_B meets its floor, nothing binds: both at 20 N,
-/// 20 sqrt(2).
-#[test]
-fn binding_floor_by_hand() {
+/// A layout where the floor can bind: axes (X, Y, Z); propeller A pushes X with its H and Y
+/// with its V, propeller B pushes Z with its H and Y with its V (columns [H_A, H_B, V_A, V_B]),
+/// both f_max = 20 N; A has a thrust offset df = 12 N (a floor of 12 N), B is healthy.
+fn floor_layout() -> (Attainable, [Health; 2]) {
     let t = vec![
         vec![1.0, 0.0, 0.0, 0.0],
         vec![0.0, 0.0, 1.0, 1.0],
@@ -427,7 +329,6 @@ fn binding_floor_by_hand() {
         .f_max(&[20.0, 20.0])
         .build()
         .unwrap();
-    let mut a = Attainable::new(&t, &s).unwrap();
     let h = [
         Health {
             df: 12.0,
@@ -435,6 +336,17 @@ fn binding_floor_by_hand() {
         },
         Health::default(),
     ];
+    (Attainable::new(&t, &s).unwrap(), h)
+}
+
+/// The floor binds, derived by hand on `floor_layout`: a demand along Z at X = Y = 0 needs
+/// h_A = 0 and v_A = -v_B; A's floor l = df = 12 N makes |v_A| >= 12, and B (capacity 20 N)
+/// keeps h_B <= sqrt(20^2 - 12^2) = 16 N: the margin of Z is 16 N, where the relaxation (no
+/// floor) gives 20 N. Along (1, 0, 1)/sqrt(2) A's own thrust h_A = h_B meets its floor, nothing
+/// binds: both at 20 N, 20 sqrt(2).
+#[test]
+fn binding_floor_by_hand() {
+    let (mut a, h) = floor_layout();
     let m = a.margin(&[0.0, 0.0, 1.0], &h).unwrap();
     assert_force(&m, 16.0);
     let y = &m.forces;
@@ -461,7 +373,7 @@ fn binding_floor_by_hand() {
     assert_eq!(m.status, MarginStatus::Unreachable, "{m:?}");
 }
 
-/// Tracking a binding floor (the layout of `binding_floor_by_hand`). Along
+/// Tracking a binding floor (`floor_layout`, as in `binding_floor_by_hand`). Along
 /// u = (sin p, 0, cos p): h_A = s sin p, h_B = s cos p, v_A = -v_B; A needs
 /// h_A^2 + v_A^2 >= 144 and B h_B^2 + v_A^2 <= 400, so (while s sin p <= 12) the best is
 /// v_A^2 = 144 - h_A^2 and s^2 (cos^2 p - sin^2 p) = 256: s = 16 / sqrt(cos 2p). The first
@@ -470,23 +382,7 @@ fn binding_floor_by_hand() {
 /// again.
 #[test]
 fn tracking_a_binding_floor() {
-    let t = vec![
-        vec![1.0, 0.0, 0.0, 0.0],
-        vec![0.0, 0.0, 1.0, 1.0],
-        vec![0.0, 1.0, 0.0, 0.0],
-    ];
-    let s = Settings::builder(3, 2)
-        .f_max(&[20.0, 20.0])
-        .build()
-        .unwrap();
-    let mut a = Attainable::new(&t, &s).unwrap();
-    let h = [
-        Health {
-            df: 12.0,
-            ..Health::default()
-        },
-        Health::default(),
-    ];
+    let (mut a, h) = floor_layout();
     let (mut local, mut searches) = (0, 0);
     for k in 0..150 {
         let p = 0.002 * k as f64;
@@ -891,59 +787,24 @@ fn heading_bad_input() {
         Err(AllocError::Parameter { field, .. }) => field,
         other => panic!("{other:?}"),
     };
-    let d = HeadingOptions::default();
-    assert_eq!(
-        bad(HeadingOptions {
-            grid: 3,
-            ..d.clone()
-        }),
-        "grid"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            refine_steps: 61,
-            ..d.clone()
-        }),
-        "refine_steps"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            tie: 0.0,
-            ..d.clone()
-        }),
-        "tie"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            tie: f64::NAN,
-            ..d.clone()
-        }),
-        "tie"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            evaluations_per_call: 0,
-            ..d.clone()
-        }),
-        "evaluations_per_call"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            shape_tolerance: 0.0,
-            ..d.clone()
-        }),
-        "shape_tolerance"
-    );
-    assert_eq!(
-        bad(HeadingOptions {
-            health_tolerance: 2.0,
-            ..d.clone()
-        }),
-        "health_tolerance"
-    );
+    type Break = fn(&mut HeadingOptions);
+    let cases: [(Break, &str); 7] = [
+        (|o| o.grid = 3, "grid"),
+        (|o| o.refine_steps = 61, "refine_steps"),
+        (|o| o.tie = 0.0, "tie"),
+        (|o| o.tie = f64::NAN, "tie"),
+        (|o| o.evaluations_per_call = 0, "evaluations_per_call"),
+        (|o| o.shape_tolerance = 0.0, "shape_tolerance"),
+        (|o| o.health_tolerance = 2.0, "health_tolerance"),
+    ];
+    for (change, field) in cases {
+        let mut options = HeadingOptions::default();
+        change(&mut options);
+        assert_eq!(bad(options), field);
+    }
     let one = Settings::builder(1, 1).build().unwrap();
     assert!(matches!(
-        HeadingChooser::new(&[vec![1.0, 0.0]], &one, d),
+        HeadingChooser::new(&[vec![1.0, 0.0]], &one, HeadingOptions::default()),
         Err(AllocError::Parameter {
             field: "n_axes",
             ..
@@ -955,17 +816,8 @@ fn heading_bad_input() {
         c.choose(&[1.0; 4], f64::NAN, &h),
         Err(AllocError::Parameter { field: "psi", .. })
     ));
-    assert!(matches!(
-        c.choose(&[1.0, f64::NAN, 0.0, 0.0], 0.0, &h),
-        Err(AllocError::Demand { axis: 1, .. })
-    ));
-    assert!(matches!(
-        c.choose(&[1.0; 4], 0.0, &h[..2]),
-        Err(AllocError::Length {
-            field: "health",
-            ..
-        })
-    ));
+    assert_refuses_bad_demand(|d, h| c.choose(d, 0.0, h));
+    assert_refuses_bad_health(|h| c.choose(&[1.0; 4], 0.0, h));
 }
 
 /// Both objects can move to another thread (an FMU instance may be driven from any thread).

@@ -2,7 +2,7 @@
 
 mod common;
 
-use allocator::{AllocError, Allocator, Health, Mode, Settings};
+use allocator::{AllocError, Allocator, Mode, Settings};
 use common::*;
 
 #[test]
@@ -57,113 +57,15 @@ fn settings_reject_out_of_range_values() {
 #[test]
 fn effectiveness_of_wrong_shape_or_non_finite_is_refused() {
     let s = Settings::builder(4, 4).build().unwrap();
-    let mut t = paper_t();
-    t[2].pop();
-    assert!(matches!(
-        Allocator::new(&t, s.clone()),
-        Err(AllocError::EffectivenessRow {
-            row: 2,
-            expected: 8,
-            got: 7
-        })
-    ));
-    let mut t = paper_t();
-    t[1][5] = f64::INFINITY;
-    assert!(matches!(
-        Allocator::new(&t, s.clone()),
-        Err(AllocError::EffectivenessEntry { row: 1, col: 5, .. })
-    ));
-    assert!(matches!(
-        Allocator::new(&paper_t()[..3], s),
-        Err(AllocError::Length {
-            field: "effectiveness",
-            ..
-        })
-    ));
+    assert_refuses_bad_effectiveness(|t| Allocator::new(t, s.clone()));
 }
 
 #[test]
 fn non_finite_demand_and_bad_health_are_errors_in_both_modes() {
     let mut a = paper_allocator();
     for mode in [Mode::Pinv, Mode::Qp] {
-        assert!(matches!(
-            a.allocate(mode, &[0.0, f64::NAN, 0.0, 0.0], &healthy()),
-            Err(AllocError::Demand { axis: 1, .. })
-        ));
-        assert!(matches!(
-            a.allocate(mode, &[f64::NEG_INFINITY, 0.0, 0.0, 0.0], &healthy()),
-            Err(AllocError::Demand { axis: 0, .. })
-        ));
-        assert!(matches!(
-            a.allocate(mode, &[0.0; 3], &healthy()),
-            Err(AllocError::Length {
-                field: "demand",
-                ..
-            })
-        ));
-        assert!(matches!(
-            a.allocate(mode, &[0.0; 4], &healthy()[..2]),
-            Err(AllocError::Length {
-                field: "health",
-                ..
-            })
-        ));
-        let cases: [(Health, &str); 6] = [
-            (
-                Health {
-                    e: 1.5,
-                    ..Health::default()
-                },
-                "e",
-            ),
-            (
-                Health {
-                    e: -0.1,
-                    ..Health::default()
-                },
-                "e",
-            ),
-            (
-                Health {
-                    e: f64::NAN,
-                    ..Health::default()
-                },
-                "e",
-            ),
-            (
-                Health {
-                    df: f64::INFINITY,
-                    ..Health::default()
-                },
-                "df",
-            ),
-            (
-                Health {
-                    dmu: f64::NAN,
-                    ..Health::default()
-                },
-                "dmu",
-            ),
-            (
-                Health {
-                    stuck: Some(f64::NAN),
-                    ..Health::default()
-                },
-                "stuck",
-            ),
-        ];
-        for (bad, name) in cases {
-            let mut h = healthy();
-            h[2] = bad;
-            match a.allocate(mode, &[1.0, 0.0, 0.0, 0.0], &h) {
-                Err(AllocError::Health {
-                    propeller: 2,
-                    field,
-                    ..
-                }) => assert_eq!(field, name),
-                other => panic!("{name}: expected a health error, got {other:?}"),
-            }
-        }
+        assert_refuses_bad_demand(|d, h| a.allocate(mode, d, h));
+        assert_refuses_bad_health(|h| a.allocate(mode, &[1.0, 0.0, 0.0, 0.0], h));
     }
     assert!(a.set_weights(&[1.0, 1.0, -2.0, 1.0]).is_err());
     assert_eq!(a.settings().weights(), &[1.0; 4]);

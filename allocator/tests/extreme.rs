@@ -13,27 +13,13 @@ mod common;
 use std::f64::consts::PI;
 
 use allocator::{Allocation, Allocator, Health, Mode};
-use common::{apply_t, paper_allocator, paper_t, RP};
+use common::{apply_t, dead, paper_allocator, paper_t, stuck, RP};
 
 const F_MAX: f64 = 20.0;
 
 /// A residual below this (N) counts as meeting the demand: the effort term eps = 1e-4 moves the
 /// optimum by about eps |y| / sigma_min(T)^2 ~ 1e-4 * 20 / 1 = 2e-3 N.
 const MET: f64 = 1e-2;
-
-fn dead() -> Health {
-    Health {
-        e: 1.0,
-        ..Health::default()
-    }
-}
-
-fn stuck(mu: f64) -> Health {
-    Health {
-        stuck: Some(mu),
-        ..Health::default()
-    }
-}
 
 fn offset(df: f64) -> Health {
     Health {

@@ -7,17 +7,10 @@
 
 mod common;
 
-use allocator::{AllocStatus, Allocator, Health, Mode, Settings, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Allocator, Health, Mode, DEFAULT_EFFORT};
 use common::*;
 
 const F_MAX: f64 = 20.0;
-
-fn both_paths() -> [Allocator; 2] {
-    [
-        paper_allocator(),
-        allocator_with(Settings::builder(4, 4).shortcut(false).build().unwrap()),
-    ]
-}
 
 /// The cut of each propeller with a positive floor, from the allocator's memory: the direction
 /// of its previous angle command plus its angle offset.
@@ -103,20 +96,8 @@ fn optimum_with_floor_cuts_matches_projected_gradient() {
             let reference = projected_gradient_on(&t, &w, DEFAULT_EFFORT, &second, &sets, 20_000);
             let j_ref = objective(&t, &w, DEFAULT_EFFORT, &second, &reference);
             let r = a.allocate(Mode::Qp, &second, &h).unwrap();
-            assert!(
-                matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
-                "{:?}",
-                r.status
-            );
             let j = objective(&t, &w, DEFAULT_EFFORT, &second, &r.y);
-            assert!(
-                j <= j_ref + 3.8e-4,
-                "{second:?}: qp {j} > reference {j_ref}"
-            );
-            assert!(
-                j >= j_ref - 3.8e-4 - 1e-9 * j_ref,
-                "{second:?}: qp {j} << reference {j_ref}"
-            );
+            assert_matches_reference(&r, j, j_ref, 3.8e-4, second);
         }
     }
 }

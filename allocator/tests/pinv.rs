@@ -98,14 +98,9 @@ fn dead_propeller_gets_no_thrust_in_pinv() {
     // e = 1: (1 - e) f = 0 whatever f is, so the command is 0 and the force is 0; the other
     // three still give f_iV = -10 N each: achieved Fz = -30 N.
     let mut h = healthy();
-    h[3] = Health {
-        e: 1.0,
-        df: 3.0,
-        ..Health::default()
-    };
+    h[3] = Health { df: 3.0, ..dead() };
     let mut a = paper_allocator();
     let r = a.allocate(Mode::Pinv, &[0.0, 0.0, -40.0, 0.0], &h).unwrap();
-    assert_eq!(r.f_cmd[3], 0.0);
-    assert_eq!(r.y[3], [0.0, 0.0]);
+    assert_no_thrust(&r, 3);
     assert_abs_diff_eq!(r.achieved[2], -30.0, epsilon = 1e-12);
 }

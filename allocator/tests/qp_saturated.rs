@@ -7,17 +7,9 @@ mod common;
 
 use std::f64::consts::FRAC_PI_2;
 
-use allocator::{AllocStatus, Allocator, Health, Mode, Settings, DEFAULT_EFFORT};
+use allocator::{AllocStatus, Health, Mode, Settings, DEFAULT_EFFORT};
 use approx::assert_abs_diff_eq;
 use common::*;
-
-/// Both Qp paths: the KKT shortcut and Clarabel (shortcut off, polished).
-fn both_paths() -> [Allocator; 2] {
-    [
-        paper_allocator(),
-        allocator_with(Settings::builder(4, 4).shortcut(false).build().unwrap()),
-    ]
-}
 
 #[test]
 fn lift_beyond_limits_saturates_every_propeller_exactly_at_f_max() {
@@ -116,16 +108,13 @@ fn dead_propeller_receives_no_thrust() {
     // Fz = -30 (10 N each, straight up): bias 30 eps / (3 + eps) = 1e-3 N.
     let mut h = healthy();
     h[1] = Health {
-        e: 1.0,
         df: 4.0,
         dmu: 0.2,
-        stuck: None,
+        ..dead()
     };
     for mut a in both_paths() {
         for f in [[0.0, 0.0, -30.0, 0.0], [20.0, 20.0, -70.0, 50.0]] {
-            let r = a.allocate(Mode::Qp, &f, &h).unwrap();
-            assert_eq!(r.f_cmd[1], 0.0);
-            assert_eq!(r.y[1], [0.0, 0.0]);
+            assert_no_thrust(&a.allocate(Mode::Qp, &f, &h).unwrap(), 1);
         }
         let r = a.allocate(Mode::Qp, &[0.0, 0.0, -30.0, 0.0], &h).unwrap();
         assert_abs_diff_eq!(r.achieved[2], -30.0, epsilon = 1.1e-3);
@@ -159,20 +148,11 @@ fn optimum_matches_independent_projected_gradient() {
         let j_ref = objective(&t, &w, DEFAULT_EFFORT, &f, &reference);
         for mut a in both_paths() {
             let r = a.allocate(Mode::Qp, &f, &h).unwrap();
-            assert!(
-                matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
-                "{:?}",
-                r.status
-            );
             for (i, p) in r.y.iter().enumerate() {
                 assert!(p[0].hypot(p[1]) <= radius[i] * (1.0 + 1e-12));
             }
             let j = objective(&t, &w, DEFAULT_EFFORT, &f, &r.y);
-            assert!(j <= j_ref + 2.9e-4, "{f:?}: qp {j} > reference {j_ref}");
-            assert!(
-                j >= j_ref - 2.9e-4 - 1e-9 * j_ref,
-                "{f:?}: qp {j} << reference {j_ref}"
-            );
+            assert_matches_reference(&r, j, j_ref, 2.9e-4, f);
         }
     }
 }

@@ -1,7 +1,11 @@
-//! Shared test data: the paper's effectiveness matrix and independent reference computations.
+//! Shared test data: the paper's effectiveness matrix, health records, independent reference
+//! computations, and the checks several test files make (bad input, optimality against the
+//! reference).
 #![allow(dead_code)]
 
-use allocator::{Allocator, Health, Settings};
+use std::fmt::Debug;
+
+use allocator::{AllocError, AllocStatus, Allocation, Allocator, Health, Settings};
 
 /// Hull radius R_p of the paper, m (Table 1).
 pub const RP: f64 = 2.81;
@@ -27,9 +31,33 @@ pub fn allocator_with(settings: Settings) -> Allocator {
     Allocator::new(&paper_t(), settings).unwrap()
 }
 
+/// Both `Qp` paths on the paper's T: the KKT shortcut and Clarabel (shortcut off, polished).
+pub fn both_paths() -> [Allocator; 2] {
+    [
+        paper_allocator(),
+        allocator_with(Settings::builder(4, 4).shortcut(false).build().unwrap()),
+    ]
+}
+
 /// Four healthy propellers.
 pub fn healthy() -> Vec<Health> {
     vec![Health::default(); 4]
+}
+
+/// A dead propeller: efficiency loss e = 1 (eq 12), so it produces nothing.
+pub fn dead() -> Health {
+    Health {
+        e: 1.0,
+        ..Health::default()
+    }
+}
+
+/// A propeller whose servo is stuck at `mu` (eq 7).
+pub fn stuck(mu: f64) -> Health {
+    Health {
+        stuck: Some(mu),
+        ..Health::default()
+    }
 }
 
 /// T y for y given per propeller.
@@ -214,4 +242,146 @@ pub fn projected_gradient_on(
         tk = t_new;
     }
     x
+}
+
+/// Propeller `i` of `r` gets no thrust command and produces no force, exactly (a dead one).
+pub fn assert_no_thrust(r: &Allocation, i: usize) {
+    assert_eq!(r.f_cmd[i], 0.0, "f_cmd[{i}]");
+    assert_eq!(r.y[i], [0.0, 0.0], "y[{i}]");
+}
+
+/// `r` is a `Qp` optimum (proven `Exact` or `Solved`) whose objective `j` lies within `gap` of
+/// the objective `j_ref` of the converged reference ([`projected_gradient_on`], `gap` the bound
+/// on its own objective gap): above, `r` is not optimal; below (beyond rounding), not feasible.
+pub fn assert_matches_reference(r: &Allocation, j: f64, j_ref: f64, gap: f64, case: impl Debug) {
+    assert!(
+        matches!(r.status, AllocStatus::Exact | AllocStatus::Solved),
+        "{:?}",
+        r.status
+    );
+    assert!(j <= j_ref + gap, "{case:?}: qp {j} > reference {j_ref}");
+    assert!(
+        j >= j_ref - gap - 1e-9 * j_ref,
+        "{case:?}: qp {j} << reference {j_ref}"
+    );
+}
+
+/// The error of a call that must be refused.
+fn refused<T: Debug>(result: Result<T, AllocError>) -> AllocError {
+    match result {
+        Err(e) => e,
+        Ok(v) => panic!("accepted: {v:?}"),
+    }
+}
+
+/// Health records that each break one rule of `Health` (e in [0, 1], every field finite),
+/// with the field the error must name.
+pub fn bad_health() -> Vec<(Health, &'static str)> {
+    type Break = fn(&mut Health);
+    let cases: [(Break, &str); 8] = [
+        (|h| h.e = 1.5, "e"),
+        (|h| h.e = -0.1, "e"),
+        (|h| h.e = f64::NAN, "e"),
+        (|h| h.df = f64::NAN, "df"),
+        (|h| h.df = f64::INFINITY, "df"),
+        (|h| h.dmu = f64::NAN, "dmu"),
+        (|h| h.dmu = f64::INFINITY, "dmu"),
+        (|h| h.stuck = Some(f64::NAN), "stuck"),
+    ];
+    cases
+        .into_iter()
+        .map(|(change, field)| {
+            let mut h = Health::default();
+            change(&mut h);
+            (h, field)
+        })
+        .collect()
+}
+
+/// `call` (a demand and the health of four propellers, on the paper's 4 axes) refuses a demand
+/// of the wrong length or with a non-finite entry, and health of the wrong length, with the
+/// error naming the field, the axis and the lengths.
+pub fn assert_refuses_bad_demand<T: Debug>(
+    mut call: impl FnMut(&[f64], &[Health]) -> Result<T, AllocError>,
+) {
+    let h = healthy();
+    assert_eq!(
+        refused(call(&[1.0, 0.0, 0.0], &h)),
+        AllocError::Length {
+            field: "demand",
+            expected: 4,
+            got: 3
+        }
+    );
+    for (axis, value) in [(1, f64::NAN), (2, f64::INFINITY), (0, f64::NEG_INFINITY)] {
+        let mut d = [0.0; 4];
+        d[axis] = value;
+        match refused(call(&d, &h)) {
+            AllocError::Demand { axis: a, .. } => assert_eq!(a, axis, "{value}"),
+            other => panic!("demand[{axis}] = {value}: {other:?}"),
+        }
+    }
+    for n in [2, 3] {
+        assert_eq!(
+            refused(call(&[1.0; 4], &h[..n])),
+            AllocError::Length {
+                field: "health",
+                expected: 4,
+                got: n
+            }
+        );
+    }
+}
+
+/// `call` (the health of four propellers) refuses each of [`bad_health`] at propeller 2 with a
+/// health error naming propeller 2 and the field.
+pub fn assert_refuses_bad_health<T: Debug>(
+    mut call: impl FnMut(&[Health]) -> Result<T, AllocError>,
+) {
+    for (bad, name) in bad_health() {
+        let mut h = healthy();
+        h[2] = bad;
+        match refused(call(&h)) {
+            AllocError::Health {
+                propeller, field, ..
+            } => assert_eq!((propeller, field), (2, name)),
+            other => panic!("{name}: expected a health error, got {other:?}"),
+        }
+    }
+}
+
+/// `new` (an effectiveness matrix for the paper's 4 axes and 4 propellers) refuses a row of 7
+/// columns, a non-finite entry and a missing row, with the error naming the row, the column and
+/// the lengths.
+pub fn assert_refuses_bad_effectiveness<T: Debug>(
+    mut new: impl FnMut(&[Vec<f64>]) -> Result<T, AllocError>,
+) {
+    for row in [1, 2] {
+        let mut t = paper_t();
+        t[row].pop();
+        assert_eq!(
+            refused(new(&t)),
+            AllocError::EffectivenessRow {
+                row,
+                expected: 8,
+                got: 7
+            }
+        );
+    }
+    for (row, value) in [(1, f64::INFINITY), (3, f64::NAN)] {
+        let mut t = paper_t();
+        t[row][5] = value;
+        match refused(new(&t)) {
+            AllocError::EffectivenessEntry { row: r, col, .. } => assert_eq!((r, col), (row, 5)),
+            other => panic!("effectiveness[{row}][5] = {value}: {other:?}"),
+        }
+    }
+    assert_eq!(
+        refused(new(&paper_t()[..3])),
+        AllocError::Length {
+            field: "effectiveness",
+            expected: 4,
+            got: 3
+        }
+    );
 }
