@@ -124,15 +124,7 @@ fn cases() -> Vec<Case> {
 /// A Clarabel solver for `problem` with the allocator's tuned screening settings.
 fn tuned_solver(a: &Allocator, problem: &QpProblem) -> DefaultSolver<f64> {
     let (screening, _) = a.clarabel_settings();
-    DefaultSolver::new(
-        &problem.P,
-        &problem.q,
-        &problem.A,
-        &problem.b,
-        &problem.cones,
-        screening,
-    )
-    .unwrap()
+    problem.solver(screening).unwrap()
 }
 
 /// Build a Clarabel solver with default settings (quiet) and solve: the baseline.
@@ -141,17 +133,27 @@ fn fresh_default_solve(problem: &QpProblem) -> SolverStatus {
         verbose: false,
         ..DefaultSettings::default()
     };
-    let mut s = DefaultSolver::new(
-        &problem.P,
-        &problem.q,
-        &problem.A,
-        &problem.b,
-        &problem.cones,
-        settings,
-    )
-    .unwrap();
+    let mut s = problem.solver(settings).unwrap();
     s.solve();
     s.solution.status
+}
+
+/// A seeded uniform generator in [0, 1) (xorshift64), so the problem set and the noise of the
+/// realistic sequence are the same in every run.
+struct Uniform(u64);
+
+impl Uniform {
+    /// The seed of both uses.
+    fn new() -> Self {
+        Self(0x9E37_79B9_7F4A_7C15)
+    }
+
+    fn sample(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
 }
 
 /// 200 saturating demands with random efficiency losses (0 to 0.3) and thrust offsets (-2 to
@@ -159,13 +161,8 @@ fn fresh_default_solve(problem: &QpProblem) -> SolverStatus {
 /// for an interior-point method, so the ratio is also taken over a set. No stuck or dead
 /// propeller.
 fn problem_set() -> Vec<([f64; 4], Vec<Health>)> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Uniform::new();
+    let mut uniform = move || rng.sample();
     let mut set = Vec::new();
     while set.len() < 200 {
         let health: Vec<Health> = (0..4)
@@ -319,12 +316,18 @@ fn summary() {
     set_summary();
 }
 
-criterion_group! {
-    name = benches;
-    config = Criterion::default()
+/// Criterion's settings for both groups of this file: 30 samples, 0.3 s of warm-up and 1 s of
+/// measurement per case.
+fn criterion_config() -> Criterion {
+    Criterion::default()
         .sample_size(30)
         .warm_up_time(std::time::Duration::from_millis(300))
-        .measurement_time(std::time::Duration::from_secs(1));
+        .measurement_time(std::time::Duration::from_secs(1))
+}
+
+criterion_group! {
+    name = benches;
+    config = criterion_config();
     targets = bench
 }
 
@@ -423,7 +426,7 @@ struct Sequence {
     chooser: HeadingChooser,
     k: u64,
     psi: f64,
-    state: u64,
+    rng: Uniform,
     sets: Vec<Vec<Health>>,
 }
 
@@ -444,7 +447,7 @@ impl Sequence {
             chooser,
             k: 0,
             psi: 0.0,
-            state: 0x9E37_79B9_7F4A_7C15,
+            rng: Uniform::new(),
             sets: vec![
                 vec![Health::default(); 4],
                 dead,
@@ -456,10 +459,7 @@ impl Sequence {
     }
 
     fn noise(&mut self) -> f64 {
-        self.state ^= self.state << 13;
-        self.state ^= self.state >> 7;
-        self.state ^= self.state << 17;
-        (self.state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        self.rng.sample() - 0.5
     }
 
     fn step(&mut self) -> f64 {
@@ -484,10 +484,7 @@ fn attainable_bench(c: &mut Criterion) {
 
 criterion_group! {
     name = attainable_benches;
-    config = Criterion::default()
-        .sample_size(30)
-        .warm_up_time(std::time::Duration::from_millis(300))
-        .measurement_time(std::time::Duration::from_secs(1));
+    config = criterion_config();
     targets = attainable_bench
 }
 
