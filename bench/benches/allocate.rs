@@ -49,39 +49,40 @@ fn stuck() -> Vec<Health> {
 /// One benchmark case: a name and a closure doing one call.
 type Case = (&'static str, Box<dyn FnMut()>);
 
+/// One call per run: a fresh allocator (with or without the shortcut) allocating `demand` over
+/// `health` in `mode`.
+fn calls(mode: Mode, shortcut: bool, demand: [f64; 4], health: &[Health]) -> Box<dyn FnMut()> {
+    let mut a = allocator(shortcut);
+    let h = health.to_vec();
+    Box::new(move || drop(black_box(a.allocate(mode, &demand, &h))))
+}
+
 fn cases() -> Vec<Case> {
     let healthy = vec![Health::default(); 4];
-    let mut v: Vec<Case> = Vec::new();
-    let (mut a, h) = (allocator(true), healthy.clone());
-    v.push((
-        "pinv",
-        Box::new(move || drop(black_box(a.allocate(Mode::Pinv, &SATURATED, &h)))),
-    ));
-    let (mut a, h) = (allocator(true), healthy.clone());
-    v.push((
-        "qp unsaturated (exact shortcut)",
-        Box::new(move || drop(black_box(a.allocate(Mode::Qp, &UNSATURATED, &h)))),
-    ));
-    let (mut a, h) = (allocator(true), healthy.clone());
-    v.push((
-        "qp saturated (KKT shortcut)",
-        Box::new(move || drop(black_box(a.allocate(Mode::Qp, &SATURATED, &h)))),
-    ));
-    let (mut a, h) = (allocator(false), healthy.clone());
-    v.push((
-        "qp saturated (Clarabel, reused, tuned)",
-        Box::new(move || drop(black_box(a.allocate(Mode::Qp, &SATURATED, &h)))),
-    ));
-    let (mut a, h) = (allocator(true), stuck());
-    v.push((
-        "qp stuck propeller (KKT shortcut)",
-        Box::new(move || drop(black_box(a.allocate(Mode::Qp, &SATURATED, &h)))),
-    ));
-    let (mut a, h) = (allocator(false), stuck());
-    v.push((
-        "qp stuck propeller (Clarabel, reused)",
-        Box::new(move || drop(black_box(a.allocate(Mode::Qp, &SATURATED, &h)))),
-    ));
+    let one_stuck = stuck();
+    let mut v: Vec<Case> = vec![
+        ("pinv", calls(Mode::Pinv, true, SATURATED, &healthy)),
+        (
+            "qp unsaturated (exact shortcut)",
+            calls(Mode::Qp, true, UNSATURATED, &healthy),
+        ),
+        (
+            "qp saturated (KKT shortcut)",
+            calls(Mode::Qp, true, SATURATED, &healthy),
+        ),
+        (
+            "qp saturated (Clarabel, reused, tuned)",
+            calls(Mode::Qp, false, SATURATED, &healthy),
+        ),
+        (
+            "qp stuck propeller (KKT shortcut)",
+            calls(Mode::Qp, true, SATURATED, &one_stuck),
+        ),
+        (
+            "qp stuck propeller (Clarabel, reused)",
+            calls(Mode::Qp, false, SATURATED, &one_stuck),
+        ),
+    ];
     // Alternate between two stuck sets, so every call rebuilds the solver.
     let (mut a, h1, h2) = (allocator(false), healthy.clone(), stuck());
     let mut flip = false;
