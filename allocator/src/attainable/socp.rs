@@ -26,7 +26,9 @@
 //! force is reachable at all (with floors it need not be), and its optimum is `sigma_cap`.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettings, DefaultSolver, IPSolver, SolverError, SolverStatus, SupportedConeT,
+};
 use nalgebra::DMatrix;
 
 use crate::qp::{fallback_settings, tuned_settings};
@@ -96,6 +98,32 @@ pub(crate) enum Outcome {
         status: SolverStatus,
         iterations: u32,
     },
+}
+
+impl Outcome {
+    /// The same outcome, counting `earlier` iterations spent before the solve that gave it.
+    fn after(self, earlier: u32) -> Self {
+        match self {
+            Outcome::Solved {
+                rho,
+                y,
+                c,
+                iterations,
+            } => Outcome::Solved {
+                rho,
+                y,
+                c,
+                iterations: earlier + iterations,
+            },
+            Outcome::Infeasible { iterations } => Outcome::Infeasible {
+                iterations: earlier + iterations,
+            },
+            Outcome::Failed { status, iterations } => Outcome::Failed {
+                status,
+                iterations: earlier + iterations,
+            },
+        }
+    }
 }
 
 /// Clarabel gap and feasibility tolerance of the margin solve (scaled problem: forces in units
@@ -220,6 +248,17 @@ impl Layout {
         let mut q = vec![0.0; nv];
         q[nv - 1] = -1.0;
         (p, q)
+    }
+
+    /// A Clarabel solver for this layout with the values `a`, `b` of [`Layout::fill`].
+    fn solver(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        settings: DefaultSettings<f64>,
+    ) -> Result<DefaultSolver<f64>, SolverError> {
+        let (p, q) = self.objective();
+        DefaultSolver::new(&p, &q, &self.matrix(a), b, &self.cones, settings)
     }
 
     /// Map Clarabel's solution to physical units.
@@ -393,16 +432,9 @@ impl MarginSolver {
         let layout = Layout::new(t, &codes);
         let (mut a, mut b) = (Vec::new(), Vec::new());
         layout.fill(kinds, cuts, u, s, sigma_cap, &mut a, &mut b);
-        let (p, q) = layout.objective();
-        let solver = DefaultSolver::new(
-            &p,
-            &q,
-            &layout.matrix(&a),
-            &b,
-            &layout.cones,
-            tuned_settings(max_iter, SOLVE_TOLERANCE),
-        )
-        .map_err(|e| AllocError::Solver(e.to_string()))?;
+        let solver = layout
+            .solver(&a, &b, tuned_settings(max_iter, SOLVE_TOLERANCE))
+            .map_err(|e| AllocError::Solver(e.to_string()))?;
         Ok(Self {
             codes,
             layout,
@@ -439,41 +471,13 @@ impl MarginSolver {
             }
             iterations = self.solver.solution.iterations;
         }
-        let (p, q) = self.layout.objective();
-        let fresh = DefaultSolver::new(
-            &p,
-            &q,
-            &self.layout.matrix(&self.a),
-            &self.b,
-            &self.layout.cones,
-            fallback_settings(self.max_iter),
-        );
+        let fresh = self
+            .layout
+            .solver(&self.a, &self.b, fallback_settings(self.max_iter));
         match fresh {
             Ok(mut f) => {
                 f.solve();
-                match self.layout.outcome(&f.solution, s) {
-                    Outcome::Solved {
-                        rho,
-                        y,
-                        c,
-                        iterations: k,
-                    } => Outcome::Solved {
-                        rho,
-                        y,
-                        c,
-                        iterations: iterations + k,
-                    },
-                    Outcome::Infeasible { iterations: k } => Outcome::Infeasible {
-                        iterations: iterations + k,
-                    },
-                    Outcome::Failed {
-                        status,
-                        iterations: k,
-                    } => Outcome::Failed {
-                        status,
-                        iterations: iterations + k,
-                    },
-                }
+                self.layout.outcome(&f.solution, s).after(iterations)
             }
             Err(_) => Outcome::Failed {
                 status: SolverStatus::NumericalError,
