@@ -1,16 +1,17 @@
 //! The allocator: one object, two modes chosen per call.
 
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
+use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::input::{check_demand, check_health, effectiveness_matrix};
 use crate::kkt::Cut;
 use crate::kkt::{self, Kind};
 use crate::qp::{
-    cone_offset, constraint_matrix, constraint_rhs, constraint_values, hessian_csc,
-    hessian_pattern, structure, tuned_settings, QpProblem, QpSolver, SolverSlot, OBJECTIVE_SCALE,
-    SCREENING_TOLERANCE,
+    cone_offset, constraint_matrix, constraint_rhs, constraint_values, fallback_settings,
+    hessian_csc, hessian_pattern, stage_settings, structure, QpProblem, QpSolver, SolverSlot,
+    OBJECTIVE_SCALE,
 };
 use crate::settings::check_weights;
 use crate::{AllocError, Health, Mode, Settings};
@@ -124,27 +125,8 @@ impl Allocator {
     /// `effectiveness` is T (eq 4): `n_axes` rows of `2 n_propellers` entries, columns in the
     /// order `[H_1..H_n, V_1..V_n]`, so that the direct force is `T f_HV`.
     pub fn new(effectiveness: &[Vec<f64>], settings: Settings) -> Result<Self, AllocError> {
-        let (m, n) = (settings.n_axes, settings.n_propellers);
-        if effectiveness.len() != m {
-            return Err(AllocError::Length {
-                field: "effectiveness",
-                expected: m,
-                got: effectiveness.len(),
-            });
-        }
-        for (row, r) in effectiveness.iter().enumerate() {
-            if r.len() != 2 * n {
-                return Err(AllocError::EffectivenessRow {
-                    row,
-                    expected: 2 * n,
-                    got: r.len(),
-                });
-            }
-            if let Some((col, &value)) = r.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(AllocError::EffectivenessEntry { row, col, value });
-            }
-        }
-        let t = DMatrix::from_fn(m, 2 * n, |r, c| effectiveness[r][c]);
+        let n = settings.n_propellers;
+        let t = effectiveness_matrix(effectiveness, settings.n_axes, n)?;
         // SVD pseudo-inverse: defined for any T, also rank-deficient ones (eq 25).
         let t_pinv = t
             .clone()
@@ -182,11 +164,7 @@ impl Allocator {
     /// [`crate::SCREENING_TOLERANCE`]) and the accurate one (the configured tolerance). For
     /// benchmarks that time Clarabel alone on [`Allocator::qp_problem`].
     pub fn clarabel_settings(&self) -> (DefaultSettings<f64>, DefaultSettings<f64>) {
-        let tol = self.settings.tolerance;
-        (
-            tuned_settings(&self.settings, tol.max(SCREENING_TOLERANCE)),
-            tuned_settings(&self.settings, tol),
-        )
+        stage_settings(&self.settings)
     }
 
     /// The settings in force.
@@ -314,25 +292,8 @@ impl Allocator {
     }
 
     fn check_input(&self, demand: &[f64], health: &[Health]) -> Result<(), AllocError> {
-        let (m, n) = (self.settings.n_axes, self.settings.n_propellers);
-        if demand.len() != m {
-            return Err(AllocError::Length {
-                field: "demand",
-                expected: m,
-                got: demand.len(),
-            });
-        }
-        if let Some((axis, &value)) = demand.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(AllocError::Demand { axis, value });
-        }
-        if health.len() != n {
-            return Err(AllocError::Length {
-                field: "health",
-                expected: n,
-                got: health.len(),
-            });
-        }
-        health.iter().enumerate().try_for_each(|(i, h)| h.check(i))
+        check_demand(demand, self.settings.n_axes)?;
+        check_health(health, self.settings.n_propellers)
     }
 
     /// Eq (25): `f_HV = pinv(T) F`, on the whole T (health is ignored here, as in the paper).
@@ -501,17 +462,7 @@ impl Allocator {
         if !call.alive_stuck && within && cuts_hold(&call.cuts, &y) {
             return Some(QpOutcome::exact(y, false));
         }
-        let guess = (GUESS_UPPER, 0.0);
-        let zeros = vec![0.0; n];
-        let y = kkt::solve_cut(
-            &cache.p_u,
-            &call.q_u,
-            &call.kinds,
-            &call.cuts,
-            &y,
-            guess,
-            &zeros,
-        )?;
+        let y = call.kkt_point(&cache.p_u, &y, (GUESS_UPPER, 0.0), &vec![0.0; n])?;
         let active = upper_active(&call.kinds, &y, SATURATION_TOL) || floor_active(&call.cuts, &y);
         Some(QpOutcome::exact(y, active))
     }
@@ -632,19 +583,7 @@ impl Allocator {
         health: &[Health],
     ) -> (Option<Vec<f64>>, u32, Option<SolverStatus>) {
         let problem = self.problem(health);
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: self.settings.max_iter,
-            ..DefaultSettings::default()
-        };
-        let Ok(mut fresh) = DefaultSolver::new(
-            &problem.P,
-            &problem.q,
-            &problem.A,
-            &problem.b,
-            &problem.cones,
-            settings,
-        ) else {
+        let Ok(mut fresh) = problem.solver(fallback_settings(self.settings.max_iter)) else {
             return (None, 0, None);
         };
         fresh.solve();
@@ -684,15 +623,7 @@ impl Allocator {
                 }
             })
             .collect();
-        match kkt::solve_cut(
-            &cache.p_u,
-            &call.q_u,
-            &call.kinds,
-            &call.cuts,
-            &y,
-            guess,
-            &nu0,
-        ) {
+        match call.kkt_point(&cache.p_u, &y, guess, &nu0) {
             Some(p) => (p, true),
             None => (y, false),
         }
@@ -839,6 +770,22 @@ struct QpCall {
     q_u: Vec<f64>,
     /// Some live propeller is stuck (the unconstrained minimiser cannot be feasible).
     alive_stuck: bool,
+}
+
+impl QpCall {
+    /// The optimum of this call's problem by the active-set method on the KKT conditions
+    /// (`kkt::solve_cut`, verified), started from the forces `start` with the thrust limits
+    /// guessed active by `guess` (upper, lower: fractions of a limit) and the cone multipliers
+    /// `nu0`; `None` when it does not verify. `p_u` is the unscaled Hessian.
+    fn kkt_point(
+        &self,
+        p_u: &DMatrix<f64>,
+        start: &[f64],
+        guess: (f64, f64),
+        nu0: &[f64],
+    ) -> Option<Vec<f64>> {
+        kkt::solve_cut(p_u, &self.q_u, &self.kinds, &self.cuts, start, guess, nu0)
+    }
 }
 
 /// Polished forces if Clarabel solved, iterations, last status.

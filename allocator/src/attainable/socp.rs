@@ -27,10 +27,11 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    DefaultSettings, DefaultSolver, IPSolver, SolverError, SolverStatus, SupportedConeT,
 };
 use nalgebra::DMatrix;
 
+use crate::qp::{fallback_settings, tuned_settings};
 use crate::AllocError;
 
 /// What one propeller can do, for a known health (see [`crate::attainable`]).
@@ -46,14 +47,20 @@ pub(crate) enum Kind {
     Dead,
 }
 
+/// Structure codes ([`Kind::code`]).
+const DISK: u8 = 0;
+const FLOORED: u8 = 1;
+const STUCK: u8 = 2;
+const DEAD: u8 = 3;
+
 impl Kind {
     /// Structure code: the solver is rebuilt when the codes change.
     pub(crate) fn code(&self) -> u8 {
         match self {
-            Kind::Disk { .. } => 0,
-            Kind::Floored { .. } => 1,
-            Kind::Stuck { .. } => 2,
-            Kind::Dead => 3,
+            Kind::Disk { .. } => DISK,
+            Kind::Floored { .. } => FLOORED,
+            Kind::Stuck { .. } => STUCK,
+            Kind::Dead => DEAD,
         }
     }
     /// Largest thrust, N (0 when dead).
@@ -93,29 +100,37 @@ pub(crate) enum Outcome {
     },
 }
 
+impl Outcome {
+    /// The same outcome, counting `earlier` iterations spent before the solve that gave it.
+    fn after(self, earlier: u32) -> Self {
+        match self {
+            Outcome::Solved {
+                rho,
+                y,
+                c,
+                iterations,
+            } => Outcome::Solved {
+                rho,
+                y,
+                c,
+                iterations: earlier + iterations,
+            },
+            Outcome::Infeasible { iterations } => Outcome::Infeasible {
+                iterations: earlier + iterations,
+            },
+            Outcome::Failed { status, iterations } => Outcome::Failed {
+                status,
+                iterations: earlier + iterations,
+            },
+        }
+    }
+}
+
 /// Clarabel gap and feasibility tolerance of the margin solve (scaled problem: forces in units
 /// of max f_max, so 1e-8 of 20 N is 0.2 uN). The certificate of [`crate::attainable`] compares
 /// the attained force with an upper bound computed from the solver's multipliers, so it needs
 /// a duality gap well below [`crate::MARGIN_TOLERANCE`]: 1e-8 leaves a factor 100.
 pub(crate) const SOLVE_TOLERANCE: f64 = 1e-8;
-
-/// Tuned settings: no presolve, no zero dropping (both forbid in-place updates), no
-/// equilibration and no iterative refinement (the data is pre-scaled to order 1), quiet.
-fn tuned(max_iter: u32) -> DefaultSettings<f64> {
-    let mut b = DefaultSettingsBuilder::default();
-    b.verbose(false)
-        .presolve_enable(false)
-        .input_sparse_dropzeros(false)
-        .equilibrate_enable(false)
-        .iterative_refinement_enable(false)
-        .max_iter(max_iter)
-        .tol_gap_abs(SOLVE_TOLERANCE)
-        .tol_gap_rel(SOLVE_TOLERANCE)
-        .tol_feas(SOLVE_TOLERANCE)
-        .direct_solve_method("qdldl".to_string());
-    // The builder fails only on missing fields, and every field has a default.
-    b.build().unwrap_or_default()
-}
 
 /// Problem data of one structure: fixed sparsity, values refilled before each solve.
 pub(crate) struct Layout {
@@ -135,90 +150,22 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    /// The layout for T and the structure `codes` ([`Kind::code`], one per propeller).
     pub(crate) fn new(t: &DMatrix<f64>, codes: &[u8]) -> Self {
         let (m, n) = (t.nrows(), codes.len());
-        let t_cols: Vec<Vec<(usize, f64)>> = (0..2 * n)
-            .map(|j| {
-                (0..m)
-                    .filter(|&r| t[(r, j)] != 0.0)
-                    .map(|r| (r, t[(r, j)]))
-                    .collect()
-            })
-            .collect();
-        // Rows of each propeller's extra constraints.
-        let mut zero_row = vec![usize::MAX; n];
-        let mut nonneg_row = vec![usize::MAX; n];
-        let mut soc_row = vec![usize::MAX; n];
-        let mut n_zero = m;
-        for (i, &k) in codes.iter().enumerate() {
-            match k {
-                2 => {
-                    zero_row[i] = n_zero;
-                    n_zero += 1;
-                }
-                3 => {
-                    zero_row[i] = n_zero;
-                    n_zero += 2;
-                }
-                _ => {}
-            }
-        }
-        let mut n_nonneg = 2;
-        for (i, &k) in codes.iter().enumerate() {
-            if k == 1 || k == 2 {
-                nonneg_row[i] = n_zero + n_nonneg;
-                n_nonneg += 1;
-            }
-        }
-        let mut next = n_zero + n_nonneg;
-        for (i, &k) in codes.iter().enumerate() {
-            if k != 3 {
-                soc_row[i] = next;
-                next += 3;
-            }
-        }
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
-        for part in 0..2 {
-            for i in 0..n {
-                rowval.extend(t_cols[part * n + i].iter().map(|&(r, _)| r));
-                match codes[i] {
-                    2 => rowval.push(zero_row[i]),
-                    3 => rowval.push(zero_row[i] + part),
-                    _ => {}
-                }
-                if nonneg_row[i] != usize::MAX {
-                    rowval.push(nonneg_row[i]);
-                }
-                if soc_row[i] != usize::MAX {
-                    rowval.push(soc_row[i] + 1 + part);
-                }
-                colptr.push(rowval.len());
-            }
-        }
-        rowval.extend(0..m);
-        rowval.extend([n_zero, n_zero + 1]);
-        colptr.push(rowval.len());
-        let mut cones = vec![
-            SupportedConeT::ZeroConeT(n_zero),
-            SupportedConeT::NonnegativeConeT(n_nonneg),
-        ];
-        cones.extend(
-            codes
-                .iter()
-                .filter(|&&k| k != 3)
-                .map(|_| SupportedConeT::SecondOrderConeT(3)),
-        );
+        let t_cols = sparse_columns(t);
+        let rows = Rows::new(m, codes);
+        let (colptr, rowval) = rows.pattern(codes, &t_cols);
         Self {
             n,
             m,
-            n_zero,
-            n_nonneg,
+            n_zero: rows.n_zero,
+            n_nonneg: rows.n_nonneg,
             colptr,
             rowval,
-            cones,
+            cones: rows.cones(codes),
             t_cols,
-            dead: codes.iter().map(|&k| k == 3).collect(),
+            dead: codes.iter().map(|&k| k == DEAD).collect(),
         }
     }
 
@@ -303,6 +250,17 @@ impl Layout {
         (p, q)
     }
 
+    /// A Clarabel solver for this layout with the values `a`, `b` of [`Layout::fill`].
+    fn solver(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        settings: DefaultSettings<f64>,
+    ) -> Result<DefaultSolver<f64>, SolverError> {
+        let (p, q) = self.objective();
+        DefaultSolver::new(&p, &q, &self.matrix(a), b, &self.cones, settings)
+    }
+
     /// Map Clarabel's solution to physical units.
     fn outcome(&self, sol: &clarabel::solver::DefaultSolution<f64>, s: f64) -> Outcome {
         let iterations = sol.iterations;
@@ -333,6 +291,121 @@ impl Layout {
     }
 }
 
+/// Structural nonzeros of T per column: (row, value).
+fn sparse_columns(t: &DMatrix<f64>) -> Vec<Vec<(usize, f64)>> {
+    (0..t.ncols())
+        .map(|j| {
+            (0..t.nrows())
+                .filter(|&r| t[(r, j)] != 0.0)
+                .map(|r| (r, t[(r, j)]))
+                .collect()
+        })
+        .collect()
+}
+
+/// Where the rows of A are (module docs), in Clarabel's cone order: the zero cone (the `m`
+/// force rows, then one row per stuck and two per dead propeller), the nonnegative cone (the
+/// two rows of `sigma`, then one row per stuck or floored propeller), then one 3-row
+/// second-order cone per live propeller.
+struct Rows {
+    m: usize,
+    /// First zero-cone row of a stuck or dead propeller.
+    zero: Vec<Option<usize>>,
+    /// Nonnegative row of a stuck or floored propeller.
+    nonneg: Vec<Option<usize>>,
+    /// First row of a live propeller's cone.
+    soc: Vec<Option<usize>>,
+    n_zero: usize,
+    n_nonneg: usize,
+}
+
+impl Rows {
+    fn new(m: usize, codes: &[u8]) -> Self {
+        let n = codes.len();
+        let mut zero = vec![None; n];
+        let mut n_zero = m;
+        for (i, &k) in codes.iter().enumerate() {
+            let height = match k {
+                STUCK => 1,
+                DEAD => 2,
+                _ => continue,
+            };
+            zero[i] = Some(n_zero);
+            n_zero += height;
+        }
+        let mut nonneg = vec![None; n];
+        let mut n_nonneg = 2;
+        for (i, &k) in codes.iter().enumerate() {
+            if k == FLOORED || k == STUCK {
+                nonneg[i] = Some(n_zero + n_nonneg);
+                n_nonneg += 1;
+            }
+        }
+        let mut soc = vec![None; n];
+        let mut next = n_zero + n_nonneg;
+        for (i, &k) in codes.iter().enumerate() {
+            if k != DEAD {
+                soc[i] = Some(next);
+                next += 3;
+            }
+        }
+        Self {
+            m,
+            zero,
+            nonneg,
+            soc,
+            n_zero,
+            n_nonneg,
+        }
+    }
+
+    /// CSC pattern (colptr, rowval) of A: the H columns, then the V columns, each with its
+    /// rows of T, its zero-cone row (a stuck propeller's line, or a dead propeller's own row
+    /// for this component), its nonnegative row and its row in its cone; then the column of
+    /// `sigma`: the force rows and the two scale rows.
+    fn pattern(&self, codes: &[u8], t_cols: &[Vec<(usize, f64)>]) -> (Vec<usize>, Vec<usize>) {
+        let n = codes.len();
+        let mut colptr = vec![0];
+        let mut rowval = Vec::new();
+        for part in 0..2 {
+            for i in 0..n {
+                rowval.extend(t_cols[part * n + i].iter().map(|&(r, _)| r));
+                match (codes[i], self.zero[i]) {
+                    (STUCK, Some(z)) => rowval.push(z),
+                    (DEAD, Some(z)) => rowval.push(z + part),
+                    _ => {}
+                }
+                if let Some(r) = self.nonneg[i] {
+                    rowval.push(r);
+                }
+                if let Some(r) = self.soc[i] {
+                    rowval.push(r + 1 + part);
+                }
+                colptr.push(rowval.len());
+            }
+        }
+        rowval.extend(0..self.m);
+        rowval.extend([self.n_zero, self.n_zero + 1]);
+        colptr.push(rowval.len());
+        (colptr, rowval)
+    }
+
+    /// The cones, in row order.
+    fn cones(&self, codes: &[u8]) -> Vec<SupportedConeT<f64>> {
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(self.n_zero),
+            SupportedConeT::NonnegativeConeT(self.n_nonneg),
+        ];
+        cones.extend(
+            codes
+                .iter()
+                .filter(|&&k| k != DEAD)
+                .map(|_| SupportedConeT::SecondOrderConeT(3)),
+        );
+        cones
+    }
+}
+
 /// A built solver and the structure it was built for.
 pub(crate) struct MarginSolver {
     pub codes: Vec<u8>,
@@ -359,16 +432,9 @@ impl MarginSolver {
         let layout = Layout::new(t, &codes);
         let (mut a, mut b) = (Vec::new(), Vec::new());
         layout.fill(kinds, cuts, u, s, sigma_cap, &mut a, &mut b);
-        let (p, q) = layout.objective();
-        let solver = DefaultSolver::new(
-            &p,
-            &q,
-            &layout.matrix(&a),
-            &b,
-            &layout.cones,
-            tuned(max_iter),
-        )
-        .map_err(|e| AllocError::Solver(e.to_string()))?;
+        let solver = layout
+            .solver(&a, &b, tuned_settings(max_iter, SOLVE_TOLERANCE))
+            .map_err(|e| AllocError::Solver(e.to_string()))?;
         Ok(Self {
             codes,
             layout,
@@ -405,46 +471,13 @@ impl MarginSolver {
             }
             iterations = self.solver.solution.iterations;
         }
-        let (p, q) = self.layout.objective();
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: self.max_iter,
-            ..DefaultSettings::default()
-        };
-        let fresh = DefaultSolver::new(
-            &p,
-            &q,
-            &self.layout.matrix(&self.a),
-            &self.b,
-            &self.layout.cones,
-            settings,
-        );
+        let fresh = self
+            .layout
+            .solver(&self.a, &self.b, fallback_settings(self.max_iter));
         match fresh {
             Ok(mut f) => {
                 f.solve();
-                match self.layout.outcome(&f.solution, s) {
-                    Outcome::Solved {
-                        rho,
-                        y,
-                        c,
-                        iterations: k,
-                    } => Outcome::Solved {
-                        rho,
-                        y,
-                        c,
-                        iterations: iterations + k,
-                    },
-                    Outcome::Infeasible { iterations: k } => Outcome::Infeasible {
-                        iterations: iterations + k,
-                    },
-                    Outcome::Failed {
-                        status,
-                        iterations: k,
-                    } => Outcome::Failed {
-                        status,
-                        iterations: iterations + k,
-                    },
-                }
+                self.layout.outcome(&f.solution, s).after(iterations)
             }
             Err(_) => Outcome::Failed {
                 status: SolverStatus::NumericalError,
