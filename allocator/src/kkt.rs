@@ -16,7 +16,15 @@
 //! corrected (add the most violated constraint, or release the most negative multiplier) a
 //! bounded number of times; if that does not settle, the caller uses Clarabel.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
+use smallvec::SmallVec;
+
+/// The small vectors of one solve, stored inline: 16 entries hold the 2n forces of eight
+/// propellers, so a call makes no heap allocation for the aerostat's four (at 20-30 thousand
+/// instructions a call, allocation was a quarter of the cost).
+type Small<T> = SmallVec<[T; 16]>;
+/// The reduced k x k matrices, inline up to k = 8.
+type Square = SmallVec<[f64; 64]>;
 
 /// What a propeller may do.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,9 +98,9 @@ pub(crate) fn solve(
     kinds: &[Kind],
     guess: &[Act],
     nu0: &[f64],
-) -> Option<Vec<f64>> {
+) -> Option<Small<f64>> {
     let n = kinds.len();
-    let mut act = guess.to_vec();
+    let mut act: Small<Act> = guess.iter().copied().collect();
     // A bound on the number of active-set corrections: each propeller can enter and leave.
     for _ in 0..(3 * n + 3) {
         let sol = solve_active(p, q, kinds, &act, nu0)?;
@@ -156,21 +164,18 @@ pub(crate) fn solve_cut(
         let r = radius(c).unwrap_or(0.0);
         c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor + upper * r
     };
-    let mut on: Vec<bool> = cuts.iter().map(|c| near(c, start)).collect();
-    let mut point = start.to_vec();
+    let mut on: Small<bool> = cuts.iter().map(|c| near(c, start)).collect();
+    let mut point: Small<f64> = start.iter().copied().collect();
     // Each cut can enter and leave; a few more rounds for the inner loop's own corrections.
     for _ in 0..(2 * cuts.len() + 2) {
-        let mut k = kinds.to_vec();
+        let mut k: Small<Kind> = kinds.iter().copied().collect();
         for (c, &active) in cuts.iter().zip(&on) {
             if active {
                 k[c.i] = c.chord(radius(c)?);
             }
         }
         let y = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
-        let yv = DVector::from_column_slice(&y);
-        let grad = p * &yv + DVector::from_column_slice(q);
-        let scale =
-            DVector::from_column_slice(q).amax() + (p * yv.abs()).amax() + f64::MIN_POSITIVE;
+        let (grad, scale) = gradient(p, q, &y);
         // The most violated inactive cut, else the most negative multiplier of an active one.
         let mut add: Option<(f64, usize)> = None;
         let mut release: Option<(f64, usize)> = None;
@@ -203,7 +208,7 @@ pub(crate) fn solve_cut(
             }
         }
         match (add, release) {
-            (None, None) => return Some(y),
+            (None, None) => return Some(y.to_vec()),
             (Some((_, j)), _) => on[j] = true,
             (None, Some((_, j))) => on[j] = false,
         }
@@ -215,7 +220,7 @@ pub(crate) fn solve_cut(
 /// Activity guess from a point y: an upper bound is taken as active when y is within the
 /// fraction `upper` of it or beyond; a segment's lower bound when t is within the fraction
 /// `lower` of its length from lo, or below.
-pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Vec<Act> {
+pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Small<Act> {
     let n = kinds.len();
     kinds
         .iter()
@@ -241,9 +246,9 @@ pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Vec<Ac
 
 /// Result of one active-set guess.
 struct Point {
-    y: Vec<f64>,
+    y: Small<f64>,
     /// Multiplier of each propeller's active disk constraint (0 otherwise).
-    nu: Vec<f64>,
+    nu: Small<f64>,
 }
 
 enum Verdict {
@@ -257,20 +262,20 @@ enum Verdict {
 struct Layout {
     /// Columns of B, sparse: two (row, value) pairs per column; a column with one nonzero has
     /// value 0 in its second pair (which then adds exact zeros).
-    basis: Vec<[(usize, f64); 2]>,
+    basis: Small<[(usize, f64); 2]>,
     /// The fixed part of y (rays at their upper bound).
-    y0: Vec<f64>,
+    y0: Small<f64>,
     /// (propeller, index of its first free variable).
-    first: Vec<(usize, usize)>,
+    first: Small<(usize, usize)>,
 }
 
 /// Per propeller its free variables: disk, two (H, V); inactive segment, one (t); fixed (dead,
 /// segment at a bound), none.
 fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
     let n = kinds.len();
-    let mut basis = Vec::new();
-    let mut y0 = vec![0.0; 2 * n];
-    let mut first = Vec::new();
+    let mut basis = Small::new();
+    let mut y0: Small<f64> = SmallVec::from_elem(0.0, 2 * n);
+    let mut first = Small::new();
     for (i, k) in kinds.iter().enumerate() {
         match (*k, act[i]) {
             (Kind::Dead, _) => {}
@@ -417,7 +422,7 @@ fn solve_active(
     let lay = layout(kinds, act);
     let (h, g) = reduced(p, q, &lay);
     // Active disks: (propeller, reduced column of its H coordinate, radius).
-    let disks: Vec<(usize, usize, f64)> = lay
+    let disks: Small<(usize, usize, f64)> = lay
         .first
         .iter()
         .filter_map(|&(i, c)| match (kinds[i], act[i]) {
@@ -425,20 +430,20 @@ fn solve_active(
             _ => None,
         })
         .collect();
-    let nu: Vec<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
+    let nu: Small<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
     let (x, nu) = Secular::new(&h, &g, &disks).solve(nu)?;
     Some(assemble(lay, &x, &disks, &nu, kinds.len()))
 }
 
 /// The reduced Hessian `h = B' P B` (row-major) and gradient `g = B' (P y0 + q)`.
-fn reduced(p: &DMatrix<f64>, q: &[f64], lay: &Layout) -> (Vec<f64>, Vec<f64>) {
+fn reduced(p: &DMatrix<f64>, q: &[f64], lay: &Layout) -> (Square, Small<f64>) {
     let (basis, y0) = (&lay.basis, &lay.y0);
     let nv = y0.len();
     let k = basis.len();
-    let py0: Vec<f64> = (0..nv)
+    let py0: Small<f64> = (0..nv)
         .map(|r| q[r] + (0..nv).map(|c| p[(r, c)] * y0[c]).sum::<f64>())
         .collect();
-    let mut h = vec![0.0; k * k];
+    let mut h: Square = SmallVec::from_elem(0.0, k * k);
     for (a, ca) in basis.iter().enumerate() {
         for (b, cb) in basis.iter().enumerate() {
             h[a * k + b] = ca
@@ -466,7 +471,7 @@ fn assemble(lay: Layout, x: &[f64], disks: &[(usize, usize, f64)], nu: &[f64], n
             y[i] += v * x[c];
         }
     }
-    let mut nu_full = vec![0.0; n];
+    let mut nu_full: Small<f64> = SmallVec::from_elem(0.0, n);
     for (j, &(i, _, r)) in disks.iter().enumerate() {
         nu_full[i] = nu[j];
         if nu[j] == 0.0 {
@@ -490,19 +495,19 @@ struct Secular<'a> {
     disks: &'a [(usize, usize, f64)],
     k: usize,
     /// Cholesky factor of the current matrix.
-    l: Vec<f64>,
+    l: Square,
     /// The current solution.
-    x: Vec<f64>,
+    x: Small<f64>,
     /// Disks whose multiplier is not frozen.
-    live: Vec<usize>,
+    live: Small<usize>,
     /// |x_j| of every disk.
-    norms: Vec<f64>,
+    norms: Small<f64>,
     /// Residuals of the live disks, then the Newton step.
-    phi: Vec<f64>,
+    phi: Small<f64>,
     /// Right-hand sides `E_b x` (k x live, row-major), then `M^-1 E_b x`.
-    e: Vec<f64>,
+    e: Square,
     /// The Jacobian over the live disks.
-    jac: Vec<f64>,
+    jac: Small<f64>,
 }
 
 impl<'a> Secular<'a> {
@@ -513,24 +518,24 @@ impl<'a> Secular<'a> {
             g,
             disks,
             k,
-            l: vec![0.0; k * k],
-            x: vec![0.0; k],
-            live: Vec::with_capacity(s),
-            norms: vec![0.0; s],
-            phi: Vec::with_capacity(s),
-            e: Vec::with_capacity(k * s),
-            jac: Vec::with_capacity(s * s),
+            l: SmallVec::from_elem(0.0, k * k),
+            x: SmallVec::from_elem(0.0, k),
+            live: Small::new(),
+            norms: SmallVec::from_elem(0.0, s),
+            phi: Small::new(),
+            e: Square::new(),
+            jac: Small::new(),
         }
     }
 
     /// Solves for the multipliers from `nu`; returns the solution and the multipliers.
-    fn solve(mut self, mut nu: Vec<f64>) -> Option<(Vec<f64>, Vec<f64>)> {
+    fn solve(mut self, mut nu: Small<f64>) -> Option<(Small<f64>, Small<f64>)> {
         let s = self.disks.len();
         // A multiplier that Newton pushes below 0 twice in a row is frozen at 0: its disk is
         // then inactive at the solution (checked by the caller), and Newton continues on the
         // others.
-        let mut frozen = vec![false; s];
-        let mut clamps = vec![0u8; s];
+        let mut frozen: Small<bool> = SmallVec::from_elem(false, s);
+        let mut clamps: Small<u8> = SmallVec::from_elem(0, s);
         for step in 0..=NEWTON_STEPS {
             if !self.solve_at(&nu) {
                 return None;
@@ -629,10 +634,7 @@ impl<'a> Secular<'a> {
 /// Verify the KKT conditions at `pt`; otherwise say which constraint to add or release.
 fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -> Verdict {
     let n = kinds.len();
-    let y = DVector::from_column_slice(&pt.y);
-    let grad = p * &y + DVector::from_column_slice(q);
-    // Scale of the gradient terms, for relative tests.
-    let scale = DVector::from_column_slice(q).amax() + (p * y.abs()).amax() + f64::MIN_POSITIVE;
+    let (grad, scale) = gradient(p, q, &pt.y);
     let mut worst_violation: Option<(f64, usize, Act)> = None;
     let mut worst_multiplier: Option<(f64, usize)> = None;
     let mut stationary = true;
@@ -694,6 +696,30 @@ fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -
         return Verdict::Fail;
     }
     Verdict::Optimal
+}
+
+/// The objective's gradient `P y + q` and the scale of its terms, `max |q| + max |P |y||` (a
+/// floor of the smallest positive number), for the relative KKT tests. The products are summed
+/// column by column, in the order of a matrix-vector product.
+fn gradient(p: &DMatrix<f64>, q: &[f64], y: &[f64]) -> (Small<f64>, f64) {
+    let nv = q.len();
+    let mut grad: Small<f64> = SmallVec::from_elem(0.0, nv);
+    let mut size: Small<f64> = SmallVec::from_elem(0.0, nv);
+    for (c, &yc) in y.iter().enumerate() {
+        let col = p.column(c);
+        for r in 0..nv {
+            grad[r] += yc * col[r];
+            size[r] += yc.abs() * col[r];
+        }
+    }
+    let mut q_max: f64 = 0.0;
+    let mut p_max: f64 = 0.0;
+    for r in 0..nv {
+        grad[r] += q[r];
+        q_max = q_max.max(q[r].abs());
+        p_max = p_max.max(size[r].abs());
+    }
+    (grad, q_max + p_max + f64::MIN_POSITIVE)
 }
 
 fn note_worst(slot: &mut Option<(f64, usize, Act)>, amount: f64, i: usize, a: Act) {
