@@ -7,6 +7,7 @@
 //! `non_snake_case` allowance.
 #![allow(non_snake_case)]
 
+mod check;
 mod closed_loop;
 mod controller;
 mod error;

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use super::model::{thrust_direction, Theta, DF, E, N_THETA};
 use super::{IdentificationError, IdentificationSettings};
+use crate::check::{check_rules, NON_NEGATIVE, POSITIVE};
 use plant::N_PROPELLERS;
 
 /// Orthonormal basis of the null space of `T` (eq 4) in the order `[H_1..H_4, V_1..V_4]`.
@@ -82,25 +83,12 @@ pub const DEFAULT_ANGLE_PROBE: f64 = 0.02;
 impl ExcitationSettings {
     /// Refuses a negative or non-finite budget or threshold and a non-positive period.
     pub fn validate(&self) -> Result<(), IdentificationError> {
-        for (field, value, positive) in [
-            ("excitation.budget", self.budget, false),
-            ("excitation.period", self.period, true),
-            ("excitation.min_thrust", self.min_thrust, false),
-            ("excitation.angle_probe", self.angle_probe, false),
-        ] {
-            if !value.is_finite() || value < 0.0 || (positive && value == 0.0) {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: if positive {
-                        "must be finite and positive"
-                    } else {
-                        "must be finite and non-negative"
-                    },
-                });
-            }
-        }
-        Ok(())
+        Ok(check_rules(&[
+            ("excitation.budget", self.budget, NON_NEGATIVE),
+            ("excitation.period", self.period, POSITIVE),
+            ("excitation.min_thrust", self.min_thrust, NON_NEGATIVE),
+            ("excitation.angle_probe", self.angle_probe, NON_NEGATIVE),
+        ])?)
     }
 }
 

@@ -30,6 +30,7 @@ pub mod stuck;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+use crate::check::{check_finite, check_rules, Rule, NON_NEGATIVE, POSITIVE};
 use crate::controller::Measurement;
 use model::{linearise_gains, Gains, Theta, C, G, G_MIN, N_THETA, WIND};
 use plant::{Command, Params, N_PROPELLERS};
@@ -222,6 +223,17 @@ pub const DEFAULT_ITERATIONS: u32 = 3;
 /// taken and only transients pay for more.
 const ITERATION_TOL: f64 = 1e-4;
 
+/// `min_on_probability` is a probability.
+const PROBABILITY: Rule = Rule {
+    holds: |v| (0.0..=1.0).contains(&v),
+    reason: "a probability must lie in [0, 1]",
+};
+/// `iterations`: the update makes at least one pass.
+const ONE_PASS: Rule = Rule {
+    holds: |v| v >= 1.0,
+    reason: "at least one pass of the update",
+};
+
 impl Default for IdentificationSettings {
     fn default() -> Self {
         Self {
@@ -252,57 +264,25 @@ impl IdentificationSettings {
     /// Checks every setting, naming the first bad one.
     pub fn validate(&self) -> Result<(), IdentificationError> {
         self.nominal.validate()?;
-        let positive = [
-            ("Ts", self.ts),
-            ("accel_noise", self.accel_noise),
-            ("prior_df", self.prior_df),
-            ("prior_e", self.prior_e),
-            ("prior_wind", self.prior_wind),
-            ("prior_wind_z", self.prior_wind_z),
-            ("change_window", self.change_window),
-            ("change_threshold", self.change_threshold),
-        ];
-        for (field, value) in positive {
-            if !value.is_finite() || value <= 0.0 {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: "must be finite and positive",
-                });
-            }
-        }
-        let non_negative = [
-            ("drift_df", self.drift_df),
-            ("drift_e", self.drift_e),
-            ("drift_wind", self.drift_wind),
-            ("boost_df", self.boost_df),
-            ("boost_e", self.boost_e),
-            ("escape_sigma", self.escape_sigma),
-            ("kink_margin", self.kink_margin),
-        ];
-        for (field, value) in non_negative {
-            if !value.is_finite() || value < 0.0 {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: "must be finite and non-negative",
-                });
-            }
-        }
-        if !(0.0..=1.0).contains(&self.min_on_probability) {
-            return Err(IdentificationError::Setting {
-                field: "min_on_probability",
-                value: self.min_on_probability,
-                reason: "a probability must lie in [0, 1]",
-            });
-        }
-        if self.iterations == 0 {
-            return Err(IdentificationError::Setting {
-                field: "iterations",
-                value: 0.0,
-                reason: "at least one pass of the update",
-            });
-        }
+        check_rules(&[
+            ("Ts", self.ts, POSITIVE),
+            ("accel_noise", self.accel_noise, POSITIVE),
+            ("prior_df", self.prior_df, POSITIVE),
+            ("prior_e", self.prior_e, POSITIVE),
+            ("prior_wind", self.prior_wind, POSITIVE),
+            ("prior_wind_z", self.prior_wind_z, POSITIVE),
+            ("change_window", self.change_window, POSITIVE),
+            ("change_threshold", self.change_threshold, POSITIVE),
+            ("drift_df", self.drift_df, NON_NEGATIVE),
+            ("drift_e", self.drift_e, NON_NEGATIVE),
+            ("drift_wind", self.drift_wind, NON_NEGATIVE),
+            ("boost_df", self.boost_df, NON_NEGATIVE),
+            ("boost_e", self.boost_e, NON_NEGATIVE),
+            ("escape_sigma", self.escape_sigma, NON_NEGATIVE),
+            ("kink_margin", self.kink_margin, NON_NEGATIVE),
+            ("min_on_probability", self.min_on_probability, PROBABILITY),
+            ("iterations", f64::from(self.iterations), ONE_PASS),
+        ])?;
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
                 field: "change_window",
@@ -628,17 +608,6 @@ pub struct Identifier {
     last_thrust: [f64; 4],
     last_change: bool,
     last_nis: f64,
-}
-
-fn check_finite(field: &'static str, values: &[f64]) -> Result<(), IdentificationError> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(IdentificationError::Input {
-            field,
-            index: i + 1,
-            value: values[i],
-        }),
-        None => Ok(()),
-    }
 }
 
 impl Identifier {

@@ -24,6 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::IdentificationError;
+use crate::check::{check_rules, Rule, POSITIVE};
 
 /// Settings of the stuck detector.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,26 +63,15 @@ impl Default for StuckSettings {
 impl StuckSettings {
     /// Refuses non-finite or non-positive tolerances and zero samples.
     pub fn validate(&self) -> Result<(), IdentificationError> {
-        for (field, value) in [
-            ("stuck.move_tol", self.move_tol),
-            ("stuck.travel", self.travel),
-        ] {
-            if !value.is_finite() || value <= 0.0 {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: "must be finite and positive",
-                });
-            }
-        }
-        if self.samples == 0 {
-            return Err(IdentificationError::Setting {
-                field: "stuck.samples",
-                value: 0.0,
-                reason: "must be at least 1",
-            });
-        }
-        Ok(())
+        const AT_LEAST_ONE: Rule = Rule {
+            holds: |v| v >= 1.0,
+            reason: "must be at least 1",
+        };
+        Ok(check_rules(&[
+            ("stuck.move_tol", self.move_tol, POSITIVE),
+            ("stuck.travel", self.travel, POSITIVE),
+            ("stuck.samples", f64::from(self.samples), AT_LEAST_ONE),
+        ])?)
     }
 }
 
