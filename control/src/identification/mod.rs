@@ -440,136 +440,152 @@ impl IdentificationMemory {
     /// `g = 1 - e` in [`GAIN_RANGE`], `|c| <= 10 f_max`, `|wind| <= 50 m/s`, the last thrust
     /// command in [0, f_max]), a covariance that is not symmetric,
     /// not positive semi-definite or above the prior cap, an angle outside (-pi, pi] or a
-    /// negative evidence; the error names the field (1-based indices).
+    /// negative evidence; the error names the field (1-based indices). The checks run in a
+    /// fixed order (the estimate, its covariance, the detectors, the last commands) and the
+    /// error names the first refusal.
     pub fn validate(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
-        let bad = |field: String, value: f64, reason: &'static str| {
-            Err(IdentificationError::Memory {
-                field,
-                value,
-                reason,
-            })
-        };
+        self.check_gains(settings)?;
+        check_covariance(&self.covariance, &settings.prior_std())?;
+        self.check_detectors()?;
+        self.check_commands(settings.nominal.f_max)
+    }
+
+    /// Every filter coordinate finite and within its safety bounds.
+    fn check_gains(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
         let x = self.gains.to_array();
-        let bounds = settings.bounds();
-        for k in 0..N_THETA {
-            let name = GAIN_NAMES[k];
-            if !x[k].is_finite() {
-                return bad(format!("gains.{name}"), x[k], "must be finite");
-            }
-            if x[k] < bounds[k].0 || x[k] > bounds[k].1 {
-                return bad(
-                    format!("gains.{name}"),
-                    x[k],
-                    "outside its range (g = 1 - e in [-0.5, 1.5], |c| <= 10 f_max, |wind| <= 50 m/s)",
-                );
-            }
+        for (k, (&v, (lo, hi))) in x.iter().zip(settings.bounds()).enumerate() {
+            let field = || format!("gains.{}", GAIN_NAMES[k]);
+            refuse_if(!v.is_finite(), field, v, "must be finite")?;
+            refuse_if(
+                v < lo || v > hi,
+                field,
+                v,
+                "outside its range (g = 1 - e in [-0.5, 1.5], |c| <= 10 f_max, |wind| <= 50 m/s)",
+            )?;
         }
-        let p = &self.covariance;
-        let prior = settings.prior_std();
-        let mut scale: f64 = 0.0;
-        for (r, row) in p.iter().enumerate() {
-            for (c, &x) in row.iter().enumerate() {
-                if !x.is_finite() {
-                    return bad(
-                        format!("covariance[{}][{}]", r + 1, c + 1),
-                        x,
-                        "must be finite",
-                    );
-                }
-                scale = scale.max(x.abs());
-            }
-        }
-        for k in 0..N_THETA {
-            let d = p[k][k];
-            if d < 0.0 {
-                return bad(
-                    format!("covariance[{}][{}]", k + 1, k + 1),
-                    d,
-                    "a variance must be non-negative",
-                );
-            }
-            if d > prior[k] * prior[k] * (1.0 + MEMORY_TOL) {
-                return bad(
-                    format!("covariance[{}][{}]", k + 1, k + 1),
-                    d,
-                    "a variance may not exceed its prior (prior_std^2)",
-                );
-            }
-        }
-        for (r, row) in p.iter().enumerate() {
-            for (c, &x) in row.iter().enumerate().take(r) {
-                if (x - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE) {
-                    return bad(
-                        format!("covariance[{}][{}]", r + 1, c + 1),
-                        p[r][c],
-                        "the covariance must be symmetric",
-                    );
-                }
-            }
-        }
-        let m = Cov::from_fn(|r, c| p[r][c]);
-        let eig = nalgebra::SymmetricEigen::new(m);
-        let min = eig.eigenvalues.min();
-        if min < -MEMORY_TOL * scale {
-            return bad(
-                "covariance".to_string(),
-                min,
-                "the covariance must be positive semi-definite (this is its smallest eigenvalue)",
-            );
-        }
-        for (j, &x) in self.change_average.iter().enumerate() {
-            if !x.is_finite() {
-                return bad(format!("change_average[{}]", j + 1), x, "must be finite");
-            }
-        }
-        for (i, &x) in self.escape_average.iter().enumerate() {
-            if !x.is_finite() {
-                return bad(format!("escape_average[{}]", i + 1), x, "must be finite");
-            }
-        }
+        Ok(())
+    }
+
+    /// The averages of the change detector and of the escape test finite, each stuck tracker
+    /// at a finite angle in (-pi, pi] with a finite, non-negative evidence.
+    fn check_detectors(&self) -> Result<(), IdentificationError> {
+        refuse_non_finite("change_average", &self.change_average)?;
+        refuse_non_finite("escape_average", &self.escape_average)?;
         for (i, t) in self.stuck.iter().enumerate() {
-            if !t.angle.is_finite()
-                || t.angle <= -std::f64::consts::PI
-                || t.angle > std::f64::consts::PI
-            {
-                return bad(
-                    format!("stuck[{}].angle", i + 1),
-                    t.angle,
-                    "must be a finite angle in (-pi, pi]",
-                );
-            }
-            if !t.unfollowed.is_finite() || t.unfollowed < 0.0 {
-                return bad(
-                    format!("stuck[{}].unfollowed", i + 1),
-                    t.unfollowed,
-                    "must be finite and non-negative",
-                );
-            }
+            refuse_if(
+                !t.angle.is_finite()
+                    || t.angle <= -std::f64::consts::PI
+                    || t.angle > std::f64::consts::PI,
+                || format!("stuck[{}].angle", i + 1),
+                t.angle,
+                "must be a finite angle in (-pi, pi]",
+            )?;
+            refuse_if(
+                !t.unfollowed.is_finite() || t.unfollowed < 0.0,
+                || format!("stuck[{}].unfollowed", i + 1),
+                t.unfollowed,
+                "must be finite and non-negative",
+            )?;
         }
-        let f_max = settings.nominal.f_max;
+        Ok(())
+    }
+
+    /// The last thrust command a thrust in [0, f_max], the last angles finite.
+    fn check_commands(&self, f_max: f64) -> Result<(), IdentificationError> {
         for (i, &f) in self.last_f.iter().enumerate() {
-            if !f.is_finite() || !(0.0..=f_max).contains(&f) {
-                return bad(
-                    format!("last_f[{}]", i + 1),
-                    f,
-                    "must be a thrust in [0, f_max]",
-                );
-            }
+            refuse_if(
+                !f.is_finite() || !(0.0..=f_max).contains(&f),
+                || format!("last_f[{}]", i + 1),
+                f,
+                "must be a thrust in [0, f_max]",
+            )?;
         }
         for (name, angles) in [
             ("last_mu", &self.last_mu),
             ("last_mu_command", &self.last_mu_command),
         ] {
             if let Some(a) = angles {
-                for (i, &x) in a.iter().enumerate() {
-                    if !x.is_finite() {
-                        return bad(format!("{name}[{}]", i + 1), x, "must be finite");
-                    }
-                }
+                refuse_non_finite(name, a)?;
             }
         }
         Ok(())
     }
+}
+
+/// Refuses a memory field (named by `field`, called only on refusal) if `bad`.
+fn refuse_if(
+    bad: bool,
+    field: impl FnOnce() -> String,
+    value: f64,
+    reason: &'static str,
+) -> Result<(), IdentificationError> {
+    if bad {
+        Err(IdentificationError::Memory {
+            field: field(),
+            value,
+            reason,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// Refuses the first non-finite entry of the memory array `name` (`name[i]`, 1-based).
+fn refuse_non_finite(name: &str, values: &[f64]) -> Result<(), IdentificationError> {
+    for (i, &x) in values.iter().enumerate() {
+        refuse_if(
+            !x.is_finite(),
+            || format!("{name}[{}]", i + 1),
+            x,
+            "must be finite",
+        )?;
+    }
+    Ok(())
+}
+
+/// A restored covariance: finite, its variances in `[0, prior^2]`, symmetric and positive
+/// semi-definite (both to [`MEMORY_TOL`] of its largest entry).
+fn check_covariance(
+    p: &[[f64; N_THETA]; N_THETA],
+    prior: &[f64; N_THETA],
+) -> Result<(), IdentificationError> {
+    let entry = |r: usize, c: usize| move || format!("covariance[{}][{}]", r + 1, c + 1);
+    let mut scale: f64 = 0.0;
+    for (r, row) in p.iter().enumerate() {
+        for (c, &x) in row.iter().enumerate() {
+            refuse_if(!x.is_finite(), entry(r, c), x, "must be finite")?;
+            scale = scale.max(x.abs());
+        }
+    }
+    for k in 0..N_THETA {
+        let d = p[k][k];
+        refuse_if(d < 0.0, entry(k, k), d, "a variance must be non-negative")?;
+        refuse_if(
+            d > prior[k] * prior[k] * (1.0 + MEMORY_TOL),
+            entry(k, k),
+            d,
+            "a variance may not exceed its prior (prior_std^2)",
+        )?;
+    }
+    for (r, row) in p.iter().enumerate() {
+        for (c, &x) in row.iter().enumerate().take(r) {
+            refuse_if(
+                (x - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE),
+                entry(r, c),
+                x,
+                "the covariance must be symmetric",
+            )?;
+        }
+    }
+    let min = nalgebra::SymmetricEigen::new(Cov::from_fn(|r, c| p[r][c]))
+        .eigenvalues
+        .min();
+    refuse_if(
+        min < -MEMORY_TOL * scale,
+        || "covariance".to_string(),
+        min,
+        "the covariance must be positive semi-definite (this is its smallest eigenvalue)",
+    )
 }
 
 /// One sample's model at an iterate, as the update uses it ([`Identifier`]'s `model_at`).
