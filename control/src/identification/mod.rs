@@ -611,18 +611,14 @@ const GAIN_NAMES: [&str; N_THETA] = [
 #[derive(Clone, Debug)]
 pub struct Identifier {
     settings: IdentificationSettings,
-    x: Vec11,
-    p: Cov,
-    change_average: [f64; 4],
-    escape_average: [f64; 4],
-    changes: u64,
-    stuck: [StuckTracker; 4],
-    last_mu: Option<[f64; 4]>,
-    last_mu_command: Option<[f64; 4]>,
-    last_f: [f64; 4],
-    samples: u64,
+    /// Everything remembered between samples: what [`Identifier::memory`] saves and
+    /// [`Identifier::restore_memory`] loads, so both are the same state by construction.
+    memory: IdentificationMemory,
+    /// The predicted actual thrusts of the last update (reported, not remembered).
     last_thrust: [f64; 4],
+    /// Whether the change detector fired at the last update.
     last_change: bool,
+    /// The normalised innovation squared of the last update.
     last_nis: f64,
 }
 
@@ -630,25 +626,13 @@ impl Identifier {
     /// An identifier at its prior; refuses invalid settings.
     pub fn new(settings: IdentificationSettings) -> Result<Self, IdentificationError> {
         settings.validate()?;
-        let memory = IdentificationMemory::prior(&settings);
-        let mut id = Self {
+        Ok(Self {
+            memory: IdentificationMemory::prior(&settings),
             settings,
-            x: Vec11::zeros(),
-            p: Cov::zeros(),
-            change_average: [0.0; 4],
-            escape_average: [0.0; 4],
-            changes: 0,
-            stuck: [StuckTracker::default(); 4],
-            last_mu: None,
-            last_mu_command: None,
-            last_f: [0.0; 4],
-            samples: 0,
             last_thrust: [0.0; 4],
             last_change: false,
             last_nis: 0.0,
-        };
-        id.load(&memory);
-        Ok(id)
+        })
     }
 
     /// The settings in force.
@@ -659,12 +643,12 @@ impl Identifier {
     /// The parameter estimate, the offsets reported at the last thrust command
     /// ([`Gains::theta_at`]).
     pub fn theta(&self) -> Theta {
-        self.gains().theta_at(&self.last_f)
+        self.gains().theta_at(&self.memory.last_f)
     }
 
     /// The parameter estimate in the filter's coordinates.
     pub fn gains(&self) -> Gains {
-        Gains::from_array(&self.x.into())
+        self.memory.gains
     }
 
     /// The covariance of [`Identifier::theta`] (`df_1..4, e_1..4, wind`), row-major: the
@@ -681,37 +665,30 @@ impl Identifier {
             j[(C + i, G + i)] = -theta.df[i] / g;
             j[(G + i, G + i)] = -1.0;
         }
-        let out = j * self.p * j.transpose();
+        let out = j * self.p() * j.transpose();
         std::array::from_fn(|r| std::array::from_fn(|c| out[(r, c)]))
     }
 
     /// The filter's covariance of [`Identifier::gains`] (`c_1..4, g_1..4, wind`), row-major.
     pub fn covariance(&self) -> [[f64; N_THETA]; N_THETA] {
-        std::array::from_fn(|r| std::array::from_fn(|c| self.p[(r, c)]))
+        self.memory.covariance
+    }
+
+    /// The filter's covariance as a matrix.
+    fn p(&self) -> Cov {
+        Cov::from_fn(|r, c| self.memory.covariance[r][c])
     }
 
     /// Back to the prior.
     pub fn reset(&mut self) {
-        let memory = IdentificationMemory::prior(&self.settings);
-        self.load(&memory);
+        self.memory = IdentificationMemory::prior(&self.settings);
         self.last_thrust = [0.0; 4];
         self.last_change = false;
     }
 
     /// What the identifier remembers.
     pub fn memory(&self) -> IdentificationMemory {
-        IdentificationMemory {
-            gains: self.gains(),
-            covariance: self.covariance(),
-            change_average: self.change_average,
-            escape_average: self.escape_average,
-            changes: self.changes,
-            stuck: self.stuck,
-            last_mu: self.last_mu,
-            last_mu_command: self.last_mu_command,
-            last_f: self.last_f,
-            samples: self.samples,
-        }
+        self.memory.clone()
     }
 
     /// Restores a memory (validated first; on refusal nothing changes).
@@ -720,21 +697,8 @@ impl Identifier {
         memory: &IdentificationMemory,
     ) -> Result<(), IdentificationError> {
         memory.validate(&self.settings)?;
-        self.load(memory);
+        self.memory = memory.clone();
         Ok(())
-    }
-
-    fn load(&mut self, m: &IdentificationMemory) {
-        self.x = Vec11::from(m.gains.to_array());
-        self.p = Cov::from_fn(|r, c| m.covariance[r][c]);
-        self.change_average = m.change_average;
-        self.escape_average = m.escape_average;
-        self.changes = m.changes;
-        self.stuck = m.stuck;
-        self.last_mu = m.last_mu;
-        self.last_mu_command = m.last_mu_command;
-        self.last_f = m.last_f;
-        self.samples = m.samples;
     }
 
     /// The current estimate (the one the last [`Identifier::update`] returned).
@@ -744,7 +708,7 @@ impl Identifier {
     /// capped at its prior.
     pub fn estimate(&self) -> Estimate {
         let x = self.gains();
-        let theta = x.theta_at(&self.last_f);
+        let theta = x.theta_at(&self.memory.last_f);
         let prior = self.settings.prior_std();
         let capped = |v: f64, cap: f64| {
             if v.is_finite() {
@@ -753,7 +717,7 @@ impl Identifier {
                 cap
             }
         };
-        let p = &self.p;
+        let p = self.p();
         let df_std = std::array::from_fn(|i| {
             let g = x.g[i].max(G_MIN);
             let d = theta.df[i];
@@ -764,15 +728,15 @@ impl Identifier {
         Estimate {
             df_hat: theta.df,
             e_hat: theta.e,
-            stuck_hat: std::array::from_fn(|i| self.stuck[i].stuck),
-            mu_stuck_hat: std::array::from_fn(|i| self.stuck[i].angle),
+            stuck_hat: std::array::from_fn(|i| self.memory.stuck[i].stuck),
+            mu_stuck_hat: std::array::from_fn(|i| self.memory.stuck[i].angle),
             wind_hat: theta.wind,
             thrust_hat: self.last_thrust,
             confidence: Confidence {
                 df_std,
                 e_std: std::array::from_fn(|i| capped(p[(G + i, G + i)], prior[G + i])),
                 wind_std: std::array::from_fn(|k| capped(p[(WIND + k, WIND + k)], prior[WIND + k])),
-                stuck_evidence: std::array::from_fn(|i| self.stuck[i].unfollowed),
+                stuck_evidence: std::array::from_fn(|i| self.memory.stuck[i].unfollowed),
             },
             change: self.last_change,
             nis: self.last_nis,
@@ -801,27 +765,28 @@ impl Identifier {
         self.last_change = false;
         self.last_nis = 0.0;
         self.filter(measurement, last_command);
-        self.samples += 1;
+        self.memory.samples += 1;
         Ok(self.estimate())
     }
 
     fn update_stuck(&mut self, mu: &[f64; 4], mu_command: &[f64; 4]) {
         let mu: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu[i]));
         let command: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu_command[i]));
+        let memory = &mut self.memory;
         for i in 0..N_PROPELLERS {
-            match self.last_mu {
+            match memory.last_mu {
                 Some(last) => {
                     let dm = plant::wrap_angle(mu[i] - last[i]);
-                    let dc = self
+                    let dc = memory
                         .last_mu_command
                         .map(|c| plant::wrap_angle(command[i] - c[i]));
-                    self.stuck[i].update(&self.settings.stuck, mu[i], dm, dc);
+                    memory.stuck[i].update(&self.settings.stuck, mu[i], dm, dc);
                 }
-                None => self.stuck[i].angle = mu[i],
+                None => memory.stuck[i].angle = mu[i],
             }
         }
-        self.last_mu = Some(mu);
-        self.last_mu_command = Some(command);
+        memory.last_mu = Some(mu);
+        memory.last_mu_command = Some(command);
     }
 
     /// The measurement model at the iterate `x` with the kink: the Jacobian, the innovation
@@ -904,7 +869,8 @@ impl Identifier {
             // averaged over the detector's memory; its standard deviation under noise alone is
             // sqrt(beta / (2 - beta) / b'R^-1 b).
             let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
-            let avg = self.escape_average[i] + beta * (along - self.escape_average[i]);
+            let last = self.memory.escape_average[i];
+            let avg = last + beta * (along - last);
             escape_average[i] = avg;
             if avg.abs() > s.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
                 for j in 0..4 {
@@ -946,7 +912,7 @@ impl Identifier {
         let prior = s.prior_std();
         let q = s.drift_variance();
         let r = s.noise_variance();
-        let mut p = self.p;
+        let mut p = self.p();
         for k in 0..N_THETA {
             p[(k, k)] += q[k];
         }
@@ -955,7 +921,7 @@ impl Identifier {
         // Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
         // the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)).
         let bounds = s.bounds();
-        let x_pred = self.x;
+        let x_pred = Vec11::from(self.memory.gains.to_array());
         let mut x_i = x_pred;
         let mut first: Option<(nalgebra::Vector4<f64>, SMatrix<f64, 4, 4>)> = None;
         let mut accepted: Option<(Vec11, Cov, [f64; 4])> = None;
@@ -1012,7 +978,7 @@ impl Identifier {
         self.last_nis = w.norm_squared();
         // Change detector: moving average of the whitened innovation L^-1 nu (S = L L').
         let beta = (s.ts / s.change_window).min(1.0);
-        let mut avg = self.change_average;
+        let mut avg = self.memory.change_average;
         for j in 0..4 {
             avg[j] += beta * (w[j] - avg[j]);
         }
@@ -1028,19 +994,19 @@ impl Identifier {
             }
             cap_covariance(&mut p_new, &prior);
             avg = [0.0; 4];
-            self.changes += 1;
+            self.memory.changes += 1;
             self.last_change = true;
         }
         if !avg.iter().all(|a| a.is_finite()) {
             avg = [0.0; 4];
         }
 
-        self.x = x_new;
-        self.p = p_new;
-        self.last_f = f;
-        self.change_average = avg;
-        self.escape_average = escape_average;
         let post = Gains::from_array(&x_new.into());
+        self.memory.gains = post;
+        self.memory.covariance = std::array::from_fn(|r| std::array::from_fn(|c| p_new[(r, c)]));
+        self.memory.last_f = f;
+        self.memory.change_average = avg;
+        self.memory.escape_average = escape_average;
         self.last_thrust = std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
                 (post.g[i] * f[i] + post.c[i]).max(0.0)
