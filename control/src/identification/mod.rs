@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check::{check_finite, check_rules, Rule, NON_NEGATIVE, POSITIVE};
 use crate::controller::Measurement;
-use model::{linearise_gains, Gains, Theta, C, G, G_MIN, N_THETA, WIND};
+use model::{linearise_gains, Gains, Linearisation, Theta, C, G, G_MIN, N_THETA, WIND};
 use plant::{Command, Params, N_PROPELLERS};
 use stuck::{StuckSettings, StuckTracker};
 
@@ -308,6 +308,12 @@ impl IdentificationSettings {
     pub fn noise_variance(&self) -> [f64; 4] {
         let mass = self.nominal.mass_diag();
         std::array::from_fn(|j| (mass[j] * self.accel_noise).powi(2))
+    }
+
+    /// The weight `beta = min(Ts / change_window, 1)` of a sample in the moving averages of
+    /// the change detector and of the escape test.
+    fn detector_weight(&self) -> f64 {
+        (self.ts / self.change_window).min(1.0)
     }
 
     fn drift_variance(&self) -> [f64; N_THETA] {
@@ -795,18 +801,18 @@ impl Identifier {
     /// With the propeller's linear thrust `u = g f + c ~ N(mu, s^2)` (`s^2` from the
     /// covariance) and `Phi = P(u > 0)`:
     ///
-    /// - more likely on than off (`Phi >= 1/2`): statistical linearisation of the kink, the
-    ///   thrust `max(u, 0)` predicted by its mean, the slope `Phi` in the Jacobian, and the
-    ///   variance the slope does not explain counted as noise along `b_i` ([`rectified`]); far
-    ///   on this is the linear model;
-    /// - more likely off: the mean again, but the propeller's own parameters learn nothing and
-    ///   its whole thrust variance is noise. A sample there says only that `u <= 0`, a
-    ///   one-sided statement that a Gaussian filter would turn into false confidence if it were
-    ///   repeated at every sample: the offset is only bounded;
+    /// - likely enough on (`Phi >= min_on_probability` and `Phi > 0`): statistical
+    ///   linearisation of the kink, the thrust `max(u, 0)` predicted by its mean, the slope
+    ///   `Phi` in the Jacobian, and the variance the slope does not explain counted as noise
+    ///   along `b_i` ([`rectified`]); far on this is the linear model;
+    /// - otherwise: the mean again, but the propeller's own parameters learn nothing and its
+    ///   whole thrust variance is noise. A sample there says only that `u <= 0`, a one-sided
+    ///   statement that a Gaussian filter would turn into false confidence if it were repeated
+    ///   at every sample: the offset is only bounded;
     /// - escape: such a propeller learns `c` after all (linear model, its thrust negative at
     ///   `x`, so the filter can bring it back) when the moving average of the unexplained force
     ///   along its direction exceeds `escape_sigma` of its standard deviation, in either
-    ///   direction: its force persistently disagrees with the prediction;
+    ///   direction: its force persistently disagrees with the prediction ([`Kink::escape`]);
     /// - the gain learns only while `u > kink_margin`: near the kink a propeller that crosses
     ///   `f + df = 0` looks to a linear fit like a reduced gain.
     fn model_at(
@@ -821,178 +827,179 @@ impl Identifier {
         let x = Gains::from_array(&(*x).into());
         let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
         let mut jacobian = lin.jacobian;
-        // The drag's slope in the wind averaged over the wind's uncertainty (see
-        // `model::drag_wind_slope`): no saddle at zero airspeed.
-        let spread = [
-            p[(WIND, WIND)] + p[(WIND + 1, WIND + 1)],
-            p[(WIND + 2, WIND + 2)],
-        ];
-        let jw = model::drag_wind_slope(&s.nominal, m.state.eta[3], &m.state.nu, &x.wind, spread);
-        for j in 0..4 {
-            jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
-        }
-        let mut prediction = lin.h;
-        let mut linear = [0.0; 4];
-        let mut mean = [0.0; 4];
-        let mut slope = [0.0; 4];
-        let mut variance = [0.0; 4];
-        for i in 0..N_PROPELLERS {
-            let f = lin.f[i];
-            let (cc, cg, gg) = (p[(C + i, C + i)], p[(C + i, G + i)], p[(G + i, G + i)]);
-            linear[i] = x.g[i] * f + x.c[i];
-            let spread = (cc + 2.0 * f * cg + f * f * gg).max(0.0).sqrt();
-            let (phi, m_i, var) = rectified(linear[i], spread);
-            mean[i] = m_i;
-            if phi >= s.min_on_probability && phi > 0.0 {
-                slope[i] = phi;
-                variance[i] = (var - phi * phi * spread * spread).max(0.0);
-            } else {
-                variance[i] = var;
-            }
-            for (pj, bj) in prediction.iter_mut().zip(lin.b[i].iter()) {
-                *pj += (mean[i] - lin.thrust[i]) * bj;
-            }
-        }
-        let mut innovation: [f64; 4] = std::array::from_fn(|j| lin.z[j] - prediction[j]);
-        let beta = (s.ts / s.change_window).min(1.0);
-        let mut escape_average = [0.0; 4];
-        for i in 0..N_PROPELLERS {
-            if slope[i] > 0.0 {
-                continue;
-            }
-            let b = &lin.b[i];
-            let brb: f64 = (0..4).map(|j| b[j] * b[j] / r[j]).sum();
-            if brb <= 0.0 {
-                continue;
-            }
-            // The thrust that would explain the innovation along b_i alone (least squares),
-            // averaged over the detector's memory; its standard deviation under noise alone is
-            // sqrt(beta / (2 - beta) / b'R^-1 b).
-            let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
-            let last = self.memory.escape_average[i];
-            let avg = last + beta * (along - last);
-            escape_average[i] = avg;
-            if avg.abs() > s.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
-                for j in 0..4 {
-                    innovation[j] -= (linear[i] - mean[i]) * b[j];
-                }
-                slope[i] = 1.0;
-                variance[i] = 0.0;
-            }
-        }
-        let mut kink = SMatrix::<f64, 4, 4>::zeros();
-        for i in 0..N_PROPELLERS {
-            let b = &lin.b[i];
-            let gain_learns = linear[i] > s.kink_margin;
-            for j in 0..4 {
-                jacobian[j][C + i] = slope[i] * b[j];
-                jacobian[j][G + i] = if gain_learns {
-                    slope[i] * lin.f[i] * b[j]
-                } else {
-                    0.0
-                };
-                for k in 0..4 {
-                    kink[(j, k)] += variance[i] * b[j] * b[k];
-                }
-            }
-        }
+        average_wind_slope(&mut jacobian, &s.nominal, m, &x.wind, p);
+        let mut kink = Kink::at(&lin, &x, p, s.min_on_probability);
+        let mut innovation = kink.innovation(&lin);
+        let escape_average = kink.escape(&lin, &mut innovation, &self.memory.escape_average, s, r);
         SampleModel {
-            jacobian: SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k]),
+            jacobian: kink.propeller_columns(&lin, jacobian, s.kink_margin),
             innovation,
             thrust_command: lin.f,
-            kink,
+            kink: kink.noise(&lin),
             escape_average,
         }
     }
 
-    /// The extended Kalman filter step: drift, cap, one-sided kink, update, bounds, change
-    /// detection.
+    /// The extended Kalman filter step: drift, cap, iterated update with the kink, bounds,
+    /// change detection.
     fn filter(&mut self, m: &Measurement, command: &Command) {
+        let prior = self.settings.prior_std();
+        let prediction = self.predict(m, command, &prior);
+        let Some(posterior) = self.iterated_update(&prediction, &prior) else {
+            return;
+        };
+        self.last_nis = posterior.whitened.norm_squared();
+        let mut p = posterior.p;
+        let change_average = self.detect_change(&posterior.whitened, &mut p, &prior);
+        self.commit(
+            &posterior.x,
+            &p,
+            posterior.f,
+            change_average,
+            posterior.escape_average,
+        );
+    }
+
+    /// The prediction of one period: the parameters are random walks, so the mean stays and
+    /// the covariance grows by the drift, capped at the prior; with what every pass of the
+    /// update shares (the noise, the bounds, the drag's curvature at the predicted wind).
+    fn predict<'a>(
+        &self,
+        m: &'a Measurement,
+        command: &'a Command,
+        prior: &[f64; N_THETA],
+    ) -> Prediction<'a> {
         let s = &self.settings;
-        let prior = s.prior_std();
         let q = s.drift_variance();
-        let r = s.noise_variance();
         let mut p = self.p();
         for k in 0..N_THETA {
             p[(k, k)] += q[k];
         }
-        cap_covariance(&mut p, &prior);
+        cap_covariance(&mut p, prior);
+        Prediction {
+            m,
+            command,
+            x: Vec11::from(self.memory.gains.to_array()),
+            curvature: drag_curvature(s, m, &self.memory.gains.wind, &p),
+            p,
+            r: s.noise_variance(),
+            bounds: s.bounds(),
+        }
+    }
 
-        // Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
-        // the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)).
-        let bounds = s.bounds();
-        let x_pred = Vec11::from(self.memory.gains.to_array());
-        let mut x_i = x_pred;
-        let mut first: Option<(nalgebra::Vector4<f64>, SMatrix<f64, 4, 4>)> = None;
-        let mut accepted: Option<(Vec11, Cov, [f64; 4])> = None;
-        let curvature = drag_curvature(s, m, &Gains::from_array(&x_pred.into()).wind, &p);
-        let mut escape_average = [0.0; 4];
-        for _ in 0..s.iterations.max(1) {
-            let SampleModel {
-                jacobian: h,
-                innovation: prediction,
-                thrust_command: f,
-                kink,
-                escape_average: escape,
-            } = self.model_at(m, command, &x_i, &p, &r);
-            let nu = nalgebra::Vector4::from(prediction) + h * (x_i - x_pred);
-            let pht = p * h.transpose();
-            let mut sm = h * pht + curvature + kink;
-            for j in 0..4 {
-                sm[(j, j)] += r[j];
-            }
-            let Some(chol) = sm.cholesky() else {
+    /// Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
+    /// the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)),
+    /// at most `iterations` passes, stopping when a pass moves no coordinate by more than
+    /// [`ITERATION_TOL`] of its prior standard deviation. The posterior is that of the last
+    /// finite pass; the whitened innovation and the escape averages are the first pass's (at
+    /// the prediction). `None` when no pass gave a finite posterior.
+    fn iterated_update(
+        &self,
+        prediction: &Prediction,
+        prior: &[f64; N_THETA],
+    ) -> Option<Posterior> {
+        let mut first = None;
+        let mut accepted = None;
+        let mut x_i = prediction.x;
+        for _ in 0..self.settings.iterations.max(1) {
+            let Some(pass) = self.pass(prediction, &x_i) else {
                 break;
             };
-            if first.is_none() {
-                escape_average = escape;
-                // The innovation at the prediction, whitened, for the change detector.
-                let w = chol.l().solve_lower_triangular(&nu).unwrap_or_default();
-                first = Some((w, sm));
-            }
-            // K = P H' S^-1, from S K' = H P.
-            let gain = chol.solve(&pht.transpose()).transpose();
-            let mut x_next = x_pred + gain * nu;
-            let mut p_new = p - gain * pht.transpose();
-            p_new = (p_new + p_new.transpose()) * 0.5;
-            clamp_to_bounds(&mut x_next, &bounds);
-            for k in 0..N_THETA {
-                p_new[(k, k)] = p_new[(k, k)].max(0.0);
-            }
-            if !x_next.iter().all(|v| v.is_finite()) || !p_new.iter().all(|v| v.is_finite()) {
+            first.get_or_insert_with(|| (pass.whitened(), pass.escape_average));
+            if !pass.x.iter().all(|v| v.is_finite()) || !pass.p.iter().all(|v| v.is_finite()) {
                 break;
             }
             let step = (0..N_THETA)
-                .map(|k| ((x_next[k] - x_i[k]) / prior[k]).abs())
+                .map(|k| ((pass.x[k] - x_i[k]) / prior[k]).abs())
                 .fold(0.0, f64::max);
-            accepted = Some((x_next, p_new, f));
-            x_i = x_next;
+            x_i = pass.x;
+            accepted = Some((pass.x, pass.p, pass.f));
             if step < ITERATION_TOL {
                 break;
             }
         }
-        let (Some((x_new, mut p_new, f)), Some((w, _))) = (accepted, first) else {
-            return;
-        };
+        let ((whitened, escape_average), (x, p, f)) = (first?, accepted?);
+        Some(Posterior {
+            x,
+            p,
+            f,
+            whitened,
+            escape_average,
+        })
+    }
 
-        self.last_nis = w.norm_squared();
-        // Change detector: moving average of the whitened innovation L^-1 nu (S = L L').
-        let beta = (s.ts / s.change_window).min(1.0);
+    /// One pass of the update with the model linearised at the iterate `x_i`: the Kalman gain
+    /// `K = P H' S^-1` applied to the prediction, the mean clamped to its bounds, the
+    /// covariance symmetrised with its diagonal kept non-negative. `None` when `S` is not
+    /// positive definite.
+    fn pass(&self, prediction: &Prediction, x_i: &Vec11) -> Option<Pass> {
+        let Prediction {
+            m,
+            command,
+            x: x_pred,
+            p,
+            r,
+            ..
+        } = prediction;
+        let SampleModel {
+            jacobian: h,
+            innovation,
+            thrust_command: f,
+            kink,
+            escape_average,
+        } = self.model_at(m, command, x_i, p, r);
+        let nu = nalgebra::Vector4::from(innovation) + h * (x_i - x_pred);
+        let pht = p * h.transpose();
+        let mut sm = h * pht + prediction.curvature + kink;
+        for j in 0..4 {
+            sm[(j, j)] += r[j];
+        }
+        let chol = sm.cholesky()?;
+        // K = P H' S^-1, from S K' = H P.
+        let gain = chol.solve(&pht.transpose()).transpose();
+        let mut x = x_pred + gain * nu;
+        let mut p_new = p - gain * pht.transpose();
+        p_new = (p_new + p_new.transpose()) * 0.5;
+        clamp_to_bounds(&mut x, &prediction.bounds);
+        for k in 0..N_THETA {
+            p_new[(k, k)] = p_new[(k, k)].max(0.0);
+        }
+        Some(Pass {
+            nu,
+            chol,
+            escape_average,
+            x,
+            p: p_new,
+            f,
+        })
+    }
+
+    /// The change detector: the moving average of the whitened innovation `L^-1 nu`
+    /// (`S = L L'`) over `change_window`, tested as chi-square with 4 degrees of freedom
+    /// against `change_threshold`. When it fires, each propeller variance of `p` is raised to
+    /// at least its boost (adding a non-negative diagonal keeps P positive semi-definite, and
+    /// a false alarm while the estimate is still uncertain then changes nothing) and capped at
+    /// the prior, and the average starts again. Returns the new average.
+    fn detect_change(
+        &mut self,
+        whitened: &nalgebra::Vector4<f64>,
+        p: &mut Cov,
+        prior: &[f64; N_THETA],
+    ) -> [f64; 4] {
+        let s = &self.settings;
+        let beta = s.detector_weight();
         let mut avg = self.memory.change_average;
         for j in 0..4 {
-            avg[j] += beta * (w[j] - avg[j]);
+            avg[j] += beta * (whitened[j] - avg[j]);
         }
         let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
         if chi2.is_finite() && chi2 > s.change_threshold {
-            // Raise each propeller variance to at least the boost (adding a non-negative
-            // diagonal keeps P positive semi-definite): a false alarm while the estimate is
-            // still uncertain then changes nothing.
             for i in 0..N_PROPELLERS {
                 for (k, boost) in [(C + i, s.boost_df), (G + i, s.boost_e)] {
-                    p_new[(k, k)] += (boost * boost - p_new[(k, k)]).max(0.0);
+                    p[(k, k)] += (boost * boost - p[(k, k)]).max(0.0);
                 }
             }
-            cap_covariance(&mut p_new, &prior);
+            cap_covariance(p, prior);
             avg = [0.0; 4];
             self.memory.changes += 1;
             self.last_change = true;
@@ -1000,12 +1007,24 @@ impl Identifier {
         if !avg.iter().all(|a| a.is_finite()) {
             avg = [0.0; 4];
         }
+        avg
+    }
 
-        let post = Gains::from_array(&x_new.into());
+    /// Keeps the posterior `x`, `p` and the detectors' averages, with the clipped thrust
+    /// commands `f` of the sample, and predicts the actual thrusts of `f` at the posterior.
+    fn commit(
+        &mut self,
+        x: &Vec11,
+        p: &Cov,
+        f: [f64; 4],
+        change_average: [f64; 4],
+        escape_average: [f64; 4],
+    ) {
+        let post = Gains::from_array(&(*x).into());
         self.memory.gains = post;
-        self.memory.covariance = std::array::from_fn(|r| std::array::from_fn(|c| p_new[(r, c)]));
+        self.memory.covariance = std::array::from_fn(|r| std::array::from_fn(|c| p[(r, c)]));
         self.memory.last_f = f;
-        self.memory.change_average = avg;
+        self.memory.change_average = change_average;
         self.memory.escape_average = escape_average;
         self.last_thrust = std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
@@ -1014,6 +1033,210 @@ impl Identifier {
                 0.0
             }
         });
+    }
+}
+
+/// What every pass of one sample's update shares.
+struct Prediction<'a> {
+    /// The sample's measurement.
+    m: &'a Measurement,
+    /// The command held during the last period.
+    command: &'a Command,
+    /// The predicted mean (the last posterior).
+    x: Vec11,
+    /// The predicted covariance.
+    p: Cov,
+    /// The measurement noise variances `R`.
+    r: [f64; 4],
+    /// The bounds of the filter's coordinates.
+    bounds: [(f64, f64); N_THETA],
+    /// The drag's curvature term of the innovation covariance ([`drag_curvature`]).
+    curvature: SMatrix<f64, 4, 4>,
+}
+
+/// One pass of the iterated update.
+struct Pass {
+    /// The innovation at the prediction, linearised at the pass's iterate.
+    nu: nalgebra::Vector4<f64>,
+    /// The Cholesky factor of its covariance, `S = L L'`.
+    chol: nalgebra::Cholesky<f64, nalgebra::U4>,
+    /// The escape test's averages of the pass's model.
+    escape_average: [f64; 4],
+    /// The posterior mean, clamped to the bounds.
+    x: Vec11,
+    /// The posterior covariance.
+    p: Cov,
+    /// The clipped thrust commands, N.
+    f: [f64; 4],
+}
+
+impl Pass {
+    /// The whitened innovation `L^-1 nu`, for the change detector and the NIS.
+    fn whitened(&self) -> nalgebra::Vector4<f64> {
+        self.chol
+            .l()
+            .solve_lower_triangular(&self.nu)
+            .unwrap_or_default()
+    }
+}
+
+/// The outcome of a sample's update.
+struct Posterior {
+    /// The posterior mean.
+    x: Vec11,
+    /// The posterior covariance, before the change detector.
+    p: Cov,
+    /// The clipped thrust commands, N.
+    f: [f64; 4],
+    /// The first pass's whitened innovation.
+    whitened: nalgebra::Vector4<f64>,
+    /// The first pass's escape averages.
+    escape_average: [f64; 4],
+}
+
+/// Replaces the wind columns of `jacobian` by the drag's slope averaged over the wind's
+/// uncertainty in `p` (see `model::drag_wind_slope`): no saddle at zero airspeed.
+fn average_wind_slope(
+    jacobian: &mut [[f64; N_THETA]; 4],
+    nominal: &Params,
+    m: &Measurement,
+    wind: &[f64; 3],
+    p: &Cov,
+) {
+    let spread = [
+        p[(WIND, WIND)] + p[(WIND + 1, WIND + 1)],
+        p[(WIND + 2, WIND + 2)],
+    ];
+    let jw = model::drag_wind_slope(nominal, m.state.eta[3], &m.state.nu, wind, spread);
+    for j in 0..4 {
+        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+    }
+}
+
+/// The kink `max(u, 0)` of each propeller's thrust at an iterate, `u = g f + c`, statistically
+/// linearised ([`Identifier`]'s `model_at`).
+struct Kink {
+    /// The linear thrust `u` at the iterate, N.
+    linear: [f64; 4],
+    /// The rectified mean `E[max(u, 0)]` under the covariance: the predicted thrust, N.
+    mean: [f64; 4],
+    /// The slope of the predicted thrust in `u` for a propeller that learns (`Phi`, or 1 after
+    /// an escape), else 0.
+    slope: [f64; 4],
+    /// The thrust variance the slope does not explain, N^2: noise along `b_i`.
+    variance: [f64; 4],
+}
+
+impl Kink {
+    /// The kink of each propeller at the iterate `x` with the covariance `p`.
+    fn at(lin: &Linearisation, x: &Gains, p: &Cov, min_on_probability: f64) -> Self {
+        let mut kink = Kink {
+            linear: [0.0; 4],
+            mean: [0.0; 4],
+            slope: [0.0; 4],
+            variance: [0.0; 4],
+        };
+        for i in 0..N_PROPELLERS {
+            let f = lin.f[i];
+            let (cc, cg, gg) = (p[(C + i, C + i)], p[(C + i, G + i)], p[(G + i, G + i)]);
+            kink.linear[i] = x.g[i] * f + x.c[i];
+            let spread = (cc + 2.0 * f * cg + f * f * gg).max(0.0).sqrt();
+            let (phi, mean, var) = rectified(kink.linear[i], spread);
+            kink.mean[i] = mean;
+            if phi >= min_on_probability && phi > 0.0 {
+                kink.slope[i] = phi;
+                kink.variance[i] = (var - phi * phi * spread * spread).max(0.0);
+            } else {
+                kink.variance[i] = var;
+            }
+        }
+        kink
+    }
+
+    /// The innovation `z - h(x)` with each propeller's thrust predicted by its mean.
+    fn innovation(&self, lin: &Linearisation) -> [f64; 4] {
+        let mut prediction = lin.h;
+        for i in 0..N_PROPELLERS {
+            for (pj, bj) in prediction.iter_mut().zip(lin.b[i].iter()) {
+                *pj += (self.mean[i] - lin.thrust[i]) * bj;
+            }
+        }
+        std::array::from_fn(|j| lin.z[j] - prediction[j])
+    }
+
+    /// The escape test of the propellers that do not learn: the thrust that would explain the
+    /// innovation along `b_i` alone (least squares), averaged over the change detector's
+    /// memory from `last`. Its standard deviation under noise alone is
+    /// `sqrt(beta / (2 - beta) / b'R^-1 b)`; beyond `escape_sigma` of it the propeller learns
+    /// with the linear model (its innovation taken at `u`, slope 1, no kink noise). Returns
+    /// the new averages (0 for the propellers that learn anyway).
+    fn escape(
+        &mut self,
+        lin: &Linearisation,
+        innovation: &mut [f64; 4],
+        last: &[f64; 4],
+        settings: &IdentificationSettings,
+        r: &[f64; 4],
+    ) -> [f64; 4] {
+        let beta = settings.detector_weight();
+        let mut average = [0.0; 4];
+        for i in 0..N_PROPELLERS {
+            if self.slope[i] > 0.0 {
+                continue;
+            }
+            let b = &lin.b[i];
+            let brb: f64 = (0..4).map(|j| b[j] * b[j] / r[j]).sum();
+            if brb <= 0.0 {
+                continue;
+            }
+            let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
+            average[i] = last[i] + beta * (along - last[i]);
+            if average[i].abs() > settings.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
+                for j in 0..4 {
+                    innovation[j] -= (self.linear[i] - self.mean[i]) * b[j];
+                }
+                self.slope[i] = 1.0;
+                self.variance[i] = 0.0;
+            }
+        }
+        average
+    }
+
+    /// `jacobian` with its propeller columns: `d h / d c_i = slope_i b_i` and, while the gain
+    /// learns (`u > kink_margin`), `d h / d g_i = slope_i f_i b_i` (else 0).
+    fn propeller_columns(
+        &self,
+        lin: &Linearisation,
+        mut jacobian: [[f64; N_THETA]; 4],
+        kink_margin: f64,
+    ) -> SMatrix<f64, 4, N_THETA> {
+        for i in 0..N_PROPELLERS {
+            let b = &lin.b[i];
+            let gain_learns = self.linear[i] > kink_margin;
+            for j in 0..4 {
+                jacobian[j][C + i] = self.slope[i] * b[j];
+                jacobian[j][G + i] = if gain_learns {
+                    self.slope[i] * lin.f[i] * b[j]
+                } else {
+                    0.0
+                };
+            }
+        }
+        SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k])
+    }
+
+    /// The kink's extra noise along the thrust directions, `sum_i variance_i b_i b_i'`.
+    fn noise(&self, lin: &Linearisation) -> SMatrix<f64, 4, 4> {
+        let mut noise = SMatrix::<f64, 4, 4>::zeros();
+        for i in 0..N_PROPELLERS {
+            let b = &lin.b[i];
+            for j in 0..4 {
+                for k in 0..4 {
+                    noise[(j, k)] += self.variance[i] * b[j] * b[k];
+                }
+            }
+        }
+        noise
     }
 }
 
