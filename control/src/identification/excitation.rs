@@ -116,6 +116,10 @@ pub fn perturbation(plan: &ExcitationPlan, settings: &ExcitationSettings, t: f64
 /// (H_i, V_i)` (actual forces, N), with the identifier's estimate and covariance
 /// ([`super::Identifier::theta`], [`super::Identifier::theta_covariance`]); propellers with
 /// `movable[i] == false` (a stuck servo, one the allocator must not touch) are left alone.
+///
+/// Steps: the propellers to excite (movable, above `min_thrust`, not dead); the null-space
+/// directions that leave the others alone; the most informative of them (the top eigenvector
+/// of `G`); its shape scaled to a largest propeller change of 1; the amplitude.
 pub fn plan(
     settings: &IdentificationSettings,
     excitation: &ExcitationSettings,
@@ -124,76 +128,114 @@ pub fn plan(
     y: &[[f64; 2]; 4],
     movable: &[bool; 4],
 ) -> ExcitationPlan {
-    let t = settings.nominal.allocation_matrix();
-    let r = settings.noise_variance();
-    let prior = settings.prior_std();
-    let f_max = settings.nominal.f_max;
     let thrust: [f64; 4] = std::array::from_fn(|i| y[i][0].hypot(y[i][1]));
-    let excited: [bool; 4] = std::array::from_fn(|i| {
-        movable[i] && thrust[i] > excitation.min_thrust.max(f64::MIN_POSITIVE) && theta.e[i] < 1.0
-    });
-    if excitation.budget <= 0.0 || !excited.iter().any(|&x| x) {
+    let forces = Forces {
+        y,
+        thrust,
+        excited: std::array::from_fn(|i| {
+            movable[i]
+                && thrust[i] > excitation.min_thrust.max(f64::MIN_POSITIVE)
+                && theta.e[i] < 1.0
+        }),
+    };
+    if excitation.budget <= 0.0 || !forces.excited.iter().any(|&x| x) {
         return ExcitationPlan::default();
     }
+    let basis = free_basis(&forces.excited);
+    let Some((mut shape, score)) = most_informative(settings, theta, covariance, &forces, &basis)
+    else {
+        return ExcitationPlan::default();
+    };
+    let largest = (0..N_PROPELLERS)
+        .map(|i| shape[i].hypot(shape[N_PROPELLERS + i]))
+        .fold(0.0, f64::max);
+    if largest <= 0.0 || !largest.is_finite() {
+        return ExcitationPlan::default();
+    }
+    for x in shape.iter_mut() {
+        *x /= largest;
+    }
+    let amplitude = amplitude(
+        excitation.budget,
+        settings.nominal.f_max,
+        theta,
+        &forces,
+        &shape,
+    );
+    ExcitationPlan {
+        shape,
+        amplitude: amplitude.max(0.0),
+        score: score / (largest * largest),
+    }
+}
 
-    // Null-space directions that leave the frozen propellers alone: the null space of the
-    // frozen rows of N (an SVD of at most 8 x 4).
+/// The propellers as the plan sees them.
+struct Forces<'a> {
+    /// The actual forces `(H_i, V_i)` asked of them now, N.
+    y: &'a [[f64; 2]; 4],
+    /// Their magnitudes, the actual thrusts, N.
+    thrust: [f64; 4],
+    /// Which propellers the plan moves.
+    excited: [bool; 4],
+}
+
+impl Forces<'_> {
+    /// The angle of propeller `i`'s force, `atan2(H_i, -V_i)` (eq 3: `H = a sin mu`,
+    /// `V = -a cos mu`).
+    fn angle(&self, i: usize) -> f64 {
+        self.y[i][0].atan2(-self.y[i][1])
+    }
+
+    /// The part of a perturbation `dy` of propeller `i` along its force: its thrust change.
+    fn along(&self, i: usize, dy: &[f64; 8]) -> f64 {
+        let (s, c) = self.angle(i).sin_cos();
+        s * dy[i] - c * dy[N_PROPELLERS + i]
+    }
+}
+
+/// The null-space directions that leave the propellers that are not excited alone, as
+/// perturbations `[H_1..H_4, V_1..V_4]`: the null space of the frozen rows `C` of
+/// [`NULL_SPACE`] (at most 8 x 4), from the eigenvectors of `C'C` with a zero eigenvalue. All
+/// of [`NULL_SPACE`] when every propeller is excited.
+fn free_basis(excited: &[bool; 4]) -> Vec<[f64; 8]> {
     let frozen_rows: Vec<usize> = (0..N_PROPELLERS)
         .filter(|&i| !excited[i])
         .flat_map(|i| [i, N_PROPELLERS + i])
         .collect();
-    let basis: Vec<[f64; 8]> = if frozen_rows.is_empty() {
-        NULL_SPACE.to_vec()
-    } else {
-        let c = DMatrix::from_fn(frozen_rows.len(), 4, |r, k| NULL_SPACE[k][frozen_rows[r]]);
-        let ctc = c.transpose() * &c;
-        let eig = SymmetricEigen::new(ctc);
-        (0..4)
-            .filter(|&k| eig.eigenvalues[k].abs() < 1e-12)
-            .map(|k| {
-                let v = eig.eigenvectors.column(k);
-                std::array::from_fn(|row| (0..4).map(|b| NULL_SPACE[b][row] * v[b]).sum())
-            })
-            .collect()
-    };
-    if basis.is_empty() {
-        return ExcitationPlan::default();
+    if frozen_rows.is_empty() {
+        return NULL_SPACE.to_vec();
     }
+    let c = DMatrix::from_fn(frozen_rows.len(), 4, |r, k| NULL_SPACE[k][frozen_rows[r]]);
+    let eig = SymmetricEigen::new(c.transpose() * &c);
+    (0..4)
+        .filter(|&k| eig.eigenvalues[k].abs() < 1e-12)
+        .map(|k| {
+            let v = eig.eigenvectors.column(k);
+            std::array::from_fn(|row| (0..4).map(|b| NULL_SPACE[b][row] * v[b]).sum())
+        })
+        .collect()
+}
 
-    // A_k = R^-1/2 dJ_k P D^-1 for each basis direction, then G_kl = <A_k, A_l>.
+/// The combination of `basis` that teaches the identifier most, with its score: the top
+/// eigenvector `v` of `G_kl = <A_k, A_l>`, `A_k = R^-1/2 dJ_k P D^-1` (`P` the covariance,
+/// `D` the priors), and `v' G v`. `None` when there is no direction or it would teach nothing.
+fn most_informative(
+    settings: &IdentificationSettings,
+    theta: &Theta,
+    covariance: &[[f64; N_THETA]; N_THETA],
+    forces: &Forces,
+    basis: &[[f64; 8]],
+) -> Option<([f64; 8], f64)> {
+    if basis.is_empty() {
+        return None;
+    }
+    let t = settings.nominal.allocation_matrix();
+    let r = settings.noise_variance();
+    let prior = settings.prior_std();
     let p = SMatrix::<f64, N_THETA, N_THETA>::from_fn(|a, b| covariance[a][b] / prior[b]);
     let a_mats: Vec<SMatrix<f64, 4, N_THETA>> = basis
         .iter()
-        .map(|dy| {
-            let mut dj = SMatrix::<f64, 4, N_THETA>::zeros();
-            for i in 0..N_PROPELLERS {
-                if !excited[i] {
-                    continue;
-                }
-                let a = thrust[i];
-                let mu = y[i][0].atan2(-y[i][1]);
-                let (s, c) = mu.sin_cos();
-                let (dh, dv) = (dy[i], dy[N_PROPELLERS + i]);
-                // Along the force (thrust change) and across it (angle change).
-                let da = s * dh - c * dv;
-                let dmu = (c * dh + s * dv) / a;
-                let g = 1.0 - theta.e[i];
-                let b = thrust_direction(&t, i, mu);
-                let db: [f64; 4] =
-                    std::array::from_fn(|row| t[row][i] * c + t[row][N_PROPELLERS + i] * s);
-                for j in 0..4 {
-                    dj[(j, DF + i)] = g * db[j] * dmu;
-                    dj[(j, E + i)] = -(da / g) * b[j] - (a / g) * db[j] * dmu;
-                }
-            }
-            for j in 0..4 {
-                let w = 1.0 / r[j].sqrt();
-                for k in 0..N_THETA {
-                    dj[(j, k)] *= w;
-                }
-            }
-            dj * p
-        })
+        .map(|dy| jacobian_change(&t, &r, theta, forces, dy) * p)
         .collect();
     let n = basis.len();
     let g = DMatrix::from_fn(n, n, |k, l| a_mats[k].dot(&a_mats[l]));
@@ -204,49 +246,77 @@ pub fn plan(
             .enumerate()
             .fold(
                 (0, f64::NEG_INFINITY),
-                |acc, (k, &v)| {
-                    if v > acc.1 {
-                        (k, v)
-                    } else {
-                        acc
-                    }
-                },
+                |acc, (k, &v)| if v > acc.1 { (k, v) } else { acc },
             );
     if !(score.is_finite() && score > 0.0) {
-        return ExcitationPlan::default();
+        return None;
     }
     let v = eig.eigenvectors.column(best);
-    let mut shape: [f64; 8] = std::array::from_fn(|row| (0..n).map(|k| basis[k][row] * v[k]).sum());
-    let largest = (0..N_PROPELLERS)
-        .map(|i| shape[i].hypot(shape[N_PROPELLERS + i]))
-        .fold(0.0, f64::max);
-    if largest <= 0.0 || !largest.is_finite() {
-        return ExcitationPlan::default();
-    }
-    for x in shape.iter_mut() {
-        *x /= largest;
-    }
-    // Amplitude: the budget, half of each excited propeller's thrust, its headroom to f_max.
-    let mut amplitude = excitation.budget;
+    let shape = std::array::from_fn(|row| (0..n).map(|k| basis[k][row] * v[k]).sum());
+    Some((shape, score))
+}
+
+/// `R^-1/2 dJ` for the perturbation `dy`: the change of the model's Jacobian when the excited
+/// propellers' forces move by `dy`, along each force (thrust change `da`) and across it (angle
+/// change `dmu = d_across / a`). Offsets see the angle change, `g db_i/dmu dmu`; losses the
+/// thrust and the angle change, `-(da / g) b_i - (a / g) db_i/dmu dmu`; the wind columns do
+/// not change.
+fn jacobian_change(
+    t: &[[f64; 8]; 4],
+    r: &[f64; 4],
+    theta: &Theta,
+    forces: &Forces,
+    dy: &[f64; 8],
+) -> SMatrix<f64, 4, N_THETA> {
+    let mut dj = SMatrix::<f64, 4, N_THETA>::zeros();
     for i in 0..N_PROPELLERS {
-        if !excited[i] {
+        if !forces.excited[i] {
             continue;
         }
-        let mu = y[i][0].atan2(-y[i][1]);
+        let a = forces.thrust[i];
+        let mu = forces.angle(i);
         let (s, c) = mu.sin_cos();
-        let da = (s * shape[i] - c * shape[N_PROPELLERS + i]).abs();
-        if da > 0.0 {
-            let g = 1.0 - theta.e[i];
-            let command = thrust[i] / g - theta.df[i];
-            let headroom = (g * (f_max - command)).max(0.0);
-            amplitude = amplitude.min(0.5 * thrust[i] / da).min(headroom / da);
+        let (dh, dv) = (dy[i], dy[N_PROPELLERS + i]);
+        // Along the force (thrust change) and across it (angle change).
+        let da = s * dh - c * dv;
+        let dmu = (c * dh + s * dv) / a;
+        let g = 1.0 - theta.e[i];
+        let b = thrust_direction(t, i, mu);
+        let db: [f64; 4] = std::array::from_fn(|row| t[row][i] * c + t[row][N_PROPELLERS + i] * s);
+        for j in 0..4 {
+            dj[(j, DF + i)] = g * db[j] * dmu;
+            dj[(j, E + i)] = -(da / g) * b[j] - (a / g) * db[j] * dmu;
         }
     }
-    ExcitationPlan {
-        shape,
-        amplitude: amplitude.max(0.0),
-        score: score / (largest * largest),
+    for j in 0..4 {
+        let w = 1.0 / r[j].sqrt();
+        for k in 0..N_THETA {
+            dj[(j, k)] *= w;
+        }
     }
+    dj
+}
+
+/// The largest amplitude of `shape` within the budget, within half of each excited
+/// propeller's thrust (so none crosses zero) and within its headroom to `f_max` (the command
+/// behind the thrust, `a / g - df`, may rise to `f_max`).
+fn amplitude(budget: f64, f_max: f64, theta: &Theta, forces: &Forces, shape: &[f64; 8]) -> f64 {
+    let mut amplitude = budget;
+    for i in 0..N_PROPELLERS {
+        if !forces.excited[i] {
+            continue;
+        }
+        let da = forces.along(i, shape).abs();
+        if da > 0.0 {
+            let g = 1.0 - theta.e[i];
+            let command = forces.thrust[i] / g - theta.df[i];
+            let headroom = (g * (f_max - command)).max(0.0);
+            amplitude = amplitude
+                .min(0.5 * forces.thrust[i] / da)
+                .min(headroom / da);
+        }
+    }
+    amplitude
 }
 
 /// What the excitation adds to the allocation at one instant.
