@@ -220,7 +220,8 @@ pub fn actual_thrust(f: f64, df: f64, e: f64) -> f64 {
 /// measured now, the command held during the last period, the measured angles.
 ///
 /// On the flat side of the kink (`f_i + df_i <= 0`) a propeller produces nothing whatever its
-/// offset or loss, so both its columns are zero: its offset is only bounded there.
+/// offset or loss, so both its columns are zero: its offset is only bounded there. On the
+/// sloped side `d a_i / d df_i = 1 - e_i` and `d a_i / d e_i = -(f_i + df_i)`.
 pub fn linearise(
     nominal: &Params,
     state: &State,
@@ -229,10 +230,41 @@ pub fn linearise(
     mu: &[f64; 4],
     theta: &Theta,
 ) -> Linearisation {
+    linearise_with(nominal, state, nu_dot, command, mu, &theta.wind, |i, f| {
+        let x = f + theta.df[i];
+        PropellerSlope {
+            thrust: actual_thrust(f, theta.df[i], theta.e[i]),
+            slope: (x > 0.0).then_some([1.0 - theta.e[i], -x]),
+        }
+    })
+}
+
+/// One propeller's actual thrust at the parameters and, on the sloped side of its kink, its
+/// derivatives in the propeller's two parameters (slots `DF + i` and `E + i`).
+struct PropellerSlope {
+    /// The actual thrust `a_i`, N.
+    thrust: f64,
+    /// `d a_i / d` (first, second parameter), `None` on the flat side of the kink.
+    slope: Option<[f64; 2]>,
+}
+
+/// The linearisation of one sample (as for [`linearise`]) at the wind `wind` with each
+/// propeller's thrust law `propeller(i, f_i)` (`f_i` the clipped command): the drag and its
+/// Jacobian in the wind, and each propeller's force `a_i b_i` with the columns
+/// `(d a_i / d p) b_i` of its two parameters `p`.
+fn linearise_with(
+    nominal: &Params,
+    state: &State,
+    nu_dot: &[f64; 4],
+    command: &Command,
+    mu: &[f64; 4],
+    wind: &[f64; 3],
+    propeller: impl Fn(usize, f64) -> PropellerSlope,
+) -> Linearisation {
     let t = nominal.allocation_matrix();
     let z = measured_force(nominal, state, nu_dot);
-    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &theta.wind);
-    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &theta.wind);
+    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, wind);
+    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, wind);
     let mut jacobian = [[0.0; N_THETA]; 4];
     for j in 0..4 {
         jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
@@ -244,15 +276,14 @@ pub fn linearise(
     for i in 0..N_PROPELLERS {
         b[i] = thrust_direction(&t, i, mu[i]);
         f[i] = clip_thrust(command.f[i], nominal.f_max);
-        let x = f[i] + theta.df[i];
-        let g = 1.0 - theta.e[i];
-        active[i] = x > 0.0;
-        thrust[i] = g * x.max(0.0);
+        let slope = propeller(i, f[i]);
+        active[i] = slope.slope.is_some();
+        thrust[i] = slope.thrust;
         for j in 0..4 {
             h[j] += thrust[i] * b[i][j];
-            if active[i] {
-                jacobian[j][DF + i] = g * b[i][j];
-                jacobian[j][E + i] = -x * b[i][j];
+            if let Some([first, second]) = slope.slope {
+                jacobian[j][DF + i] = first * b[i][j];
+                jacobian[j][E + i] = second * b[i][j];
             }
         }
     }
@@ -356,41 +387,14 @@ pub fn linearise_gains(
     mu: &[f64; 4],
     x: &Gains,
 ) -> Linearisation {
-    let t = nominal.allocation_matrix();
-    let z = measured_force(nominal, state, nu_dot);
-    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &x.wind);
-    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &x.wind);
-    let mut jacobian = [[0.0; N_THETA]; 4];
-    for j in 0..4 {
-        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
-    }
-    let mut b = [[0.0; 4]; 4];
-    let mut f = [0.0; 4];
-    let mut active = [false; 4];
-    let mut thrust = [0.0; 4];
-    for i in 0..N_PROPELLERS {
-        b[i] = thrust_direction(&t, i, mu[i]);
-        f[i] = clip_thrust(command.f[i], nominal.f_max);
-        let lin = x.g[i] * f[i] + x.c[i];
-        active[i] = lin > 0.0 && x.g[i] > 0.0;
-        thrust[i] = if active[i] { lin } else { 0.0 };
-        for j in 0..4 {
-            h[j] += thrust[i] * b[i][j];
-            if active[i] {
-                jacobian[j][C + i] = b[i][j];
-                jacobian[j][G + i] = f[i] * b[i][j];
-            }
+    linearise_with(nominal, state, nu_dot, command, mu, &x.wind, |i, f| {
+        let lin = x.g[i] * f + x.c[i];
+        let active = lin > 0.0 && x.g[i] > 0.0;
+        PropellerSlope {
+            thrust: if active { lin } else { 0.0 },
+            slope: active.then_some([1.0, f]),
         }
-    }
-    Linearisation {
-        z,
-        h,
-        jacobian,
-        b,
-        f,
-        active,
-        thrust,
-    }
+    })
 }
 
 /// Clips a (finite) thrust command to `[0, f_max]` as the actuator does.
