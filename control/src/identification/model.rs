@@ -40,21 +40,33 @@ pub struct Theta {
 impl Theta {
     /// The parameter vector in the order `df_1..4, e_1..4, wind_x, wind_y, wind_z`.
     pub fn to_array(&self) -> [f64; N_THETA] {
-        let mut a = [0.0; N_THETA];
-        a[DF..DF + 4].copy_from_slice(&self.df);
-        a[E..E + 4].copy_from_slice(&self.e);
-        a[WIND..WIND + 3].copy_from_slice(&self.wind);
-        a
+        pack(&self.df, &self.e, &self.wind)
     }
 
     /// The inverse of [`Theta::to_array`].
     pub fn from_array(a: &[f64; N_THETA]) -> Self {
-        Self {
-            df: std::array::from_fn(|i| a[DF + i]),
-            e: std::array::from_fn(|i| a[E + i]),
-            wind: std::array::from_fn(|k| a[WIND + k]),
-        }
+        let (df, e, wind) = unpack(a);
+        Self { df, e, wind }
     }
+}
+
+/// The vector of four propeller parameters in slots `DF..DF + 4`, four in `E..E + 4` and the
+/// wind in `WIND..WIND + 3` (the layout of [`Theta`] and of [`Gains`]).
+fn pack(first: &[f64; 4], second: &[f64; 4], wind: &[f64; 3]) -> [f64; N_THETA] {
+    let mut a = [0.0; N_THETA];
+    a[DF..DF + 4].copy_from_slice(first);
+    a[E..E + 4].copy_from_slice(second);
+    a[WIND..WIND + 3].copy_from_slice(wind);
+    a
+}
+
+/// The inverse of [`pack`].
+fn unpack(a: &[f64; N_THETA]) -> ([f64; 4], [f64; 4], [f64; 3]) {
+    (
+        std::array::from_fn(|i| a[DF + i]),
+        std::array::from_fn(|i| a[E + i]),
+        std::array::from_fn(|k| a[WIND + k]),
+    )
 }
 
 /// The names of the parameters, as the FMU names them (1-based), for errors and reports.
@@ -325,20 +337,13 @@ pub const G_MIN: f64 = 0.05;
 impl Gains {
     /// The vector `c_1..4, g_1..4, wind_x, wind_y, wind_z`.
     pub fn to_array(&self) -> [f64; N_THETA] {
-        let mut a = [0.0; N_THETA];
-        a[C..C + 4].copy_from_slice(&self.c);
-        a[G..G + 4].copy_from_slice(&self.g);
-        a[WIND..WIND + 3].copy_from_slice(&self.wind);
-        a
+        pack(&self.c, &self.g, &self.wind)
     }
 
     /// The inverse of [`Gains::to_array`].
     pub fn from_array(a: &[f64; N_THETA]) -> Self {
-        Self {
-            c: std::array::from_fn(|i| a[C + i]),
-            g: std::array::from_fn(|i| a[G + i]),
-            wind: std::array::from_fn(|k| a[WIND + k]),
-        }
+        let (c, g, wind) = unpack(a);
+        Self { c, g, wind }
     }
 
     /// The parameters `df = c / max(g, G_MIN)`, `e = clamp(1 - g, 0, 1)`, wind (the filter's
