@@ -23,6 +23,7 @@ use control::identification::excitation::{plan, Excitation, ExcitationSettings, 
 use control::identification::model::{Theta, DF, E, N_THETA, WIND};
 use control::identification::observability::{posterior_std, ObservabilityWindow};
 use control::identification::stuck::StuckSettings;
+use control::identification::IdentificationMemory;
 use control::{
     paper_faults, IdentificationError, IdentificationSettings, Identifier, Measurement,
     PAPER_TARGET,
@@ -639,73 +640,89 @@ fn believed_off_and_stuck_propellers_are_probed() {
     assert!(state.probed[0] && !state.probed[1]);
 }
 
-/// The memory round-trips through serde and a restored identifier replays bit for bit;
-/// `validate` refuses, naming the field, a gain beyond its safety range (1.5), a non-finite
-/// covariance entry, an asymmetric or indefinite covariance, a variance above its prior, an
-/// angle outside (-pi, pi]; settings and inputs that are not finite are refused too.
-#[test]
-fn the_memory_round_trips_and_refuses_what_no_run_produces() {
-    let settings = IdentificationSettings::default();
-    let mut id = Identifier::new(settings.clone()).unwrap();
+/// A hull moving and turning slowly in a 1.1 m/s wind with offsets on three propellers and a
+/// loss on one, while two thrust commands swing by 3 N: `n` samples from sample `k0` (the
+/// commands depend on the sample number, so a replay sees the same data); returns the last
+/// estimate.
+fn drive(id: &mut Identifier, k0: usize, n: usize) -> control::Estimate {
     let faults = faults_of([1.0, -1.0, 2.0, 0.0], [0.0, 0.1, 0.0, 0.0]);
     let state = State {
         eta: [0.0, 0.0, 0.0, 0.2],
         nu: [0.5, -0.2, 0.1, 0.05],
     };
-    let drive = |id: &mut Identifier, k0: usize, n: usize| {
-        let mut last = None;
-        for k in k0..k0 + n {
-            let f = 8.0 + 3.0 * (0.05 * k as f64).sin();
-            let command = Command {
-                f: [f, 16.0 - f, f, 10.0],
-                mu: TILTED,
-            };
-            last = Some(
-                id.update(
-                    &measure(&state, &command, &faults, &[1.0, 0.5, 0.0]),
-                    &command,
-                )
-                .unwrap(),
-            );
-        }
-        last.unwrap()
-    };
+    let mut last = None;
+    for k in k0..k0 + n {
+        let f = 8.0 + 3.0 * (0.05 * k as f64).sin();
+        let command = Command {
+            f: [f, 16.0 - f, f, 10.0],
+            mu: TILTED,
+        };
+        let m = measure(&state, &command, &faults, &[1.0, 0.5, 0.0]);
+        last = Some(id.update(&m, &command).unwrap());
+    }
+    last.unwrap()
+}
+
+/// An identifier at the default settings after 300 samples of [`drive`].
+fn driven() -> Identifier {
+    let mut id = Identifier::new(IdentificationSettings::default()).unwrap();
     drive(&mut id, 0, 300);
+    id
+}
+
+/// The memory round-trips through serde, and an identifier restored from it replays the next
+/// 50 samples bit for bit.
+#[test]
+fn the_memory_round_trips_and_a_restored_identifier_replays_bit_for_bit() {
+    let mut id = driven();
     let memory = id.memory();
     let json = serde_json::to_string(&memory).unwrap();
-    let back: control::identification::IdentificationMemory = serde_json::from_str(&json).unwrap();
+    let back: IdentificationMemory = serde_json::from_str(&json).unwrap();
     assert_eq!(back, memory);
-    let mut twin = Identifier::new(settings.clone()).unwrap();
+    let mut twin = Identifier::new(IdentificationSettings::default()).unwrap();
     twin.restore_memory(&back).unwrap();
     assert_eq!(drive(&mut id, 300, 50), drive(&mut twin, 300, 50));
+}
 
-    let before = twin.memory();
-    let mut field = |m: &control::identification::IdentificationMemory| match twin.restore_memory(m)
-    {
-        Err(IdentificationError::Memory { field, .. }) => field,
-        other => panic!("accepted: {other:?}"),
-    };
-    let mut bad = memory.clone();
-    bad.gains.g[2] = 1.6;
-    assert_eq!(field(&bad), "gains.g[3]");
-    let mut bad = memory.clone();
-    bad.covariance[4][7] = f64::NAN;
-    assert_eq!(field(&bad), "covariance[5][8]");
-    let mut bad = memory.clone();
-    bad.covariance[1][0] += 1.0;
-    assert_eq!(field(&bad), "covariance[2][1]");
-    let mut bad = memory.clone();
-    bad.covariance[0][1] = 10.0;
-    bad.covariance[1][0] = 10.0;
-    assert_eq!(field(&bad), "covariance");
-    let mut bad = memory.clone();
-    bad.covariance[8][8] = 100.0;
-    assert_eq!(field(&bad), "covariance[9][9]");
-    let mut bad = memory.clone();
-    bad.stuck[1].angle = 4.0;
-    assert_eq!(field(&bad), "stuck[2].angle");
-    assert_eq!(twin.memory(), before, "unchanged on refusal");
+/// `validate` refuses, naming the field (1-based), what no run produces: a gain of 1.6,
+/// beyond its safety range [-0.5, 1.5]; a NaN covariance entry; an asymmetry of 1 (far above
+/// 1e-9 of the largest entry); a covariance of 10 N^2 between the first two offset forces,
+/// more than their variances allow once the data have measured them (`P_12^2 > P_11 P_22`:
+/// indefinite); a wind variance of 100 above its prior's 9; an angle of 4 rad outside
+/// (-pi, pi]. A refused memory changes nothing.
+#[test]
+fn a_memory_no_run_produces_is_refused_naming_the_field() {
+    let mut id = driven();
+    let memory = id.memory();
+    let cases: [(fn(&mut IdentificationMemory), &str); 6] = [
+        (|m| m.gains.g[2] = 1.6, "gains.g[3]"),
+        (|m| m.covariance[4][7] = f64::NAN, "covariance[5][8]"),
+        (|m| m.covariance[1][0] += 1.0, "covariance[2][1]"),
+        (
+            |m| {
+                m.covariance[0][1] = 10.0;
+                m.covariance[1][0] = 10.0;
+            },
+            "covariance",
+        ),
+        (|m| m.covariance[8][8] = 100.0, "covariance[9][9]"),
+        (|m| m.stuck[1].angle = 4.0, "stuck[2].angle"),
+    ];
+    for (spoil, expected) in cases {
+        let mut bad = memory.clone();
+        spoil(&mut bad);
+        match id.restore_memory(&bad) {
+            Err(IdentificationError::Memory { field, .. }) => assert_eq!(field, expected),
+            other => panic!("{expected}: accepted: {other:?}"),
+        }
+    }
+    assert_eq!(id.memory(), memory, "unchanged on refusal");
+}
 
+/// Settings and inputs that are not finite (or out of range) are refused, naming the field.
+#[test]
+fn bad_settings_and_inputs_are_refused_naming_the_field() {
+    let settings = IdentificationSettings::default();
     assert!(matches!(
         Identifier::new(IdentificationSettings {
             accel_noise: 0.0,
@@ -726,7 +743,13 @@ fn the_memory_round_trips_and_refuses_what_no_run_produces() {
             ..
         })
     ));
-    let mut m = measure(&state, &Command::default(), &faults, &[0.0; 3]);
+    let mut id = driven();
+    let mut m = measure(
+        &State::default(),
+        &Command::default(),
+        &Faults::default(),
+        &[0.0; 3],
+    );
     m.nu_dot[2] = f64::NAN;
     assert!(matches!(
         id.update(&m, &Command::default()),
@@ -787,6 +810,19 @@ struct Figures {
     false_stuck: bool,
     /// Final position error, m.
     final_error: f64,
+}
+
+/// The issue's steady wind for the paper's schedule, m/s.
+const WIND_2_1: [f64; 3] = [2.0, -1.0, 0.0];
+
+/// The issue's bounds 45 s after each step, times `scale` (2 with noise): every visible offset
+/// within 0.3 N, the predicted actual thrusts within 0.25 N, the wind within 0.2 m/s.
+fn assert_within_the_bounds(f: &Figures, scale: f64) {
+    for p in 0..3 {
+        assert!(f.visible_df[p] < scale * 0.3, "phase {p}: {f:?}");
+        assert!(f.thrust[p] < scale * 0.25, "phase {p}: {f:?}");
+        assert!(f.wind[p] < scale * 0.2, "phase {p}: {f:?}");
+    }
 }
 
 /// An offset counts as one "the physics lets you see" when its Fisher bound over the 45 s
@@ -881,41 +917,23 @@ fn run_case(case: Case, wind: [f64; 3], noise: f64, knowledge: Knowledge, excite
 /// all four offsets are visible; at least one is in every phase (the test is not vacuous).
 #[test]
 fn paper_schedule_in_wind_meets_the_bounds() {
-    let f = run_case(
-        Case::Schedule,
-        [2.0, -1.0, 0.0],
-        0.0,
-        Knowledge::Told,
-        false,
-    );
+    let f = run_case(Case::Schedule, WIND_2_1, 0.0, Knowledge::Told, false);
     assert_eq!(f.visible[0], [true; 4]);
     for p in 0..3 {
         assert!(
             f.visible[p].iter().any(|&v| v),
             "phase {p}: nothing visible"
         );
-        assert!(f.visible_df[p] < 0.3, "phase {p}: {f:?}");
-        assert!(f.thrust[p] < 0.25, "phase {p}: {f:?}");
-        assert!(f.wind[p] < 0.2, "phase {p}: {f:?}");
     }
+    assert_within_the_bounds(&f, 1.0);
 }
 
 /// The same with accelerometer noise of 0.02 m/s^2 (seeded): the issue allows twice the
 /// bounds.
 #[test]
 fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds() {
-    let f = run_case(
-        Case::Schedule,
-        [2.0, -1.0, 0.0],
-        0.02,
-        Knowledge::Told,
-        false,
-    );
-    for p in 0..3 {
-        assert!(f.visible_df[p] < 0.6, "phase {p}: {f:?}");
-        assert!(f.thrust[p] < 0.5, "phase {p}: {f:?}");
-        assert!(f.wind[p] < 0.4, "phase {p}: {f:?}");
-    }
+    let f = run_case(Case::Schedule, WIND_2_1, 0.02, Knowledge::Told, false);
+    assert_within_the_bounds(&f, 2.0);
 }
 
 /// Between 30 s and 50 s the approach is nearly steady and the loss that starts at 30 s is
@@ -980,20 +998,9 @@ fn a_stuck_propeller_is_flagged_within_a_second() {
 /// ends within 0.1 m of its target (the issue's bound), the stuck case within 1 m.
 #[test]
 fn closed_with_the_estimates_the_loop_holds_and_the_estimates_converge() {
-    let f = run_case(
-        Case::Schedule,
-        [2.0, -1.0, 0.0],
-        0.0,
-        Knowledge::Estimated,
-        true,
-    );
+    let f = run_case(Case::Schedule, WIND_2_1, 0.0, Knowledge::Estimated, true);
     assert!(f.final_error < 0.1, "{f:?}");
-    for p in 0..3 {
-        assert!(
-            f.visible_df[p] < 0.3 && f.thrust[p] < 0.25 && f.wind[p] < 0.2,
-            "{f:?}"
-        );
-    }
+    assert_within_the_bounds(&f, 1.0);
     let f = run_case(Case::Loss, [0.0; 3], 0.0, Knowledge::Estimated, true);
     assert!(
         (f.loss_at_60 - 0.3).abs() < 0.05 && f.healthy_e < 0.05,
