@@ -140,21 +140,17 @@ fn compensation_removes_the_steady_error_of_a_thrust_deficit() {
     };
     let target = [0.0; 4];
     let m33_kp = (72.0 + 38.9521) * 0.05;
-
-    let mut none = closed_loop(Mode::Qp, Compensation::None, params.clone());
-    run(&mut none, &target, 300.0, faults, |_| {});
-    let z_none = none.plant().state().eta[2];
-    let expected = 25.0 / m33_kp;
-    assert!(
-        (z_none - expected).abs() < 0.01,
-        "uncompensated steady error {z_none} m, expected {expected} m"
-    );
-
-    for comp in [Compensation::Force, Compensation::Actuator] {
+    // The missing lift each compensation leaves to the proportional demand, N.
+    let deficits = [
+        (Compensation::None, 25.0),
+        (Compensation::Force, 20.0),
+        (Compensation::Actuator, 20.0),
+    ];
+    for (comp, deficit) in deficits {
         let mut cl = closed_loop(Mode::Qp, comp, params.clone());
         run(&mut cl, &target, 300.0, faults, |_| {});
         let z = cl.plant().state().eta[2];
-        let expected = 20.0 / m33_kp;
+        let expected = deficit / m33_kp;
         assert!(
             (z - expected).abs() < 0.01,
             "{comp:?}: steady error {z} m, expected {expected} m"

@@ -30,26 +30,19 @@ fn healthy() -> PropellerFault {
     PropellerFault::default()
 }
 
+/// A dead propeller: efficiency loss 1.
 fn dead() -> PropellerFault {
-    PropellerFault {
-        e: 1.0,
-        ..PropellerFault::default()
-    }
+    PropellerFault::efficiency_loss(1.0)
 }
 
+/// A servo stuck at `mu`, rad.
 fn stuck(mu: f64) -> PropellerFault {
-    PropellerFault {
-        stuck: true,
-        mu_stuck: mu,
-        ..PropellerFault::default()
-    }
+    PropellerFault::angle_stuck(mu)
 }
 
+/// A thrust offset `df`, N.
 fn offset(df: f64) -> PropellerFault {
-    PropellerFault {
-        df,
-        ..PropellerFault::default()
-    }
+    PropellerFault::thrust_offset(df)
 }
 
 /// Every number of the loop is finite and the command feasible.

@@ -53,6 +53,32 @@ fn run_observer(
     (out, sigma_min)
 }
 
+/// The observer's estimate after `t` seconds of 10 N on every propeller at the angles `mu`,
+/// with the thrust offsets `df` (no loss, default settings), and the smallest sigma seen.
+fn estimate_at_angles(mu: [f64; 4], df: [f64; 4], t: f64) -> ([f64; 4], f64) {
+    let cmd = Command { f: [10.0; 4], mu };
+    let (est, sigma) = run_observer(
+        &cmd,
+        &faults_df(df),
+        [0.0; 4],
+        &[t],
+        &ObserverSettings::default(),
+    );
+    (est[0], sigma)
+}
+
+/// Asserts that every estimate is within `tol` of `expected`.
+fn assert_near(what: &str, d_hat: &[f64; 4], expected: [f64; 4], tol: f64) {
+    for i in 0..4 {
+        assert!(
+            (d_hat[i] - expected[i]).abs() < tol,
+            "{what}: d_hat[{i}] = {}, expected {}",
+            d_hat[i],
+            expected[i]
+        );
+    }
+}
+
 /// Angles at which T S_f is well conditioned: no sin mu_i = 0 and
 /// cot mu_1 - cot mu_2 + cot mu_3 - cot mu_4 = 1.462 - 0.389 + 0.458 + 1.776 = 3.31, far from 0
 /// (its smallest singular value is 0.77).
@@ -82,14 +108,12 @@ fn estimate_converges_at_rate_p_where_well_conditioned() {
     for (t, d_hat) in times.iter().zip(&est) {
         // Eq (19) discretised exactly: e_k = e_0 (exp(-p Ts))^k = e_0 exp(-p t), with e_0 = -df.
         let decay = (-0.1 * t).exp();
-        for i in 0..4 {
-            let expected = df[i] * (1.0 - decay);
-            assert!(
-                (d_hat[i] - expected).abs() < 1e-6,
-                "t = {t}: d_hat[{i}] = {}, expected {expected}",
-                d_hat[i]
-            );
-        }
+        assert_near(
+            &format!("t = {t}"),
+            d_hat,
+            df.map(|d| d * (1.0 - decay)),
+            1e-6,
+        );
     }
 }
 
@@ -108,10 +132,8 @@ fn observer_gain_sets_the_rate() {
         &[4.0],
         &settings,
     );
-    for i in 0..4 {
-        let expected = df[i] * (1.0 - (-2.0f64).exp());
-        assert!((est[0][i] - expected).abs() < 1e-6, "{i}: {}", est[0][i]);
-    }
+    let expected = df.map(|d| d * (1.0 - (-2.0f64).exp()));
+    assert_near("P = 0.5", &est[0], expected, 1e-6);
 }
 
 #[test]
@@ -120,25 +142,15 @@ fn unobservable_offsets_are_frozen_at_the_fig3_singularity() {
     // rows [s s -s -s; -s s s -s; -Rp -Rp -Rp -Rp] diag(1, 1, -1, -1) annihilate
     // v = (1, -1, -1, 1)/2. The observable part of df converges, the part along v stays 0.
     use std::f64::consts::FRAC_PI_2;
-    let cmd = Command {
-        f: [10.0; 4],
-        mu: [FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2],
-    };
     let df = [3.0, 1.0, -5.0, -4.0];
-    let (est, sigma) = run_observer(
-        &cmd,
-        &faults_df(df),
-        [0.0; 4],
-        &[120.0],
-        &ObserverSettings::default(),
-    );
+    let mu = [FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2];
+    let (d_hat, sigma) = estimate_at_angles(mu, df, 120.0);
     assert!(
         sigma < 1e-6,
         "the Fig. 3 geometry is singular, sigma_min = {sigma}"
     );
     let v = [0.5, -0.5, -0.5, 0.5];
     let along: f64 = (0..4).map(|i| df[i] * v[i]).sum(); // (3 - 1 + 5 - 4)/2 = 1.5
-    let d_hat = est[0];
     assert!(d_hat.iter().all(|d| d.is_finite()));
     let est_along: f64 = (0..4).map(|i| d_hat[i] * v[i]).sum();
     assert!(
@@ -146,14 +158,8 @@ fn unobservable_offsets_are_frozen_at_the_fig3_singularity() {
         "unobservable part moved: {est_along}"
     );
     // After 120 s the observable part has converged to within exp(-12) = 6e-6 of its value.
-    for i in 0..4 {
-        let expected = df[i] - along * v[i];
-        assert!(
-            (d_hat[i] - expected).abs() < 1e-4,
-            "{i}: {} vs {expected}",
-            d_hat[i]
-        );
-    }
+    let expected = std::array::from_fn(|i| df[i] - along * v[i]);
+    assert_near("observable part", &d_hat, expected, 1e-4);
 }
 
 #[test]
@@ -161,65 +167,51 @@ fn all_vertical_propellers_leave_only_the_vertical_sum_observable() {
     // mu = 0: every sin mu_i = 0, A = [0; 0; -1 -1 -1 -1; 0]: rank 1, only the sum of the
     // offsets shows (in Fz). The estimate converges to the mean offset on every propeller
     // (the minimum-norm point with the right sum, starting from 0).
-    let cmd = Command {
-        f: [10.0; 4],
-        mu: [0.0; 4],
-    };
     let df = [3.0, 1.0, -5.0, -4.0];
+    let (d_hat, _) = estimate_at_angles([0.0; 4], df, 150.0);
+    let mean = df.iter().sum::<f64>() / 4.0; // -1.25
+    assert_near("the mean", &d_hat, [mean; 4], 1e-5);
+}
+
+/// The observer's estimate after `t` seconds of the generic command with thrust offsets `df`
+/// and efficiency losses `e`, the losses told to it (default settings).
+fn estimate_told_the_losses(df: [f64; 4], e: [f64; 4], t: f64) -> [f64; 4] {
+    let mut faults = faults_df(df);
+    for (fault, e) in faults.iter_mut().zip(e) {
+        fault.e = e;
+    }
     let (est, _) = run_observer(
-        &cmd,
-        &faults_df(df),
-        [0.0; 4],
-        &[150.0],
+        &generic_command(),
+        &faults,
+        e,
+        &[t],
         &ObserverSettings::default(),
     );
-    let mean = df.iter().sum::<f64>() / 4.0; // -1.25
-    for d in est[0] {
-        assert!((d - mean).abs() < 1e-5, "{d} vs {mean}");
-    }
+    est[0]
 }
 
 #[test]
 fn known_efficiency_loss_is_separated_from_the_offset() {
     // e = 0.25 on propeller 2 and df = 2 N: the actual thrust is 0.75 (6 + 2) = 6 N; with e
     // known, the observer recovers df = 2 N, not the lumped 6 - 6 = 0 N.
-    let mut faults = faults_df([0.0, 2.0, 0.0, 0.0]);
-    faults[1].e = 0.25;
-    let (est, _) = run_observer(
-        &generic_command(),
-        &faults,
-        [0.0, 0.25, 0.0, 0.0],
-        &[100.0],
-        &ObserverSettings::default(),
-    );
+    let est = estimate_told_the_losses([0.0, 2.0, 0.0, 0.0], [0.0, 0.25, 0.0, 0.0], 100.0);
     let expected = 2.0 * (1.0 - (-10.0f64).exp());
-    assert!((est[0][1] - expected).abs() < 1e-6, "{}", est[0][1]);
+    assert!((est[1] - expected).abs() < 1e-6, "{}", est[1]);
     for i in [0, 2, 3] {
-        assert!(est[0][i].abs() < 1e-8);
+        assert!(est[i].abs() < 1e-8);
     }
 }
 
 #[test]
 fn dead_propeller_offset_is_frozen_and_finite() {
-    let mut faults = faults_df([1.0, 1.0, 1.0, 1.0]);
-    faults[2].e = 1.0;
-    let (est, _) = run_observer(
-        &generic_command(),
-        &faults,
-        [0.0, 0.0, 1.0, 0.0],
-        &[60.0],
-        &ObserverSettings::default(),
-    );
-    assert_eq!(
-        est[0][2], 0.0,
-        "a dead propeller's offset cannot be observed"
-    );
+    let est = estimate_told_the_losses([1.0; 4], [0.0, 0.0, 1.0, 0.0], 60.0);
+    assert_eq!(est[2], 0.0, "a dead propeller's offset cannot be observed");
     for i in [0, 1, 3] {
         // The other three are still measured (their three columns stay independent here).
         assert!(
-            (est[0][i] - (1.0 - (-6.0f64).exp())).abs() < 1e-6,
+            (est[i] - (1.0 - (-6.0f64).exp())).abs() < 1e-6,
             "{i}: {}",
-            est[0][i]
+            est[i]
         );
     }
 }
