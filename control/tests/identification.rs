@@ -694,7 +694,8 @@ fn the_memory_round_trips_and_a_restored_identifier_replays_bit_for_bit() {
 fn a_memory_no_run_produces_is_refused_naming_the_field() {
     let mut id = driven();
     let memory = id.memory();
-    let cases: [(fn(&mut IdentificationMemory), &str); 6] = [
+    type Spoil = fn(&mut IdentificationMemory);
+    let cases: [(Spoil, &str); 6] = [
         (|m| m.gains.g[2] = 1.6, "gains.g[3]"),
         (|m| m.covariance[4][7] = f64::NAN, "covariance[5][8]"),
         (|m| m.covariance[1][0] += 1.0, "covariance[2][1]"),
