@@ -15,6 +15,7 @@
 use std::time::Instant;
 
 use control::identification::excitation::{Excitation, ExcitationSettings};
+use control::identification::model::{Theta, N_THETA};
 use control::{
     known_health, paper_faults, Compensation, Controller, ControllerSettings,
     IdentificationSettings, Identifier, Measurement, Mode, PAPER_TARGET,
@@ -73,29 +74,47 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn main() {
-    let samples = run_loop(false).0;
+/// The fastest and the slowest of the figures.
+fn spread(v: &[f64]) -> (f64, f64) {
+    (
+        v.iter().cloned().fold(f64::INFINITY, f64::min),
+        v.iter().cloned().fold(0.0, f64::max),
+    )
+}
+
+/// Replays the samples through a fresh identifier `REPEATS` times: microseconds per update of
+/// each replay. The estimates go into `checksum`, so that nothing is optimised away.
+fn time_updates(
+    samples: &[(Measurement, Command)],
+    settings: &IdentificationSettings,
+    checksum: &mut f64,
+) -> Vec<f64> {
     let n = samples.len() as f64;
-    let mut settings = IdentificationSettings::default();
-    if let Ok(v) = std::env::var("ITER") {
-        settings.iterations = v.parse().expect("ITER is a number");
-    }
+    (0..REPEATS)
+        .map(|_| {
+            let mut id = Identifier::new(settings.clone()).expect("default settings are valid");
+            let start = Instant::now();
+            for (m, c) in samples {
+                let e = id.update(m, c).expect("finite samples");
+                *checksum += e.wind_hat[0];
+            }
+            start.elapsed().as_secs_f64() * 1e6 / n
+        })
+        .collect()
+}
 
-    let mut update_us = Vec::with_capacity(REPEATS);
-    let mut checksum = 0.0;
-    for _ in 0..REPEATS {
-        let mut id = Identifier::new(settings.clone()).expect("default settings are valid");
-        let start = Instant::now();
-        for (m, c) in &samples {
-            let e = id.update(m, c).expect("finite samples");
-            checksum += e.wind_hat[0];
-        }
-        update_us.push(start.elapsed().as_secs_f64() * 1e6 / n);
-    }
+/// What the excitation is planned from at a sample: the identifier's estimate, its
+/// covariance, and the forces the propellers give (the predicted thrusts at the measured
+/// angles).
+type ProbeInput = (Theta, [[f64; N_THETA]; N_THETA], [[f64; 2]; 4]);
 
-    // The excitation on the same samples, with the identifier's state at each sample.
+/// The identifier's state at each sample, for the excitation.
+fn probe_inputs(
+    samples: &[(Measurement, Command)],
+    settings: &IdentificationSettings,
+) -> Vec<ProbeInput> {
     let mut id = Identifier::new(settings.clone()).expect("default settings are valid");
-    let states: Vec<_> = samples
+    samples
         .iter()
         .map(|(m, c)| {
             let e = id.update(m, c).expect("finite samples");
@@ -105,43 +124,42 @@ fn main() {
             });
             (id.theta(), id.theta_covariance(), y)
         })
-        .collect();
-    let excitation = ExcitationSettings::default();
-    let mut probe_us = Vec::with_capacity(REPEATS);
-    for _ in 0..REPEATS {
-        let mut ex = Excitation::default();
-        let start = Instant::now();
-        for (k, (theta, cov, y)) in states.iter().enumerate() {
-            let p = ex.probe(
-                &settings,
-                &excitation,
-                k as f64 * TS,
-                theta,
-                cov,
-                y,
-                &[true; 4],
-            );
-            checksum += p.dy[0];
-        }
-        probe_us.push(start.elapsed().as_secs_f64() * 1e6 / n);
-    }
+        .collect()
+}
 
-    let (ulo, uhi) = (
-        update_us.iter().cloned().fold(f64::INFINITY, f64::min),
-        update_us.iter().cloned().fold(0.0, f64::max),
-    );
-    let (plo, phi) = (
-        probe_us.iter().cloned().fold(f64::INFINITY, f64::min),
-        probe_us.iter().cloned().fold(0.0, f64::max),
-    );
-    println!(
-        "Identifier::update: median {:.2} us per sample (fastest {:.2}, slowest {:.2} of {REPEATS} replays of {} samples)",
-        median(update_us), ulo, uhi, samples.len()
-    );
-    println!(
-        "Excitation::probe (re-plans every half period): median {:.3} us per sample (fastest {:.3}, slowest {:.3})",
-        median(probe_us), plo, phi
-    );
+/// Runs the excitation (`Excitation::probe`, which re-plans every half period) over the
+/// inputs `REPEATS` times: microseconds per sample of each run.
+fn time_probes(
+    inputs: &[ProbeInput],
+    settings: &IdentificationSettings,
+    checksum: &mut f64,
+) -> Vec<f64> {
+    let excitation = ExcitationSettings::default();
+    let n = inputs.len() as f64;
+    (0..REPEATS)
+        .map(|_| {
+            let mut ex = Excitation::default();
+            let start = Instant::now();
+            for (k, (theta, cov, y)) in inputs.iter().enumerate() {
+                let p = ex.probe(
+                    settings,
+                    &excitation,
+                    k as f64 * TS,
+                    theta,
+                    cov,
+                    y,
+                    &[true; 4],
+                );
+                *checksum += p.dy[0];
+            }
+            start.elapsed().as_secs_f64() * 1e6 / n
+        })
+        .collect()
+}
+
+/// Times the whole loop without and with the identifier (best of `LOOP_REPEATS` each) and
+/// prints the time per sample and the real-time factor.
+fn report_loops() {
     let best = |identify: bool| {
         (0..LOOP_REPEATS)
             .map(|_| run_loop(identify).1)
@@ -156,5 +174,26 @@ fn main() {
         with * 1e6 / SAMPLES as f64,
         simulated / with
     );
+}
+
+fn main() {
+    let samples = run_loop(false).0;
+    let mut settings = IdentificationSettings::default();
+    if let Ok(v) = std::env::var("ITER") {
+        settings.iterations = v.parse().expect("ITER is a number");
+    }
+    let mut checksum = 0.0;
+    let update_us = time_updates(&samples, &settings, &mut checksum);
+    let probe_us = time_probes(&probe_inputs(&samples, &settings), &settings, &mut checksum);
+    let ((ulo, uhi), (plo, phi)) = (spread(&update_us), spread(&probe_us));
+    println!(
+        "Identifier::update: median {:.2} us per sample (fastest {:.2}, slowest {:.2} of {REPEATS} replays of {} samples)",
+        median(update_us), ulo, uhi, samples.len()
+    );
+    println!(
+        "Excitation::probe (re-plans every half period): median {:.3} us per sample (fastest {:.3}, slowest {:.3})",
+        median(probe_us), plo, phi
+    );
+    report_loops();
     println!("(checksum {checksum:.3e})");
 }
