@@ -164,6 +164,44 @@ fn check(status: fmi2Status, what: &str) -> Result<(), String> {
     }
 }
 
+/// The master's callbacks: the logger, calloc and free (the run keeps them alive until it
+/// frees the instance).
+fn callbacks() -> fmi2CallbackFunctions {
+    // SAFETY: see `logger`.
+    let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
+    fmi2CallbackFunctions {
+        logger: Some(variadic),
+        allocateMemory: Some(allocate),
+        freeMemory: Some(free),
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+/// The value references a run uses: the switches set at initialisation, the four thrust
+/// offsets, the outputs read after each step (position and commands) and `saturated`.
+struct References {
+    switches: [u32; 2],
+    df: Vec<u32>,
+    outputs: Vec<u32>,
+    saturated: [u32; 1],
+}
+
+fn references(d: &Description) -> Result<References, String> {
+    let vr = |n: &str| d.vrs.get(n).copied().ok_or(format!("no variable `{n}`"));
+    let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
+    names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
+    names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
+    Ok(References {
+        switches: [vr("allocator")?, vr("compensation")?],
+        df: (1..=4)
+            .map(|i| vr(&format!("fault.df[{i}]")))
+            .collect::<Result<_, _>>()?,
+        outputs: names.iter().map(|n| vr(n)).collect::<Result<_, _>>()?,
+        saturated: [vr("saturated")?],
+    })
+}
+
 /// One run: microseconds per doStep and the final position.
 fn run(
     api: &Api,
@@ -171,17 +209,14 @@ fn run(
     allocator: &str,
     compensation: &str,
 ) -> Result<(f64, [f64; 3]), String> {
-    let vr = |n: &str| d.vrs.get(n).copied().ok_or(format!("no variable `{n}`"));
+    let References {
+        switches,
+        df,
+        outputs,
+        saturated,
+    } = references(d)?;
     let item = |n: &str| d.items.get(n).copied().ok_or(format!("no item `{n}`"));
-    // SAFETY: see `logger`.
-    let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    let callbacks = fmi2CallbackFunctions {
-        logger: Some(variadic),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
+    let callbacks = callbacks();
     let (name, guid) = (
         CString::new("bench").unwrap_or_default(),
         CString::new(d.guid.as_str()).map_err(|e| e.to_string())?,
@@ -219,7 +254,6 @@ fn run(
             "fmi2SetupExperiment",
         )?;
         check(enter(c), "fmi2EnterInitializationMode")?;
-        let switches = [vr("allocator")?, vr("compensation")?];
         check(
             set_integer(
                 c,
@@ -231,18 +265,10 @@ fn run(
         )?;
         check(exit(c), "fmi2ExitInitializationMode")?;
         // The paper's first-phase thrust offsets, held constant.
-        let df: Vec<u32> = (1..=4)
-            .map(|i| vr(&format!("fault.df[{i}]")))
-            .collect::<Result<_, _>>()?;
         check(
             set_real(c, df.as_ptr(), 4, [3.0, 1.0, -5.0, -4.0].as_ptr()),
             "fmi2SetReal",
         )?;
-        let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
-        names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
-        names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
-        let outputs: Vec<u32> = names.iter().map(|n| vr(n)).collect::<Result<_, _>>()?;
-        let saturated = [vr("saturated")?];
         let mut values = vec![0.0; outputs.len()];
         let mut sat: fmi2Boolean = 0;
         let t0 = Instant::now();
