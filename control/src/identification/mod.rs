@@ -680,9 +680,11 @@ impl Identifier {
         self.memory.covariance
     }
 
-    /// The filter's covariance as a matrix.
+    /// The filter's covariance as a matrix (nalgebra reads an array of arrays as columns, so
+    /// the row-major array gives `P'`, and one transpose copies it; [`Identifier::commit`]
+    /// stores it back the same way).
     fn p(&self) -> Cov {
-        Cov::from_fn(|r, c| self.memory.covariance[r][c])
+        Cov::from(self.memory.covariance).transpose()
     }
 
     /// Back to the prior.
@@ -723,12 +725,12 @@ impl Identifier {
                 cap
             }
         };
-        let p = self.p();
+        let p = &self.memory.covariance;
         let df_std = std::array::from_fn(|i| {
             let g = x.g[i].max(G_MIN);
             let d = theta.df[i];
-            let v = (p[(C + i, C + i)] - 2.0 * d * p[(C + i, G + i)] + d * d * p[(G + i, G + i)])
-                / (g * g);
+            let v =
+                (p[C + i][C + i] - 2.0 * d * p[C + i][G + i] + d * d * p[G + i][G + i]) / (g * g);
             capped(v, prior[C + i])
         });
         Estimate {
@@ -740,8 +742,8 @@ impl Identifier {
             thrust_hat: self.last_thrust,
             confidence: Confidence {
                 df_std,
-                e_std: std::array::from_fn(|i| capped(p[(G + i, G + i)], prior[G + i])),
-                wind_std: std::array::from_fn(|k| capped(p[(WIND + k, WIND + k)], prior[WIND + k])),
+                e_std: std::array::from_fn(|i| capped(p[G + i][G + i], prior[G + i])),
+                wind_std: std::array::from_fn(|k| capped(p[WIND + k][WIND + k], prior[WIND + k])),
                 stuck_evidence: std::array::from_fn(|i| self.memory.stuck[i].unfollowed),
             },
             change: self.last_change,
@@ -1022,7 +1024,7 @@ impl Identifier {
     ) {
         let post = Gains::from_array(&(*x).into());
         self.memory.gains = post;
-        self.memory.covariance = std::array::from_fn(|r| std::array::from_fn(|c| p[(r, c)]));
+        self.memory.covariance = p.transpose().into();
         self.memory.last_f = f;
         self.memory.change_average = change_average;
         self.memory.escape_average = escape_average;
