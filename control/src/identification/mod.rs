@@ -30,8 +30,9 @@ pub mod stuck;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+use crate::check::{check_finite, check_rules, Rule, NON_NEGATIVE, POSITIVE};
 use crate::controller::Measurement;
-use model::{linearise_gains, Gains, Theta, C, G, G_MIN, N_THETA, WIND};
+use model::{linearise_gains, Gains, Linearisation, Theta, C, G, G_MIN, N_THETA, WIND};
 use plant::{Command, Params, N_PROPELLERS};
 use stuck::{StuckSettings, StuckTracker};
 
@@ -222,6 +223,17 @@ pub const DEFAULT_ITERATIONS: u32 = 3;
 /// taken and only transients pay for more.
 const ITERATION_TOL: f64 = 1e-4;
 
+/// `min_on_probability` is a probability.
+const PROBABILITY: Rule = Rule {
+    holds: |v| (0.0..=1.0).contains(&v),
+    reason: "a probability must lie in [0, 1]",
+};
+/// `iterations`: the update makes at least one pass.
+const ONE_PASS: Rule = Rule {
+    holds: |v| v >= 1.0,
+    reason: "at least one pass of the update",
+};
+
 impl Default for IdentificationSettings {
     fn default() -> Self {
         Self {
@@ -252,57 +264,25 @@ impl IdentificationSettings {
     /// Checks every setting, naming the first bad one.
     pub fn validate(&self) -> Result<(), IdentificationError> {
         self.nominal.validate()?;
-        let positive = [
-            ("Ts", self.ts),
-            ("accel_noise", self.accel_noise),
-            ("prior_df", self.prior_df),
-            ("prior_e", self.prior_e),
-            ("prior_wind", self.prior_wind),
-            ("prior_wind_z", self.prior_wind_z),
-            ("change_window", self.change_window),
-            ("change_threshold", self.change_threshold),
-        ];
-        for (field, value) in positive {
-            if !value.is_finite() || value <= 0.0 {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: "must be finite and positive",
-                });
-            }
-        }
-        let non_negative = [
-            ("drift_df", self.drift_df),
-            ("drift_e", self.drift_e),
-            ("drift_wind", self.drift_wind),
-            ("boost_df", self.boost_df),
-            ("boost_e", self.boost_e),
-            ("escape_sigma", self.escape_sigma),
-            ("kink_margin", self.kink_margin),
-        ];
-        for (field, value) in non_negative {
-            if !value.is_finite() || value < 0.0 {
-                return Err(IdentificationError::Setting {
-                    field,
-                    value,
-                    reason: "must be finite and non-negative",
-                });
-            }
-        }
-        if !(0.0..=1.0).contains(&self.min_on_probability) {
-            return Err(IdentificationError::Setting {
-                field: "min_on_probability",
-                value: self.min_on_probability,
-                reason: "a probability must lie in [0, 1]",
-            });
-        }
-        if self.iterations == 0 {
-            return Err(IdentificationError::Setting {
-                field: "iterations",
-                value: 0.0,
-                reason: "at least one pass of the update",
-            });
-        }
+        check_rules(&[
+            ("Ts", self.ts, POSITIVE),
+            ("accel_noise", self.accel_noise, POSITIVE),
+            ("prior_df", self.prior_df, POSITIVE),
+            ("prior_e", self.prior_e, POSITIVE),
+            ("prior_wind", self.prior_wind, POSITIVE),
+            ("prior_wind_z", self.prior_wind_z, POSITIVE),
+            ("change_window", self.change_window, POSITIVE),
+            ("change_threshold", self.change_threshold, POSITIVE),
+            ("drift_df", self.drift_df, NON_NEGATIVE),
+            ("drift_e", self.drift_e, NON_NEGATIVE),
+            ("drift_wind", self.drift_wind, NON_NEGATIVE),
+            ("boost_df", self.boost_df, NON_NEGATIVE),
+            ("boost_e", self.boost_e, NON_NEGATIVE),
+            ("escape_sigma", self.escape_sigma, NON_NEGATIVE),
+            ("kink_margin", self.kink_margin, NON_NEGATIVE),
+            ("min_on_probability", self.min_on_probability, PROBABILITY),
+            ("iterations", f64::from(self.iterations), ONE_PASS),
+        ])?;
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
                 field: "change_window",
@@ -328,6 +308,12 @@ impl IdentificationSettings {
     pub fn noise_variance(&self) -> [f64; 4] {
         let mass = self.nominal.mass_diag();
         std::array::from_fn(|j| (mass[j] * self.accel_noise).powi(2))
+    }
+
+    /// The weight `beta = min(Ts / change_window, 1)` of a sample in the moving averages of
+    /// the change detector and of the escape test.
+    fn detector_weight(&self) -> f64 {
+        (self.ts / self.change_window).min(1.0)
     }
 
     fn drift_variance(&self) -> [f64; N_THETA] {
@@ -460,136 +446,152 @@ impl IdentificationMemory {
     /// `g = 1 - e` in [`GAIN_RANGE`], `|c| <= 10 f_max`, `|wind| <= 50 m/s`, the last thrust
     /// command in [0, f_max]), a covariance that is not symmetric,
     /// not positive semi-definite or above the prior cap, an angle outside (-pi, pi] or a
-    /// negative evidence; the error names the field (1-based indices).
+    /// negative evidence; the error names the field (1-based indices). The checks run in a
+    /// fixed order (the estimate, its covariance, the detectors, the last commands) and the
+    /// error names the first refusal.
     pub fn validate(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
-        let bad = |field: String, value: f64, reason: &'static str| {
-            Err(IdentificationError::Memory {
-                field,
-                value,
-                reason,
-            })
-        };
+        self.check_gains(settings)?;
+        check_covariance(&self.covariance, &settings.prior_std())?;
+        self.check_detectors()?;
+        self.check_commands(settings.nominal.f_max)
+    }
+
+    /// Every filter coordinate finite and within its safety bounds.
+    fn check_gains(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
         let x = self.gains.to_array();
-        let bounds = settings.bounds();
-        for k in 0..N_THETA {
-            let name = GAIN_NAMES[k];
-            if !x[k].is_finite() {
-                return bad(format!("gains.{name}"), x[k], "must be finite");
-            }
-            if x[k] < bounds[k].0 || x[k] > bounds[k].1 {
-                return bad(
-                    format!("gains.{name}"),
-                    x[k],
-                    "outside its range (g = 1 - e in [-0.5, 1.5], |c| <= 10 f_max, |wind| <= 50 m/s)",
-                );
-            }
+        for (k, (&v, (lo, hi))) in x.iter().zip(settings.bounds()).enumerate() {
+            let field = || format!("gains.{}", GAIN_NAMES[k]);
+            refuse_if(!v.is_finite(), field, v, "must be finite")?;
+            refuse_if(
+                v < lo || v > hi,
+                field,
+                v,
+                "outside its range (g = 1 - e in [-0.5, 1.5], |c| <= 10 f_max, |wind| <= 50 m/s)",
+            )?;
         }
-        let p = &self.covariance;
-        let prior = settings.prior_std();
-        let mut scale: f64 = 0.0;
-        for (r, row) in p.iter().enumerate() {
-            for (c, &x) in row.iter().enumerate() {
-                if !x.is_finite() {
-                    return bad(
-                        format!("covariance[{}][{}]", r + 1, c + 1),
-                        x,
-                        "must be finite",
-                    );
-                }
-                scale = scale.max(x.abs());
-            }
-        }
-        for k in 0..N_THETA {
-            let d = p[k][k];
-            if d < 0.0 {
-                return bad(
-                    format!("covariance[{}][{}]", k + 1, k + 1),
-                    d,
-                    "a variance must be non-negative",
-                );
-            }
-            if d > prior[k] * prior[k] * (1.0 + MEMORY_TOL) {
-                return bad(
-                    format!("covariance[{}][{}]", k + 1, k + 1),
-                    d,
-                    "a variance may not exceed its prior (prior_std^2)",
-                );
-            }
-        }
-        for (r, row) in p.iter().enumerate() {
-            for (c, &x) in row.iter().enumerate().take(r) {
-                if (x - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE) {
-                    return bad(
-                        format!("covariance[{}][{}]", r + 1, c + 1),
-                        p[r][c],
-                        "the covariance must be symmetric",
-                    );
-                }
-            }
-        }
-        let m = Cov::from_fn(|r, c| p[r][c]);
-        let eig = nalgebra::SymmetricEigen::new(m);
-        let min = eig.eigenvalues.min();
-        if min < -MEMORY_TOL * scale {
-            return bad(
-                "covariance".to_string(),
-                min,
-                "the covariance must be positive semi-definite (this is its smallest eigenvalue)",
-            );
-        }
-        for (j, &x) in self.change_average.iter().enumerate() {
-            if !x.is_finite() {
-                return bad(format!("change_average[{}]", j + 1), x, "must be finite");
-            }
-        }
-        for (i, &x) in self.escape_average.iter().enumerate() {
-            if !x.is_finite() {
-                return bad(format!("escape_average[{}]", i + 1), x, "must be finite");
-            }
-        }
+        Ok(())
+    }
+
+    /// The averages of the change detector and of the escape test finite, each stuck tracker
+    /// at a finite angle in (-pi, pi] with a finite, non-negative evidence.
+    fn check_detectors(&self) -> Result<(), IdentificationError> {
+        refuse_non_finite("change_average", &self.change_average)?;
+        refuse_non_finite("escape_average", &self.escape_average)?;
         for (i, t) in self.stuck.iter().enumerate() {
-            if !t.angle.is_finite()
-                || t.angle <= -std::f64::consts::PI
-                || t.angle > std::f64::consts::PI
-            {
-                return bad(
-                    format!("stuck[{}].angle", i + 1),
-                    t.angle,
-                    "must be a finite angle in (-pi, pi]",
-                );
-            }
-            if !t.unfollowed.is_finite() || t.unfollowed < 0.0 {
-                return bad(
-                    format!("stuck[{}].unfollowed", i + 1),
-                    t.unfollowed,
-                    "must be finite and non-negative",
-                );
-            }
+            refuse_if(
+                !t.angle.is_finite()
+                    || t.angle <= -std::f64::consts::PI
+                    || t.angle > std::f64::consts::PI,
+                || format!("stuck[{}].angle", i + 1),
+                t.angle,
+                "must be a finite angle in (-pi, pi]",
+            )?;
+            refuse_if(
+                !t.unfollowed.is_finite() || t.unfollowed < 0.0,
+                || format!("stuck[{}].unfollowed", i + 1),
+                t.unfollowed,
+                "must be finite and non-negative",
+            )?;
         }
-        let f_max = settings.nominal.f_max;
+        Ok(())
+    }
+
+    /// The last thrust command a thrust in [0, f_max], the last angles finite.
+    fn check_commands(&self, f_max: f64) -> Result<(), IdentificationError> {
         for (i, &f) in self.last_f.iter().enumerate() {
-            if !f.is_finite() || !(0.0..=f_max).contains(&f) {
-                return bad(
-                    format!("last_f[{}]", i + 1),
-                    f,
-                    "must be a thrust in [0, f_max]",
-                );
-            }
+            refuse_if(
+                !f.is_finite() || !(0.0..=f_max).contains(&f),
+                || format!("last_f[{}]", i + 1),
+                f,
+                "must be a thrust in [0, f_max]",
+            )?;
         }
         for (name, angles) in [
             ("last_mu", &self.last_mu),
             ("last_mu_command", &self.last_mu_command),
         ] {
             if let Some(a) = angles {
-                for (i, &x) in a.iter().enumerate() {
-                    if !x.is_finite() {
-                        return bad(format!("{name}[{}]", i + 1), x, "must be finite");
-                    }
-                }
+                refuse_non_finite(name, a)?;
             }
         }
         Ok(())
     }
+}
+
+/// Refuses a memory field (named by `field`, called only on refusal) if `bad`.
+fn refuse_if(
+    bad: bool,
+    field: impl FnOnce() -> String,
+    value: f64,
+    reason: &'static str,
+) -> Result<(), IdentificationError> {
+    if bad {
+        Err(IdentificationError::Memory {
+            field: field(),
+            value,
+            reason,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// Refuses the first non-finite entry of the memory array `name` (`name[i]`, 1-based).
+fn refuse_non_finite(name: &str, values: &[f64]) -> Result<(), IdentificationError> {
+    for (i, &x) in values.iter().enumerate() {
+        refuse_if(
+            !x.is_finite(),
+            || format!("{name}[{}]", i + 1),
+            x,
+            "must be finite",
+        )?;
+    }
+    Ok(())
+}
+
+/// A restored covariance: finite, its variances in `[0, prior^2]`, symmetric and positive
+/// semi-definite (both to [`MEMORY_TOL`] of its largest entry).
+fn check_covariance(
+    p: &[[f64; N_THETA]; N_THETA],
+    prior: &[f64; N_THETA],
+) -> Result<(), IdentificationError> {
+    let entry = |r: usize, c: usize| move || format!("covariance[{}][{}]", r + 1, c + 1);
+    let mut scale: f64 = 0.0;
+    for (r, row) in p.iter().enumerate() {
+        for (c, &x) in row.iter().enumerate() {
+            refuse_if(!x.is_finite(), entry(r, c), x, "must be finite")?;
+            scale = scale.max(x.abs());
+        }
+    }
+    for k in 0..N_THETA {
+        let d = p[k][k];
+        refuse_if(d < 0.0, entry(k, k), d, "a variance must be non-negative")?;
+        refuse_if(
+            d > prior[k] * prior[k] * (1.0 + MEMORY_TOL),
+            entry(k, k),
+            d,
+            "a variance may not exceed its prior (prior_std^2)",
+        )?;
+    }
+    for (r, row) in p.iter().enumerate() {
+        for (c, &x) in row.iter().enumerate().take(r) {
+            refuse_if(
+                (x - p[c][r]).abs() > MEMORY_TOL * scale.max(f64::MIN_POSITIVE),
+                entry(r, c),
+                x,
+                "the covariance must be symmetric",
+            )?;
+        }
+    }
+    let min = nalgebra::SymmetricEigen::new(Cov::from_fn(|r, c| p[r][c]))
+        .eigenvalues
+        .min();
+    refuse_if(
+        min < -MEMORY_TOL * scale,
+        || "covariance".to_string(),
+        min,
+        "the covariance must be positive semi-definite (this is its smallest eigenvalue)",
+    )
 }
 
 /// One sample's model at an iterate, as the update uses it ([`Identifier`]'s `model_at`).
@@ -615,55 +617,28 @@ const GAIN_NAMES: [&str; N_THETA] = [
 #[derive(Clone, Debug)]
 pub struct Identifier {
     settings: IdentificationSettings,
-    x: Vec11,
-    p: Cov,
-    change_average: [f64; 4],
-    escape_average: [f64; 4],
-    changes: u64,
-    stuck: [StuckTracker; 4],
-    last_mu: Option<[f64; 4]>,
-    last_mu_command: Option<[f64; 4]>,
-    last_f: [f64; 4],
-    samples: u64,
+    /// Everything remembered between samples: what [`Identifier::memory`] saves and
+    /// [`Identifier::restore_memory`] loads, so both are the same state by construction.
+    memory: IdentificationMemory,
+    /// The predicted actual thrusts of the last update (reported, not remembered).
     last_thrust: [f64; 4],
+    /// Whether the change detector fired at the last update.
     last_change: bool,
+    /// The normalised innovation squared of the last update.
     last_nis: f64,
-}
-
-fn check_finite(field: &'static str, values: &[f64]) -> Result<(), IdentificationError> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(IdentificationError::Input {
-            field,
-            index: i + 1,
-            value: values[i],
-        }),
-        None => Ok(()),
-    }
 }
 
 impl Identifier {
     /// An identifier at its prior; refuses invalid settings.
     pub fn new(settings: IdentificationSettings) -> Result<Self, IdentificationError> {
         settings.validate()?;
-        let memory = IdentificationMemory::prior(&settings);
-        let mut id = Self {
+        Ok(Self {
+            memory: IdentificationMemory::prior(&settings),
             settings,
-            x: Vec11::zeros(),
-            p: Cov::zeros(),
-            change_average: [0.0; 4],
-            escape_average: [0.0; 4],
-            changes: 0,
-            stuck: [StuckTracker::default(); 4],
-            last_mu: None,
-            last_mu_command: None,
-            last_f: [0.0; 4],
-            samples: 0,
             last_thrust: [0.0; 4],
             last_change: false,
             last_nis: 0.0,
-        };
-        id.load(&memory);
-        Ok(id)
+        })
     }
 
     /// The settings in force.
@@ -674,12 +649,12 @@ impl Identifier {
     /// The parameter estimate, the offsets reported at the last thrust command
     /// ([`Gains::theta_at`]).
     pub fn theta(&self) -> Theta {
-        self.gains().theta_at(&self.last_f)
+        self.gains().theta_at(&self.memory.last_f)
     }
 
     /// The parameter estimate in the filter's coordinates.
     pub fn gains(&self) -> Gains {
-        Gains::from_array(&self.x.into())
+        self.memory.gains
     }
 
     /// The covariance of [`Identifier::theta`] (`df_1..4, e_1..4, wind`), row-major: the
@@ -696,37 +671,32 @@ impl Identifier {
             j[(C + i, G + i)] = -theta.df[i] / g;
             j[(G + i, G + i)] = -1.0;
         }
-        let out = j * self.p * j.transpose();
+        let out = j * self.p() * j.transpose();
         std::array::from_fn(|r| std::array::from_fn(|c| out[(r, c)]))
     }
 
     /// The filter's covariance of [`Identifier::gains`] (`c_1..4, g_1..4, wind`), row-major.
     pub fn covariance(&self) -> [[f64; N_THETA]; N_THETA] {
-        std::array::from_fn(|r| std::array::from_fn(|c| self.p[(r, c)]))
+        self.memory.covariance
+    }
+
+    /// The filter's covariance as a matrix (nalgebra reads an array of arrays as columns, so
+    /// the row-major array gives `P'`, and one transpose copies it; [`Identifier::commit`]
+    /// stores it back the same way).
+    fn p(&self) -> Cov {
+        Cov::from(self.memory.covariance).transpose()
     }
 
     /// Back to the prior.
     pub fn reset(&mut self) {
-        let memory = IdentificationMemory::prior(&self.settings);
-        self.load(&memory);
+        self.memory = IdentificationMemory::prior(&self.settings);
         self.last_thrust = [0.0; 4];
         self.last_change = false;
     }
 
     /// What the identifier remembers.
     pub fn memory(&self) -> IdentificationMemory {
-        IdentificationMemory {
-            gains: self.gains(),
-            covariance: self.covariance(),
-            change_average: self.change_average,
-            escape_average: self.escape_average,
-            changes: self.changes,
-            stuck: self.stuck,
-            last_mu: self.last_mu,
-            last_mu_command: self.last_mu_command,
-            last_f: self.last_f,
-            samples: self.samples,
-        }
+        self.memory.clone()
     }
 
     /// Restores a memory (validated first; on refusal nothing changes).
@@ -735,21 +705,8 @@ impl Identifier {
         memory: &IdentificationMemory,
     ) -> Result<(), IdentificationError> {
         memory.validate(&self.settings)?;
-        self.load(memory);
+        self.memory = memory.clone();
         Ok(())
-    }
-
-    fn load(&mut self, m: &IdentificationMemory) {
-        self.x = Vec11::from(m.gains.to_array());
-        self.p = Cov::from_fn(|r, c| m.covariance[r][c]);
-        self.change_average = m.change_average;
-        self.escape_average = m.escape_average;
-        self.changes = m.changes;
-        self.stuck = m.stuck;
-        self.last_mu = m.last_mu;
-        self.last_mu_command = m.last_mu_command;
-        self.last_f = m.last_f;
-        self.samples = m.samples;
     }
 
     /// The current estimate (the one the last [`Identifier::update`] returned).
@@ -759,7 +716,7 @@ impl Identifier {
     /// capped at its prior.
     pub fn estimate(&self) -> Estimate {
         let x = self.gains();
-        let theta = x.theta_at(&self.last_f);
+        let theta = x.theta_at(&self.memory.last_f);
         let prior = self.settings.prior_std();
         let capped = |v: f64, cap: f64| {
             if v.is_finite() {
@@ -768,26 +725,26 @@ impl Identifier {
                 cap
             }
         };
-        let p = &self.p;
+        let p = &self.memory.covariance;
         let df_std = std::array::from_fn(|i| {
             let g = x.g[i].max(G_MIN);
             let d = theta.df[i];
-            let v = (p[(C + i, C + i)] - 2.0 * d * p[(C + i, G + i)] + d * d * p[(G + i, G + i)])
-                / (g * g);
+            let v =
+                (p[C + i][C + i] - 2.0 * d * p[C + i][G + i] + d * d * p[G + i][G + i]) / (g * g);
             capped(v, prior[C + i])
         });
         Estimate {
             df_hat: theta.df,
             e_hat: theta.e,
-            stuck_hat: std::array::from_fn(|i| self.stuck[i].stuck),
-            mu_stuck_hat: std::array::from_fn(|i| self.stuck[i].angle),
+            stuck_hat: std::array::from_fn(|i| self.memory.stuck[i].stuck),
+            mu_stuck_hat: std::array::from_fn(|i| self.memory.stuck[i].angle),
             wind_hat: theta.wind,
             thrust_hat: self.last_thrust,
             confidence: Confidence {
                 df_std,
-                e_std: std::array::from_fn(|i| capped(p[(G + i, G + i)], prior[G + i])),
-                wind_std: std::array::from_fn(|k| capped(p[(WIND + k, WIND + k)], prior[WIND + k])),
-                stuck_evidence: std::array::from_fn(|i| self.stuck[i].unfollowed),
+                e_std: std::array::from_fn(|i| capped(p[G + i][G + i], prior[G + i])),
+                wind_std: std::array::from_fn(|k| capped(p[WIND + k][WIND + k], prior[WIND + k])),
+                stuck_evidence: std::array::from_fn(|i| self.memory.stuck[i].unfollowed),
             },
             change: self.last_change,
             nis: self.last_nis,
@@ -816,27 +773,28 @@ impl Identifier {
         self.last_change = false;
         self.last_nis = 0.0;
         self.filter(measurement, last_command);
-        self.samples += 1;
+        self.memory.samples += 1;
         Ok(self.estimate())
     }
 
     fn update_stuck(&mut self, mu: &[f64; 4], mu_command: &[f64; 4]) {
         let mu: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu[i]));
         let command: [f64; 4] = std::array::from_fn(|i| plant::wrap_angle(mu_command[i]));
+        let memory = &mut self.memory;
         for i in 0..N_PROPELLERS {
-            match self.last_mu {
+            match memory.last_mu {
                 Some(last) => {
                     let dm = plant::wrap_angle(mu[i] - last[i]);
-                    let dc = self
+                    let dc = memory
                         .last_mu_command
                         .map(|c| plant::wrap_angle(command[i] - c[i]));
-                    self.stuck[i].update(&self.settings.stuck, mu[i], dm, dc);
+                    memory.stuck[i].update(&self.settings.stuck, mu[i], dm, dc);
                 }
-                None => self.stuck[i].angle = mu[i],
+                None => memory.stuck[i].angle = mu[i],
             }
         }
-        self.last_mu = Some(mu);
-        self.last_mu_command = Some(command);
+        memory.last_mu = Some(mu);
+        memory.last_mu_command = Some(command);
     }
 
     /// The measurement model at the iterate `x` with the kink: the Jacobian, the innovation
@@ -845,18 +803,18 @@ impl Identifier {
     /// With the propeller's linear thrust `u = g f + c ~ N(mu, s^2)` (`s^2` from the
     /// covariance) and `Phi = P(u > 0)`:
     ///
-    /// - more likely on than off (`Phi >= 1/2`): statistical linearisation of the kink, the
-    ///   thrust `max(u, 0)` predicted by its mean, the slope `Phi` in the Jacobian, and the
-    ///   variance the slope does not explain counted as noise along `b_i` ([`rectified`]); far
-    ///   on this is the linear model;
-    /// - more likely off: the mean again, but the propeller's own parameters learn nothing and
-    ///   its whole thrust variance is noise. A sample there says only that `u <= 0`, a
-    ///   one-sided statement that a Gaussian filter would turn into false confidence if it were
-    ///   repeated at every sample: the offset is only bounded;
+    /// - likely enough on (`Phi >= min_on_probability` and `Phi > 0`): statistical
+    ///   linearisation of the kink, the thrust `max(u, 0)` predicted by its mean, the slope
+    ///   `Phi` in the Jacobian, and the variance the slope does not explain counted as noise
+    ///   along `b_i` ([`rectified`]); far on this is the linear model;
+    /// - otherwise: the mean again, but the propeller's own parameters learn nothing and its
+    ///   whole thrust variance is noise. A sample there says only that `u <= 0`, a one-sided
+    ///   statement that a Gaussian filter would turn into false confidence if it were repeated
+    ///   at every sample: the offset is only bounded;
     /// - escape: such a propeller learns `c` after all (linear model, its thrust negative at
     ///   `x`, so the filter can bring it back) when the moving average of the unexplained force
     ///   along its direction exceeds `escape_sigma` of its standard deviation, in either
-    ///   direction: its force persistently disagrees with the prediction;
+    ///   direction: its force persistently disagrees with the prediction ([`Kink::escape`]);
     /// - the gain learns only while `u > kink_margin`: near the kink a propeller that crosses
     ///   `f + df = 0` looks to a linear fit like a reduced gain.
     fn model_at(
@@ -871,191 +829,205 @@ impl Identifier {
         let x = Gains::from_array(&(*x).into());
         let lin = linearise_gains(&s.nominal, &m.state, &m.nu_dot, command, &m.mu, &x);
         let mut jacobian = lin.jacobian;
-        // The drag's slope in the wind averaged over the wind's uncertainty (see
-        // `model::drag_wind_slope`): no saddle at zero airspeed.
-        let spread = [
-            p[(WIND, WIND)] + p[(WIND + 1, WIND + 1)],
-            p[(WIND + 2, WIND + 2)],
-        ];
-        let jw = model::drag_wind_slope(&s.nominal, m.state.eta[3], &m.state.nu, &x.wind, spread);
-        for j in 0..4 {
-            jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
-        }
-        let mut prediction = lin.h;
-        let mut linear = [0.0; 4];
-        let mut mean = [0.0; 4];
-        let mut slope = [0.0; 4];
-        let mut variance = [0.0; 4];
-        for i in 0..N_PROPELLERS {
-            let f = lin.f[i];
-            let (cc, cg, gg) = (p[(C + i, C + i)], p[(C + i, G + i)], p[(G + i, G + i)]);
-            linear[i] = x.g[i] * f + x.c[i];
-            let spread = (cc + 2.0 * f * cg + f * f * gg).max(0.0).sqrt();
-            let (phi, m_i, var) = rectified(linear[i], spread);
-            mean[i] = m_i;
-            if phi >= s.min_on_probability && phi > 0.0 {
-                slope[i] = phi;
-                variance[i] = (var - phi * phi * spread * spread).max(0.0);
-            } else {
-                variance[i] = var;
-            }
-            for (pj, bj) in prediction.iter_mut().zip(lin.b[i].iter()) {
-                *pj += (mean[i] - lin.thrust[i]) * bj;
-            }
-        }
-        let mut innovation: [f64; 4] = std::array::from_fn(|j| lin.z[j] - prediction[j]);
-        let beta = (s.ts / s.change_window).min(1.0);
-        let mut escape_average = [0.0; 4];
-        for i in 0..N_PROPELLERS {
-            if slope[i] > 0.0 {
-                continue;
-            }
-            let b = &lin.b[i];
-            let brb: f64 = (0..4).map(|j| b[j] * b[j] / r[j]).sum();
-            if brb <= 0.0 {
-                continue;
-            }
-            // The thrust that would explain the innovation along b_i alone (least squares),
-            // averaged over the detector's memory; its standard deviation under noise alone is
-            // sqrt(beta / (2 - beta) / b'R^-1 b).
-            let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
-            let avg = self.escape_average[i] + beta * (along - self.escape_average[i]);
-            escape_average[i] = avg;
-            if avg.abs() > s.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
-                for j in 0..4 {
-                    innovation[j] -= (linear[i] - mean[i]) * b[j];
-                }
-                slope[i] = 1.0;
-                variance[i] = 0.0;
-            }
-        }
-        let mut kink = SMatrix::<f64, 4, 4>::zeros();
-        for i in 0..N_PROPELLERS {
-            let b = &lin.b[i];
-            let gain_learns = linear[i] > s.kink_margin;
-            for j in 0..4 {
-                jacobian[j][C + i] = slope[i] * b[j];
-                jacobian[j][G + i] = if gain_learns {
-                    slope[i] * lin.f[i] * b[j]
-                } else {
-                    0.0
-                };
-                for k in 0..4 {
-                    kink[(j, k)] += variance[i] * b[j] * b[k];
-                }
-            }
-        }
+        average_wind_slope(&mut jacobian, &s.nominal, m, &x.wind, p);
+        let mut kink = Kink::at(&lin, &x, p, s.min_on_probability);
+        let mut innovation = kink.innovation(&lin);
+        let escape_average = kink.escape(&lin, &mut innovation, &self.memory.escape_average, s, r);
         SampleModel {
-            jacobian: SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k]),
+            jacobian: kink.propeller_columns(&lin, jacobian, s.kink_margin),
             innovation,
             thrust_command: lin.f,
-            kink,
+            kink: kink.noise(&lin),
             escape_average,
         }
     }
 
-    /// The extended Kalman filter step: drift, cap, one-sided kink, update, bounds, change
-    /// detection.
+    /// The extended Kalman filter step: drift, cap, iterated update with the kink, bounds,
+    /// change detection.
     fn filter(&mut self, m: &Measurement, command: &Command) {
+        let prior = self.settings.prior_std();
+        let prediction = self.predict(m, command, &prior);
+        let Some(posterior) = self.iterated_update(&prediction, &prior) else {
+            return;
+        };
+        self.last_nis = posterior.whitened.norm_squared();
+        let mut p = posterior.p;
+        let change_average = self.detect_change(&posterior.whitened, &mut p, &prior);
+        self.commit(
+            &posterior.x,
+            &p,
+            posterior.f,
+            change_average,
+            posterior.escape_average,
+        );
+    }
+
+    /// The prediction of one period: the parameters are random walks, so the mean stays and
+    /// the covariance grows by the drift, capped at the prior; with what every pass of the
+    /// update shares (the noise, the bounds, the drag's curvature at the predicted wind).
+    fn predict<'a>(
+        &self,
+        m: &'a Measurement,
+        command: &'a Command,
+        prior: &[f64; N_THETA],
+    ) -> Prediction<'a> {
         let s = &self.settings;
-        let prior = s.prior_std();
         let q = s.drift_variance();
-        let r = s.noise_variance();
-        let mut p = self.p;
+        let mut p = self.p();
         for k in 0..N_THETA {
             p[(k, k)] += q[k];
         }
-        cap_covariance(&mut p, &prior);
+        cap_covariance(&mut p, prior);
+        Prediction {
+            m,
+            command,
+            x: Vec11::from(self.memory.gains.to_array()),
+            curvature: drag_curvature(s, m, &self.memory.gains.wind, &p),
+            p,
+            r: s.noise_variance(),
+            bounds: s.bounds(),
+        }
+    }
 
-        // Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
-        // the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)).
-        let bounds = s.bounds();
-        let x_pred = self.x;
-        let mut x_i = x_pred;
-        let mut first: Option<(nalgebra::Vector4<f64>, SMatrix<f64, 4, 4>)> = None;
-        let mut accepted: Option<(Vec11, Cov, [f64; 4])> = None;
-        let curvature = drag_curvature(s, m, &Gains::from_array(&x_pred.into()).wind, &p);
-        let mut escape_average = [0.0; 4];
-        for _ in 0..s.iterations.max(1) {
-            let SampleModel {
-                jacobian: h,
-                innovation: prediction,
-                thrust_command: f,
-                kink,
-                escape_average: escape,
-            } = self.model_at(m, command, &x_i, &p, &r);
-            let nu = nalgebra::Vector4::from(prediction) + h * (x_i - x_pred);
-            let pht = p * h.transpose();
-            let mut sm = h * pht + curvature + kink;
-            for j in 0..4 {
-                sm[(j, j)] += r[j];
-            }
-            let Some(chol) = sm.cholesky() else {
+    /// Iterated update (Gauss-Newton on this sample's posterior): relinearise the drag and
+    /// the kink at each iterate x_i, x_{i+1} = x_pred + K_i (z - h(x_i) - H_i (x_pred - x_i)),
+    /// at most `iterations` passes, stopping when a pass moves no coordinate by more than
+    /// [`ITERATION_TOL`] of its prior standard deviation. The posterior is that of the last
+    /// finite pass; the whitened innovation and the escape averages are the first pass's (at
+    /// the prediction). `None` when no pass gave a finite posterior.
+    fn iterated_update(
+        &self,
+        prediction: &Prediction,
+        prior: &[f64; N_THETA],
+    ) -> Option<Posterior> {
+        let mut first = None;
+        let mut accepted = None;
+        let mut x_i = prediction.x;
+        for _ in 0..self.settings.iterations.max(1) {
+            let Some(pass) = self.pass(prediction, &x_i) else {
                 break;
             };
-            if first.is_none() {
-                escape_average = escape;
-                // The innovation at the prediction, whitened, for the change detector.
-                let w = chol.l().solve_lower_triangular(&nu).unwrap_or_default();
-                first = Some((w, sm));
-            }
-            // K = P H' S^-1, from S K' = H P.
-            let gain = chol.solve(&pht.transpose()).transpose();
-            let mut x_next = x_pred + gain * nu;
-            let mut p_new = p - gain * pht.transpose();
-            p_new = (p_new + p_new.transpose()) * 0.5;
-            clamp_to_bounds(&mut x_next, &bounds);
-            for k in 0..N_THETA {
-                p_new[(k, k)] = p_new[(k, k)].max(0.0);
-            }
-            if !x_next.iter().all(|v| v.is_finite()) || !p_new.iter().all(|v| v.is_finite()) {
+            first.get_or_insert_with(|| (pass.whitened(), pass.escape_average));
+            if !pass.x.iter().all(|v| v.is_finite()) || !pass.p.iter().all(|v| v.is_finite()) {
                 break;
             }
             let step = (0..N_THETA)
-                .map(|k| ((x_next[k] - x_i[k]) / prior[k]).abs())
+                .map(|k| ((pass.x[k] - x_i[k]) / prior[k]).abs())
                 .fold(0.0, f64::max);
-            accepted = Some((x_next, p_new, f));
-            x_i = x_next;
+            x_i = pass.x;
+            accepted = Some((pass.x, pass.p, pass.f));
             if step < ITERATION_TOL {
                 break;
             }
         }
-        let (Some((x_new, mut p_new, f)), Some((w, _))) = (accepted, first) else {
-            return;
-        };
+        let ((whitened, escape_average), (x, p, f)) = (first?, accepted?);
+        Some(Posterior {
+            x,
+            p,
+            f,
+            whitened,
+            escape_average,
+        })
+    }
 
-        self.last_nis = w.norm_squared();
-        // Change detector: moving average of the whitened innovation L^-1 nu (S = L L').
-        let beta = (s.ts / s.change_window).min(1.0);
-        let mut avg = self.change_average;
+    /// One pass of the update with the model linearised at the iterate `x_i`: the Kalman gain
+    /// `K = P H' S^-1` applied to the prediction, the mean clamped to its bounds, the
+    /// covariance symmetrised with its diagonal kept non-negative. `None` when `S` is not
+    /// positive definite.
+    fn pass(&self, prediction: &Prediction, x_i: &Vec11) -> Option<Pass> {
+        let Prediction {
+            m,
+            command,
+            x: x_pred,
+            p,
+            r,
+            ..
+        } = prediction;
+        let SampleModel {
+            jacobian: h,
+            innovation,
+            thrust_command: f,
+            kink,
+            escape_average,
+        } = self.model_at(m, command, x_i, p, r);
+        let nu = nalgebra::Vector4::from(innovation) + h * (x_i - x_pred);
+        let pht = p * h.transpose();
+        let mut sm = h * pht + prediction.curvature + kink;
         for j in 0..4 {
-            avg[j] += beta * (w[j] - avg[j]);
+            sm[(j, j)] += r[j];
+        }
+        let chol = sm.cholesky()?;
+        // K = P H' S^-1, from S K' = H P.
+        let gain = chol.solve(&pht.transpose()).transpose();
+        let mut x = x_pred + gain * nu;
+        let mut p_new = p - gain * pht.transpose();
+        p_new = (p_new + p_new.transpose()) * 0.5;
+        clamp_to_bounds(&mut x, &prediction.bounds);
+        for k in 0..N_THETA {
+            p_new[(k, k)] = p_new[(k, k)].max(0.0);
+        }
+        Some(Pass {
+            nu,
+            chol,
+            escape_average,
+            x,
+            p: p_new,
+            f,
+        })
+    }
+
+    /// The change detector: the moving average of the whitened innovation `L^-1 nu`
+    /// (`S = L L'`) over `change_window`, tested as chi-square with 4 degrees of freedom
+    /// against `change_threshold`. When it fires, each propeller variance of `p` is raised to
+    /// at least its boost (adding a non-negative diagonal keeps P positive semi-definite, and
+    /// a false alarm while the estimate is still uncertain then changes nothing) and capped at
+    /// the prior, and the average starts again. Returns the new average.
+    fn detect_change(
+        &mut self,
+        whitened: &nalgebra::Vector4<f64>,
+        p: &mut Cov,
+        prior: &[f64; N_THETA],
+    ) -> [f64; 4] {
+        let s = &self.settings;
+        let beta = s.detector_weight();
+        let mut avg = self.memory.change_average;
+        for j in 0..4 {
+            avg[j] += beta * (whitened[j] - avg[j]);
         }
         let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
         if chi2.is_finite() && chi2 > s.change_threshold {
-            // Raise each propeller variance to at least the boost (adding a non-negative
-            // diagonal keeps P positive semi-definite): a false alarm while the estimate is
-            // still uncertain then changes nothing.
             for i in 0..N_PROPELLERS {
                 for (k, boost) in [(C + i, s.boost_df), (G + i, s.boost_e)] {
-                    p_new[(k, k)] += (boost * boost - p_new[(k, k)]).max(0.0);
+                    p[(k, k)] += (boost * boost - p[(k, k)]).max(0.0);
                 }
             }
-            cap_covariance(&mut p_new, &prior);
+            cap_covariance(p, prior);
             avg = [0.0; 4];
-            self.changes += 1;
+            self.memory.changes += 1;
             self.last_change = true;
         }
         if !avg.iter().all(|a| a.is_finite()) {
             avg = [0.0; 4];
         }
+        avg
+    }
 
-        self.x = x_new;
-        self.p = p_new;
-        self.last_f = f;
-        self.change_average = avg;
-        self.escape_average = escape_average;
-        let post = Gains::from_array(&x_new.into());
+    /// Keeps the posterior `x`, `p` and the detectors' averages, with the clipped thrust
+    /// commands `f` of the sample, and predicts the actual thrusts of `f` at the posterior.
+    fn commit(
+        &mut self,
+        x: &Vec11,
+        p: &Cov,
+        f: [f64; 4],
+        change_average: [f64; 4],
+        escape_average: [f64; 4],
+    ) {
+        let post = Gains::from_array(&(*x).into());
+        self.memory.gains = post;
+        self.memory.covariance = p.transpose().into();
+        self.memory.last_f = f;
+        self.memory.change_average = change_average;
+        self.memory.escape_average = escape_average;
         self.last_thrust = std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
                 (post.g[i] * f[i] + post.c[i]).max(0.0)
@@ -1063,6 +1035,210 @@ impl Identifier {
                 0.0
             }
         });
+    }
+}
+
+/// What every pass of one sample's update shares.
+struct Prediction<'a> {
+    /// The sample's measurement.
+    m: &'a Measurement,
+    /// The command held during the last period.
+    command: &'a Command,
+    /// The predicted mean (the last posterior).
+    x: Vec11,
+    /// The predicted covariance.
+    p: Cov,
+    /// The measurement noise variances `R`.
+    r: [f64; 4],
+    /// The bounds of the filter's coordinates.
+    bounds: [(f64, f64); N_THETA],
+    /// The drag's curvature term of the innovation covariance ([`drag_curvature`]).
+    curvature: SMatrix<f64, 4, 4>,
+}
+
+/// One pass of the iterated update.
+struct Pass {
+    /// The innovation at the prediction, linearised at the pass's iterate.
+    nu: nalgebra::Vector4<f64>,
+    /// The Cholesky factor of its covariance, `S = L L'`.
+    chol: nalgebra::Cholesky<f64, nalgebra::U4>,
+    /// The escape test's averages of the pass's model.
+    escape_average: [f64; 4],
+    /// The posterior mean, clamped to the bounds.
+    x: Vec11,
+    /// The posterior covariance.
+    p: Cov,
+    /// The clipped thrust commands, N.
+    f: [f64; 4],
+}
+
+impl Pass {
+    /// The whitened innovation `L^-1 nu`, for the change detector and the NIS.
+    fn whitened(&self) -> nalgebra::Vector4<f64> {
+        self.chol
+            .l()
+            .solve_lower_triangular(&self.nu)
+            .unwrap_or_default()
+    }
+}
+
+/// The outcome of a sample's update.
+struct Posterior {
+    /// The posterior mean.
+    x: Vec11,
+    /// The posterior covariance, before the change detector.
+    p: Cov,
+    /// The clipped thrust commands, N.
+    f: [f64; 4],
+    /// The first pass's whitened innovation.
+    whitened: nalgebra::Vector4<f64>,
+    /// The first pass's escape averages.
+    escape_average: [f64; 4],
+}
+
+/// Replaces the wind columns of `jacobian` by the drag's slope averaged over the wind's
+/// uncertainty in `p` (see `model::drag_wind_slope`): no saddle at zero airspeed.
+fn average_wind_slope(
+    jacobian: &mut [[f64; N_THETA]; 4],
+    nominal: &Params,
+    m: &Measurement,
+    wind: &[f64; 3],
+    p: &Cov,
+) {
+    let spread = [
+        p[(WIND, WIND)] + p[(WIND + 1, WIND + 1)],
+        p[(WIND + 2, WIND + 2)],
+    ];
+    let jw = model::drag_wind_slope(nominal, m.state.eta[3], &m.state.nu, wind, spread);
+    for j in 0..4 {
+        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
+    }
+}
+
+/// The kink `max(u, 0)` of each propeller's thrust at an iterate, `u = g f + c`, statistically
+/// linearised ([`Identifier`]'s `model_at`).
+struct Kink {
+    /// The linear thrust `u` at the iterate, N.
+    linear: [f64; 4],
+    /// The rectified mean `E[max(u, 0)]` under the covariance: the predicted thrust, N.
+    mean: [f64; 4],
+    /// The slope of the predicted thrust in `u` for a propeller that learns (`Phi`, or 1 after
+    /// an escape), else 0.
+    slope: [f64; 4],
+    /// The thrust variance the slope does not explain, N^2: noise along `b_i`.
+    variance: [f64; 4],
+}
+
+impl Kink {
+    /// The kink of each propeller at the iterate `x` with the covariance `p`.
+    fn at(lin: &Linearisation, x: &Gains, p: &Cov, min_on_probability: f64) -> Self {
+        let mut kink = Kink {
+            linear: [0.0; 4],
+            mean: [0.0; 4],
+            slope: [0.0; 4],
+            variance: [0.0; 4],
+        };
+        for i in 0..N_PROPELLERS {
+            let f = lin.f[i];
+            let (cc, cg, gg) = (p[(C + i, C + i)], p[(C + i, G + i)], p[(G + i, G + i)]);
+            kink.linear[i] = x.g[i] * f + x.c[i];
+            let spread = (cc + 2.0 * f * cg + f * f * gg).max(0.0).sqrt();
+            let (phi, mean, var) = rectified(kink.linear[i], spread);
+            kink.mean[i] = mean;
+            if phi >= min_on_probability && phi > 0.0 {
+                kink.slope[i] = phi;
+                kink.variance[i] = (var - phi * phi * spread * spread).max(0.0);
+            } else {
+                kink.variance[i] = var;
+            }
+        }
+        kink
+    }
+
+    /// The innovation `z - h(x)` with each propeller's thrust predicted by its mean.
+    fn innovation(&self, lin: &Linearisation) -> [f64; 4] {
+        let mut prediction = lin.h;
+        for i in 0..N_PROPELLERS {
+            for (pj, bj) in prediction.iter_mut().zip(lin.b[i].iter()) {
+                *pj += (self.mean[i] - lin.thrust[i]) * bj;
+            }
+        }
+        std::array::from_fn(|j| lin.z[j] - prediction[j])
+    }
+
+    /// The escape test of the propellers that do not learn: the thrust that would explain the
+    /// innovation along `b_i` alone (least squares), averaged over the change detector's
+    /// memory from `last`. Its standard deviation under noise alone is
+    /// `sqrt(beta / (2 - beta) / b'R^-1 b)`; beyond `escape_sigma` of it the propeller learns
+    /// with the linear model (its innovation taken at `u`, slope 1, no kink noise). Returns
+    /// the new averages (0 for the propellers that learn anyway).
+    fn escape(
+        &mut self,
+        lin: &Linearisation,
+        innovation: &mut [f64; 4],
+        last: &[f64; 4],
+        settings: &IdentificationSettings,
+        r: &[f64; 4],
+    ) -> [f64; 4] {
+        let beta = settings.detector_weight();
+        let mut average = [0.0; 4];
+        for i in 0..N_PROPELLERS {
+            if self.slope[i] > 0.0 {
+                continue;
+            }
+            let b = &lin.b[i];
+            let brb: f64 = (0..4).map(|j| b[j] * b[j] / r[j]).sum();
+            if brb <= 0.0 {
+                continue;
+            }
+            let along = (0..4).map(|j| b[j] * innovation[j] / r[j]).sum::<f64>() / brb;
+            average[i] = last[i] + beta * (along - last[i]);
+            if average[i].abs() > settings.escape_sigma * (beta / (2.0 - beta) / brb).sqrt() {
+                for j in 0..4 {
+                    innovation[j] -= (self.linear[i] - self.mean[i]) * b[j];
+                }
+                self.slope[i] = 1.0;
+                self.variance[i] = 0.0;
+            }
+        }
+        average
+    }
+
+    /// `jacobian` with its propeller columns: `d h / d c_i = slope_i b_i` and, while the gain
+    /// learns (`u > kink_margin`), `d h / d g_i = slope_i f_i b_i` (else 0).
+    fn propeller_columns(
+        &self,
+        lin: &Linearisation,
+        mut jacobian: [[f64; N_THETA]; 4],
+        kink_margin: f64,
+    ) -> SMatrix<f64, 4, N_THETA> {
+        for i in 0..N_PROPELLERS {
+            let b = &lin.b[i];
+            let gain_learns = self.linear[i] > kink_margin;
+            for j in 0..4 {
+                jacobian[j][C + i] = self.slope[i] * b[j];
+                jacobian[j][G + i] = if gain_learns {
+                    self.slope[i] * lin.f[i] * b[j]
+                } else {
+                    0.0
+                };
+            }
+        }
+        SMatrix::<f64, 4, N_THETA>::from_fn(|j, k| jacobian[j][k])
+    }
+
+    /// The kink's extra noise along the thrust directions, `sum_i variance_i b_i b_i'`.
+    fn noise(&self, lin: &Linearisation) -> SMatrix<f64, 4, 4> {
+        let mut noise = SMatrix::<f64, 4, 4>::zeros();
+        for i in 0..N_PROPELLERS {
+            let b = &lin.b[i];
+            for j in 0..4 {
+                for k in 0..4 {
+                    noise[(j, k)] += self.variance[i] * b[j] * b[k];
+                }
+            }
+        }
+        noise
     }
 }
 

@@ -40,21 +40,33 @@ pub struct Theta {
 impl Theta {
     /// The parameter vector in the order `df_1..4, e_1..4, wind_x, wind_y, wind_z`.
     pub fn to_array(&self) -> [f64; N_THETA] {
-        let mut a = [0.0; N_THETA];
-        a[DF..DF + 4].copy_from_slice(&self.df);
-        a[E..E + 4].copy_from_slice(&self.e);
-        a[WIND..WIND + 3].copy_from_slice(&self.wind);
-        a
+        pack(&self.df, &self.e, &self.wind)
     }
 
     /// The inverse of [`Theta::to_array`].
     pub fn from_array(a: &[f64; N_THETA]) -> Self {
-        Self {
-            df: std::array::from_fn(|i| a[DF + i]),
-            e: std::array::from_fn(|i| a[E + i]),
-            wind: std::array::from_fn(|k| a[WIND + k]),
-        }
+        let (df, e, wind) = unpack(a);
+        Self { df, e, wind }
     }
+}
+
+/// The vector of four propeller parameters in slots `DF..DF + 4`, four in `E..E + 4` and the
+/// wind in `WIND..WIND + 3` (the layout of [`Theta`] and of [`Gains`]).
+fn pack(first: &[f64; 4], second: &[f64; 4], wind: &[f64; 3]) -> [f64; N_THETA] {
+    let mut a = [0.0; N_THETA];
+    a[DF..DF + 4].copy_from_slice(first);
+    a[E..E + 4].copy_from_slice(second);
+    a[WIND..WIND + 3].copy_from_slice(wind);
+    a
+}
+
+/// The inverse of [`pack`].
+fn unpack(a: &[f64; N_THETA]) -> ([f64; 4], [f64; 4], [f64; 3]) {
+    (
+        std::array::from_fn(|i| a[DF + i]),
+        std::array::from_fn(|i| a[E + i]),
+        std::array::from_fn(|k| a[WIND + k]),
+    )
 }
 
 /// The names of the parameters, as the FMU names them (1-based), for errors and reports.
@@ -220,7 +232,8 @@ pub fn actual_thrust(f: f64, df: f64, e: f64) -> f64 {
 /// measured now, the command held during the last period, the measured angles.
 ///
 /// On the flat side of the kink (`f_i + df_i <= 0`) a propeller produces nothing whatever its
-/// offset or loss, so both its columns are zero: its offset is only bounded there.
+/// offset or loss, so both its columns are zero: its offset is only bounded there. On the
+/// sloped side `d a_i / d df_i = 1 - e_i` and `d a_i / d e_i = -(f_i + df_i)`.
 pub fn linearise(
     nominal: &Params,
     state: &State,
@@ -229,10 +242,41 @@ pub fn linearise(
     mu: &[f64; 4],
     theta: &Theta,
 ) -> Linearisation {
+    linearise_with(nominal, state, nu_dot, command, mu, &theta.wind, |i, f| {
+        let x = f + theta.df[i];
+        PropellerSlope {
+            thrust: actual_thrust(f, theta.df[i], theta.e[i]),
+            slope: (x > 0.0).then_some([1.0 - theta.e[i], -x]),
+        }
+    })
+}
+
+/// One propeller's actual thrust at the parameters and, on the sloped side of its kink, its
+/// derivatives in the propeller's two parameters (slots `DF + i` and `E + i`).
+struct PropellerSlope {
+    /// The actual thrust `a_i`, N.
+    thrust: f64,
+    /// `d a_i / d` (first, second parameter), `None` on the flat side of the kink.
+    slope: Option<[f64; 2]>,
+}
+
+/// The linearisation of one sample (as for [`linearise`]) at the wind `wind` with each
+/// propeller's thrust law `propeller(i, f_i)` (`f_i` the clipped command): the drag and its
+/// Jacobian in the wind, and each propeller's force `a_i b_i` with the columns
+/// `(d a_i / d p) b_i` of its two parameters `p`.
+fn linearise_with(
+    nominal: &Params,
+    state: &State,
+    nu_dot: &[f64; 4],
+    command: &Command,
+    mu: &[f64; 4],
+    wind: &[f64; 3],
+    propeller: impl Fn(usize, f64) -> PropellerSlope,
+) -> Linearisation {
     let t = nominal.allocation_matrix();
     let z = measured_force(nominal, state, nu_dot);
-    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &theta.wind);
-    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &theta.wind);
+    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, wind);
+    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, wind);
     let mut jacobian = [[0.0; N_THETA]; 4];
     for j in 0..4 {
         jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
@@ -244,15 +288,14 @@ pub fn linearise(
     for i in 0..N_PROPELLERS {
         b[i] = thrust_direction(&t, i, mu[i]);
         f[i] = clip_thrust(command.f[i], nominal.f_max);
-        let x = f[i] + theta.df[i];
-        let g = 1.0 - theta.e[i];
-        active[i] = x > 0.0;
-        thrust[i] = g * x.max(0.0);
+        let slope = propeller(i, f[i]);
+        active[i] = slope.slope.is_some();
+        thrust[i] = slope.thrust;
         for j in 0..4 {
             h[j] += thrust[i] * b[i][j];
-            if active[i] {
-                jacobian[j][DF + i] = g * b[i][j];
-                jacobian[j][E + i] = -x * b[i][j];
+            if let Some([first, second]) = slope.slope {
+                jacobian[j][DF + i] = first * b[i][j];
+                jacobian[j][E + i] = second * b[i][j];
             }
         }
     }
@@ -294,20 +337,13 @@ pub const G_MIN: f64 = 0.05;
 impl Gains {
     /// The vector `c_1..4, g_1..4, wind_x, wind_y, wind_z`.
     pub fn to_array(&self) -> [f64; N_THETA] {
-        let mut a = [0.0; N_THETA];
-        a[C..C + 4].copy_from_slice(&self.c);
-        a[G..G + 4].copy_from_slice(&self.g);
-        a[WIND..WIND + 3].copy_from_slice(&self.wind);
-        a
+        pack(&self.c, &self.g, &self.wind)
     }
 
     /// The inverse of [`Gains::to_array`].
     pub fn from_array(a: &[f64; N_THETA]) -> Self {
-        Self {
-            c: std::array::from_fn(|i| a[C + i]),
-            g: std::array::from_fn(|i| a[G + i]),
-            wind: std::array::from_fn(|k| a[WIND + k]),
-        }
+        let (c, g, wind) = unpack(a);
+        Self { c, g, wind }
     }
 
     /// The parameters `df = c / max(g, G_MIN)`, `e = clamp(1 - g, 0, 1)`, wind (the filter's
@@ -356,41 +392,14 @@ pub fn linearise_gains(
     mu: &[f64; 4],
     x: &Gains,
 ) -> Linearisation {
-    let t = nominal.allocation_matrix();
-    let z = measured_force(nominal, state, nu_dot);
-    let mut h = plant::dynamics::aerodynamic(nominal, state.eta[3], &state.nu, &x.wind);
-    let jw = drag_wind_jacobian(nominal, state.eta[3], &state.nu, &x.wind);
-    let mut jacobian = [[0.0; N_THETA]; 4];
-    for j in 0..4 {
-        jacobian[j][WIND..WIND + 3].copy_from_slice(&jw[j]);
-    }
-    let mut b = [[0.0; 4]; 4];
-    let mut f = [0.0; 4];
-    let mut active = [false; 4];
-    let mut thrust = [0.0; 4];
-    for i in 0..N_PROPELLERS {
-        b[i] = thrust_direction(&t, i, mu[i]);
-        f[i] = clip_thrust(command.f[i], nominal.f_max);
-        let lin = x.g[i] * f[i] + x.c[i];
-        active[i] = lin > 0.0 && x.g[i] > 0.0;
-        thrust[i] = if active[i] { lin } else { 0.0 };
-        for j in 0..4 {
-            h[j] += thrust[i] * b[i][j];
-            if active[i] {
-                jacobian[j][C + i] = b[i][j];
-                jacobian[j][G + i] = f[i] * b[i][j];
-            }
+    linearise_with(nominal, state, nu_dot, command, mu, &x.wind, |i, f| {
+        let lin = x.g[i] * f + x.c[i];
+        let active = lin > 0.0 && x.g[i] > 0.0;
+        PropellerSlope {
+            thrust: if active { lin } else { 0.0 },
+            slope: active.then_some([1.0, f]),
         }
-    }
-    Linearisation {
-        z,
-        h,
-        jacobian,
-        b,
-        f,
-        active,
-        thrust,
-    }
+    })
 }
 
 /// Clips a (finite) thrust command to `[0, f_max]` as the actuator does.
