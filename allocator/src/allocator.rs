@@ -182,13 +182,22 @@ impl Allocator {
 
     /// What this allocator remembers between calls.
     pub fn memory(&self) -> AllocatorMemory {
+        let mut m = AllocatorMemory {
+            y_prev: Vec::new(),
+            mu_prev: Vec::new(),
+        };
+        self.memory_into(&mut m);
+        m
+    }
+
+    /// [`Allocator::memory`] into `out`, reusing its storage (no allocation once `out` has
+    /// held a memory of this allocator): for a caller that snapshots every call.
+    pub fn memory_into(&self, out: &mut AllocatorMemory) {
         let n = self.settings.n_propellers;
-        AllocatorMemory {
-            y_prev: (0..n)
-                .map(|i| [self.y_prev[i], self.y_prev[n + i]])
-                .collect(),
-            mu_prev: self.mu_prev.clone(),
-        }
+        out.y_prev.clear();
+        out.y_prev
+            .extend((0..n).map(|i| [self.y_prev[i], self.y_prev[n + i]]));
+        out.mu_prev.clone_from(&self.mu_prev);
     }
 
     /// Restore a memory taken from an allocator with the same number of propellers; refuses

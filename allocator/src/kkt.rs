@@ -23,6 +23,8 @@ use smallvec::SmallVec;
 /// propellers, so a call makes no heap allocation for the aerostat's four (at 20-30 thousand
 /// instructions a call, allocation was a quarter of the cost).
 type Small<T> = SmallVec<[T; 16]>;
+/// Per-propeller vectors, inline up to eight propellers.
+type PerProp<T> = SmallVec<[T; 8]>;
 /// The reduced k x k matrices, inline up to k = 8.
 type Square = SmallVec<[f64; 64]>;
 
@@ -100,7 +102,7 @@ pub(crate) fn solve(
     nu0: &[f64],
 ) -> Option<Small<f64>> {
     let n = kinds.len();
-    let mut act: Small<Act> = guess.iter().copied().collect();
+    let mut act: PerProp<Act> = guess.iter().copied().collect();
     // A bound on the number of active-set corrections: each propeller can enter and leave.
     for _ in 0..(3 * n + 3) {
         let sol = solve_active(p, q, kinds, &act, nu0)?;
@@ -164,15 +166,17 @@ pub(crate) fn solve_cut(
         let r = radius(c).unwrap_or(0.0);
         c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor + upper * r
     };
-    let mut on: Small<bool> = cuts.iter().map(|c| near(c, start)).collect();
+    let mut on: PerProp<bool> = cuts.iter().map(|c| near(c, start)).collect();
     let mut point: Small<f64> = start.iter().copied().collect();
+    let mut k: PerProp<Kind> = kinds.iter().copied().collect();
     // Each cut can enter and leave; a few more rounds for the inner loop's own corrections.
     for _ in 0..(2 * cuts.len() + 2) {
-        let mut k: Small<Kind> = kinds.iter().copied().collect();
         for (c, &active) in cuts.iter().zip(&on) {
-            if active {
-                k[c.i] = c.chord(radius(c)?);
-            }
+            k[c.i] = if active {
+                c.chord(radius(c)?)
+            } else {
+                kinds[c.i]
+            };
         }
         let y = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
         let (grad, scale) = gradient(p, q, &y);
@@ -220,7 +224,7 @@ pub(crate) fn solve_cut(
 /// Activity guess from a point y: an upper bound is taken as active when y is within the
 /// fraction `upper` of it or beyond; a segment's lower bound when t is within the fraction
 /// `lower` of its length from lo, or below.
-pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Small<Act> {
+pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> PerProp<Act> {
     let n = kinds.len();
     kinds
         .iter()
@@ -248,7 +252,7 @@ pub(crate) fn guess(kinds: &[Kind], y: &[f64], upper: f64, lower: f64) -> Small<
 struct Point {
     y: Small<f64>,
     /// Multiplier of each propeller's active disk constraint (0 otherwise).
-    nu: Small<f64>,
+    nu: PerProp<f64>,
 }
 
 enum Verdict {
@@ -266,7 +270,7 @@ struct Layout {
     /// The fixed part of y (rays at their upper bound).
     y0: Small<f64>,
     /// (propeller, index of its first free variable).
-    first: Small<(usize, usize)>,
+    first: PerProp<(usize, usize)>,
 }
 
 /// Per propeller its free variables: disk, two (H, V); inactive segment, one (t); fixed (dead,
@@ -275,7 +279,7 @@ fn layout(kinds: &[Kind], act: &[Act]) -> Layout {
     let n = kinds.len();
     let mut basis = Small::new();
     let mut y0: Small<f64> = SmallVec::from_elem(0.0, 2 * n);
-    let mut first = Small::new();
+    let mut first = PerProp::new();
     for (i, k) in kinds.iter().enumerate() {
         match (*k, act[i]) {
             (Kind::Dead, _) => {}
@@ -422,7 +426,7 @@ fn solve_active(
     let lay = layout(kinds, act);
     let (h, g) = reduced(p, q, &lay);
     // Active disks: (propeller, reduced column of its H coordinate, radius).
-    let disks: Small<(usize, usize, f64)> = lay
+    let disks: PerProp<(usize, usize, f64)> = lay
         .first
         .iter()
         .filter_map(|&(i, c)| match (kinds[i], act[i]) {
@@ -430,7 +434,7 @@ fn solve_active(
             _ => None,
         })
         .collect();
-    let nu: Small<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
+    let nu: PerProp<f64> = disks.iter().map(|&(i, _, _)| nu0[i].max(0.0)).collect();
     let (x, nu) = Secular::new(&h, &g, &disks).solve(nu)?;
     Some(assemble(lay, &x, &disks, &nu, kinds.len()))
 }
@@ -471,7 +475,7 @@ fn assemble(lay: Layout, x: &[f64], disks: &[(usize, usize, f64)], nu: &[f64], n
             y[i] += v * x[c];
         }
     }
-    let mut nu_full: Small<f64> = SmallVec::from_elem(0.0, n);
+    let mut nu_full: PerProp<f64> = SmallVec::from_elem(0.0, n);
     for (j, &(i, _, r)) in disks.iter().enumerate() {
         nu_full[i] = nu[j];
         if nu[j] == 0.0 {
@@ -499,11 +503,11 @@ struct Secular<'a> {
     /// The current solution.
     x: Small<f64>,
     /// Disks whose multiplier is not frozen.
-    live: Small<usize>,
+    live: PerProp<usize>,
     /// |x_j| of every disk.
-    norms: Small<f64>,
+    norms: PerProp<f64>,
     /// Residuals of the live disks, then the Newton step.
-    phi: Small<f64>,
+    phi: PerProp<f64>,
     /// Right-hand sides `E_b x` (k x live, row-major), then `M^-1 E_b x`.
     e: Square,
     /// The Jacobian over the live disks.
@@ -520,22 +524,22 @@ impl<'a> Secular<'a> {
             k,
             l: SmallVec::from_elem(0.0, k * k),
             x: SmallVec::from_elem(0.0, k),
-            live: Small::new(),
+            live: PerProp::new(),
             norms: SmallVec::from_elem(0.0, s),
-            phi: Small::new(),
+            phi: PerProp::new(),
             e: Square::new(),
             jac: Small::new(),
         }
     }
 
     /// Solves for the multipliers from `nu`; returns the solution and the multipliers.
-    fn solve(mut self, mut nu: Small<f64>) -> Option<(Small<f64>, Small<f64>)> {
+    fn solve(mut self, mut nu: PerProp<f64>) -> Option<(Small<f64>, PerProp<f64>)> {
         let s = self.disks.len();
         // A multiplier that Newton pushes below 0 twice in a row is frozen at 0: its disk is
         // then inactive at the solution (checked by the caller), and Newton continues on the
         // others.
-        let mut frozen: Small<bool> = SmallVec::from_elem(false, s);
-        let mut clamps: Small<u8> = SmallVec::from_elem(0, s);
+        let mut frozen: PerProp<bool> = SmallVec::from_elem(false, s);
+        let mut clamps: PerProp<u8> = SmallVec::from_elem(0, s);
         for step in 0..=NEWTON_STEPS {
             if !self.solve_at(&nu) {
                 return None;
@@ -705,11 +709,12 @@ fn gradient(p: &DMatrix<f64>, q: &[f64], y: &[f64]) -> (Small<f64>, f64) {
     let nv = q.len();
     let mut grad: Small<f64> = SmallVec::from_elem(0.0, nv);
     let mut size: Small<f64> = SmallVec::from_elem(0.0, nv);
-    for (c, &yc) in y.iter().enumerate() {
-        let col = p.column(c);
-        for r in 0..nv {
-            grad[r] += yc * col[r];
-            size[r] += yc.abs() * col[r];
+    // P is stored column-major: column c is the slice c nv .. (c + 1) nv.
+    for (col, &yc) in p.as_slice().chunks_exact(nv).zip(y) {
+        let ya = yc.abs();
+        for ((g, s), &pr) in grad.iter_mut().zip(size.iter_mut()).zip(col) {
+            *g += yc * pr;
+            *s += ya * pr;
         }
     }
     let mut q_max: f64 = 0.0;

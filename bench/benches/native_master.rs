@@ -5,12 +5,13 @@
 //!
 //! Scenario: `AerostatFTC`, 20 000 doSteps of 0.01 s toward the paper's target with the paper's
 //! first-phase thrust offsets (3, 1, -5, -4 N) held constant, for `pinv` and for `qp` with
-//! `actuator` compensation (and `qp` with `force`); each step the master reads the position,
+//! `actuator` compensation (and `qp` with `force`), the faults told as in the paper, and with
+//! the fault identifier (`fault_knowledge = estimated`, the FMU's default); each step the master reads the position,
 //! the commands and `saturated`, as a master recording a result would. Best of `REPEATS`
 //! runs, each on a fresh instance. Prints microseconds per step and the real-time factor.
 //!
 //! `cargo bench -p bench --bench native_master` with `FMU_DIR` set to the folder of the built
-//! FMUs (`cargo xtask bench-fmu` does both); `NATIVE_MASTER_ONLY=qp+actuator` runs one
+//! FMUs (`cargo xtask bench-fmu` does both); `NATIVE_MASTER_ONLY=qp+actuator+told` runs one
 //! configuration.
 
 use std::collections::HashMap;
@@ -23,6 +24,19 @@ use fmi_sys::fmi2::*;
 use libloading::Library;
 
 const STEPS: u32 = 20_000;
+
+/// (allocator, compensation, fault_knowledge), by item name.
+type Config = (&'static str, &'static str, &'static str);
+
+/// The configurations timed: the paper's (pinv, force compensation, told), qp with force and
+/// with actuator compensation, and the two latter with the fault identifier (estimated).
+const CONFIGS: [Config; 5] = [
+    ("pinv", "force", "told"),
+    ("qp", "force", "told"),
+    ("qp", "actuator", "told"),
+    ("pinv", "force", "estimated"),
+    ("qp", "actuator", "estimated"),
+];
 const STEP: f64 = 0.01;
 const REPEATS: usize = 5;
 
@@ -208,19 +222,31 @@ fn vr(d: &Description, name: &str) -> Result<u32, String> {
         .ok_or(format!("no variable `{name}`"))
 }
 
-/// An initialised instance with `allocator` and `compensation` and the paper's first-phase
-/// thrust offsets.
+/// An initialised instance with the configuration's allocator, compensation and fault
+/// knowledge and the paper's first-phase thrust offsets.
 fn start(
     api: &Api,
     d: &Description,
-    allocator: &str,
-    compensation: &str,
+    (allocator, compensation, knowledge): Config,
     callbacks: &fmi2CallbackFunctions,
 ) -> Result<fmi2Component, String> {
     let item = |n: &str| d.items.get(n).copied().ok_or(format!("no item `{n}`"));
     let guid = CString::new(d.guid.as_str()).map_err(|e| e.to_string())?;
-    let switches = [vr(d, "allocator")?, vr(d, "compensation")?];
-    let items = [item(allocator)?, item(compensation)?];
+    let mut switches = vec![vr(d, "allocator")?, vr(d, "compensation")?];
+    let mut items = vec![item(allocator)?, item(compensation)?];
+    // An FMU built before `fault_knowledge` existed is told the faults: the same configuration.
+    match (d.vrs.get("fault_knowledge"), knowledge) {
+        (Some(&k), _) => {
+            switches.push(k);
+            items.push(item(knowledge)?);
+        }
+        (None, "told") => {}
+        (None, _) => {
+            return Err(format!(
+                "this FMU has no fault_knowledge to set {knowledge}"
+            ))
+        }
+    }
     let df: Vec<u32> = (1..=4)
         .map(|i| vr(d, &format!("fault.df[{i}]")))
         .collect::<Result<_, _>>()?;
@@ -244,7 +270,7 @@ fn start(
         )?;
         check((api.enter)(c), "fmi2EnterInitializationMode")?;
         check(
-            (api.set_integer)(c, switches.as_ptr(), 2, items.as_ptr()),
+            (api.set_integer)(c, switches.as_ptr(), switches.len(), items.as_ptr()),
             "fmi2SetInteger",
         )?;
         check((api.exit)(c), "fmi2ExitInitializationMode")?;
@@ -257,12 +283,7 @@ fn start(
 }
 
 /// One run: microseconds per doStep and the final position.
-fn run(
-    api: &Api,
-    d: &Description,
-    allocator: &str,
-    compensation: &str,
-) -> Result<(f64, [f64; 3]), String> {
+fn run(api: &Api, d: &Description, config: Config) -> Result<(f64, [f64; 3]), String> {
     // SAFETY: see `logger`.
     let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
     let callbacks = fmi2CallbackFunctions {
@@ -279,7 +300,7 @@ fn run(
     let saturated = [vr(d, "saturated")?];
     let mut values = vec![0.0; outputs.len()];
     let mut sat: fmi2Boolean = 0;
-    let c = start(api, d, allocator, compensation, &callbacks)?;
+    let c = start(api, d, config, &callbacks)?;
     let t0 = Instant::now();
     // SAFETY: `c` is a live instance; the arrays have the lengths passed.
     let stepped = (0..STEPS).try_for_each(|k| unsafe {
@@ -325,24 +346,26 @@ fn main() -> ExitCode {
         let d = describe(&xml)?;
         let api = load(&lib)?;
         println!("native C-ABI master, AerostatFTC.fmu: {STEPS} doSteps of {STEP} s, paper target, first-phase offsets held; best of {REPEATS}");
-        // `NATIVE_MASTER_ONLY=qp+actuator` (say) runs one configuration, for a profiler.
+        // `NATIVE_MASTER_ONLY=qp+actuator+told` (say) runs one configuration, for a profiler.
         let only = std::env::var("NATIVE_MASTER_ONLY").ok();
-        for (allocator, compensation) in [("pinv", "force"), ("qp", "force"), ("qp", "actuator")] {
-            if only
-                .as_ref()
-                .is_some_and(|o| *o != format!("{allocator}+{compensation}"))
-            {
+        for config in CONFIGS {
+            let (allocator, compensation, knowledge) = config;
+            let name = format!("{allocator}+{compensation}+{knowledge}");
+            if only.as_ref().is_some_and(|o| *o != name) {
+                continue;
+            }
+            if knowledge != "told" && !d.vrs.contains_key("fault_knowledge") {
                 continue;
             }
             let mut best = f64::INFINITY;
             let mut last = [0.0; 3];
             for _ in 0..REPEATS {
-                let (us, p) = run(&api, &d, allocator, compensation)?;
+                let (us, p) = run(&api, &d, config)?;
                 best = best.min(us);
                 last = p;
             }
             println!(
-                "  {allocator:>4} + {compensation:<8}: {best:6.2} us per step, real-time factor {:5.0}x (x, y, z at {} s: {:.3}, {:.3}, {:.3})",
+                "  {name:<22}: {best:6.2} us per step, real-time factor {:5.0}x (x, y, z at {} s: {:.3}, {:.3}, {:.3})",
                 STEP / (best * 1e-6),
                 f64::from(STEPS) * STEP,
                 last[0],

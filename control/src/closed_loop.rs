@@ -57,6 +57,8 @@ pub struct ClosedLoop {
     actuation: Actuation,
     wind: [f64; 3],
     last: Option<ControlOutput>,
+    /// The storage of the rollback snapshot of [`ClosedLoop::advance`], kept between steps.
+    scratch: Option<ClosedLoopMemory>,
 }
 
 impl ClosedLoop {
@@ -90,6 +92,7 @@ impl ClosedLoop {
             actuation,
             wind: [0.0; 3],
             last: None,
+            scratch: None,
         })
     }
 
@@ -214,20 +217,38 @@ impl ClosedLoop {
         }
         // A refusal part-way (a non-finite state after an absurd input, say) rolls the loop back
         // to this memory: no clone of the controller, whose allocator keeps its solver.
-        let before = self.memory();
-        match self.run(setpoint, faults, wind, dt) {
+        let before = self.snapshot();
+        let outcome = match self.run(setpoint, faults, wind, dt) {
             Ok(last) => {
                 if last.is_some() {
                     self.last = last;
                 }
                 Ok(())
             }
-            Err(e) => {
-                self.controller.restore_memory(&before.controller)?;
-                self.restore_loop(&before);
-                Err(e)
-            }
-        }
+            Err(e) => self
+                .controller
+                .restore_memory(&before.controller)
+                .map(|()| self.restore_loop(&before))
+                .and(Err(e)),
+        };
+        self.scratch = Some(before);
+        outcome
+    }
+
+    /// [`ClosedLoop::memory`] in the storage of the last snapshot (no allocation per step).
+    fn snapshot(&mut self) -> ClosedLoopMemory {
+        let Some(mut m) = self.scratch.take() else {
+            return self.memory();
+        };
+        m.state = *self.plant.state();
+        self.controller.memory_into(&mut m.controller);
+        m.time = self.time;
+        m.samples = self.samples;
+        m.command = self.command;
+        m.actuation = self.actuation;
+        m.wind = self.wind;
+        m.noise = *self.plant.noise_state();
+        m
     }
 
     /// The samples and plant steps of [`ClosedLoop::advance`]; returns the last controller

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use allocator::{Allocation, Allocator, AllocatorMemory, Health, Mode, Settings};
 use plant::{Command, Params, State, N_PROPELLERS};
 
+use crate::check::check_finite;
 use crate::error::ControlError;
 use crate::identification::excitation::{Excitation, ExcitationSettings};
 use crate::identification::{
@@ -234,17 +235,6 @@ pub struct Controller {
     samples: u64,
 }
 
-fn check_finite(field: &'static str, values: &[f64]) -> Result<(), ControlError> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(ControlError::Input {
-            field,
-            index: i + 1,
-            value: values[i],
-        }),
-        None => Ok(()),
-    }
-}
-
 impl Controller {
     /// Builds a controller; refuses invalid settings.
     pub fn new(settings: ControllerSettings) -> Result<Self, ControlError> {
@@ -328,6 +318,19 @@ impl Controller {
             excitation: self.excitation,
             samples: self.samples,
         }
+    }
+
+    /// [`Controller::memory`] into `out`, reusing its storage (no allocation once `out` has
+    /// held a memory of this controller): for a caller that snapshots every sample.
+    pub fn memory_into(&self, out: &mut ControllerMemory) {
+        out.observer = self.observer;
+        out.pid = self.pid;
+        out.last_command = self.last_command;
+        out.last_shortfall = self.last_shortfall;
+        self.allocator.memory_into(&mut out.allocator);
+        out.identification = self.identifier.as_ref().map(Identifier::memory);
+        out.excitation = self.excitation;
+        out.samples = self.samples;
     }
 
     /// Restores a memory taken from a controller with the same settings; refuses (and changes
@@ -573,11 +576,15 @@ impl Controller {
         believed: &Believed,
         m: &Measurement,
     ) -> ([f64; 4], [Health; N_PROPELLERS]) {
-        let nominal = &self.settings.nominal;
-        let (psi, nu) = (m.state.eta[3], &m.state.nu);
-        let with = plant::dynamics::aerodynamic(nominal, psi, nu, &believed.wind);
-        let still = plant::dynamics::aerodynamic(nominal, psi, nu, &[0.0; 3]);
-        let U: [f64; 4] = std::array::from_fn(|j| U[j] + still[j] - with[j]);
+        let U: [f64; 4] = if believed.wind == [0.0; 3] {
+            *U
+        } else {
+            let nominal = &self.settings.nominal;
+            let (psi, nu) = (m.state.eta[3], &m.state.nu);
+            let with = plant::dynamics::aerodynamic(nominal, psi, nu, &believed.wind);
+            let still = plant::dynamics::aerodynamic(nominal, psi, nu, &[0.0; 3]);
+            std::array::from_fn(|j| U[j] + still[j] - with[j])
+        };
         match self.settings.compensation {
             Compensation::None => (U, [Health::default(); N_PROPELLERS]),
             Compensation::Force => (
@@ -618,7 +625,7 @@ fn check_measurement(setpoint: &[f64; 4], m: &Measurement) -> Result<(), Control
     check_finite("eta", &m.state.eta)?;
     check_finite("nu", &m.state.nu)?;
     check_finite("nu_dot", &m.nu_dot)?;
-    check_finite("mu", &m.mu)
+    Ok(check_finite("mu", &m.mu)?)
 }
 
 /// Refuses non-finite fault reports and efficiency losses outside [0, 1]; returns the losses.

@@ -663,13 +663,25 @@ macro_rules! array_handle {
                 self.first..self.first + N as u32
             }
             fn read(&self, values: &Values) -> Result<[$t; N], VarError> {
+                let slots = values.group(self.first, N)?;
                 let mut out = [<$t>::default(); N];
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o = values.$read(self.first + i as u32)?;
+                for (k, (o, slot)) in out.iter_mut().zip(slots).enumerate() {
+                    match slot {
+                        Value::$value(x) => *o = *x,
+                        _ => return values.$read(self.first + k as u32).map(|_| out),
+                    }
                 }
                 Ok(out)
             }
             fn write(&self, values: &mut Values, value: &[$t; N]) -> Result<(), VarError> {
+                let slots = values.group_mut(self.first, N)?;
+                if slots.iter().all(|s| matches!(s, Value::$value(_))) {
+                    for (slot, &x) in slots.iter_mut().zip(value) {
+                        *slot = Value::$value(x);
+                    }
+                    return Ok(());
+                }
+                // A slot of another type: the error names it.
                 for (i, &x) in value.iter().enumerate() {
                     values.put(self.first + i as u32, Value::$value(x))?;
                 }

@@ -187,6 +187,22 @@ impl Values {
         }
     }
 
+    /// The slots `first .. first + n` (one bounds check for a whole group).
+    pub(crate) fn group(&self, first: u32, n: usize) -> Result<&[Value], VarError> {
+        let count = self.slots.len();
+        self.slots
+            .get(first as usize..first as usize + n)
+            .ok_or(VarError::Unknown { vr: first, count })
+    }
+
+    /// The slots `first .. first + n`, to write.
+    pub(crate) fn group_mut(&mut self, first: u32, n: usize) -> Result<&mut [Value], VarError> {
+        let count = self.slots.len();
+        self.slots
+            .get_mut(first as usize..first as usize + n)
+            .ok_or(VarError::Unknown { vr: first, count })
+    }
+
     /// Writes `value` at `vr` if the slot holds the same type.
     pub fn put(&mut self, vr: u32, value: Value) -> Result<(), VarError> {
         let count = self.slots.len();
