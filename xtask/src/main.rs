@@ -110,7 +110,16 @@ fn run(cmd: &mut Command) -> Result<(), String> {
 }
 
 fn test() -> Result<(), String> {
-    run(cargo().args(["test", "--workspace", "--all-targets"]))?;
+    // Every target but the benches: a bench is a measurement run on purpose (`cargo xtask
+    // bench`), and some need built FMUs; clippy --all-targets still compiles them.
+    run(cargo().args([
+        "test",
+        "--workspace",
+        "--lib",
+        "--bins",
+        "--tests",
+        "--examples",
+    ]))?;
     run(cargo().args(["test", "--workspace", "--doc"]))?;
     let built = fmu()?;
     // The Rust importer test (`fmi` crate) needs the built FMU, so it is ignored in the
