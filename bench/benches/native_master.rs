@@ -15,11 +15,12 @@
 //! configuration.
 
 use std::collections::HashMap;
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+use fmi2_export::host::{callbacks, MessageLog};
 use fmi_sys::fmi2::*;
 use libloading::Library;
 
@@ -39,61 +40,6 @@ const CONFIGS: [Config; 5] = [
 ];
 const STEP: f64 = 0.01;
 const REPEATS: usize = 5;
-
-/// The master's logger. `fmi2CallbackLogger` is variadic, which Rust cannot define; this one
-/// takes the FMU's fixed `"%s", message` arguments explicitly (the x86-64 and AArch64 System V
-/// ABIs pass a variadic call's leading arguments like a fixed call's) and is cast to the
-/// variadic type.
-unsafe extern "C" fn logger(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: fmi2String,
-) {
-    if status != fmi2Status_fmi2OK && !message.is_null() {
-        // SAFETY: the FMU passes a NUL-terminated message.
-        eprintln!(
-            "FMU: {}",
-            unsafe { CStr::from_ptr(message) }.to_string_lossy()
-        );
-    }
-}
-
-type Fixed = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    fmi2String,
-);
-type Variadic = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    ...
-);
-
-unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
-    // SAFETY: plain calloc.
-    unsafe { libc_calloc(n, size) }
-}
-
-unsafe extern "C" fn free(p: *mut c_void) {
-    // SAFETY: p came from calloc.
-    unsafe { libc_free(p) }
-}
-
-unsafe extern "C" {
-    #[link_name = "calloc"]
-    fn libc_calloc(n: usize, size: usize) -> *mut c_void;
-    #[link_name = "free"]
-    fn libc_free(p: *mut c_void);
-}
 
 /// The FMI functions the master calls, all present (checked at load).
 struct Api {
@@ -284,15 +230,25 @@ fn start(
 
 /// One run: microseconds per doStep and the final position.
 fn run(api: &Api, d: &Description, config: Config) -> Result<(f64, [f64; 3]), String> {
-    // SAFETY: see `logger`.
-    let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    let callbacks = fmi2CallbackFunctions {
-        logger: Some(variadic),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
+    let log = MessageLog::new();
+    let callbacks = callbacks(&log);
+    let timed = time_steps(api, d, config, &callbacks);
+    // What the FMU said beyond OK (nothing, in a good run).
+    for (status, message) in log.take() {
+        if status != fmi2Status_fmi2OK {
+            eprintln!("FMU: {message}");
+        }
+    }
+    timed
+}
+
+/// [`run`] with the master's callbacks: the timed doSteps.
+fn time_steps(
+    api: &Api,
+    d: &Description,
+    config: Config,
+    callbacks: &fmi2CallbackFunctions,
+) -> Result<(f64, [f64; 3]), String> {
     let mut names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
     names.extend((1..=4).map(|i| format!("f_cmd[{i}]")));
     names.extend((1..=4).map(|i| format!("mu_cmd[{i}]")));
@@ -300,7 +256,7 @@ fn run(api: &Api, d: &Description, config: Config) -> Result<(f64, [f64; 3]), St
     let saturated = [vr(d, "saturated")?];
     let mut values = vec![0.0; outputs.len()];
     let mut sat: fmi2Boolean = 0;
-    let c = start(api, d, config, &callbacks)?;
+    let c = start(api, d, config, callbacks)?;
     let t0 = Instant::now();
     // SAFETY: `c` is a live instance; the arrays have the lengths passed.
     let stepped = (0..STEPS).try_for_each(|k| unsafe {

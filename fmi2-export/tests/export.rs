@@ -3,9 +3,10 @@
 //! that panics inside a call does not unwind into the master: the call returns `fmi2Fatal`,
 //! the panic is logged, and the instance accepts nothing but `fmi2FreeInstance` afterwards.
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::{LazyLock, Mutex};
+use std::ffi::{CStr, CString};
+use std::sync::LazyLock;
 
+use fmi2_export::host::{callbacks, MessageLog};
 use fmi2_export::prelude::*;
 use fmi_sys::fmi2::*;
 
@@ -41,63 +42,11 @@ pub const MODELS: &[ModelEntry] = &[ModelEntry {
 fmi2_export::export_fmi2!(crate::MODELS);
 
 /// Messages logged by the FMU, for every instance of this test binary.
-static LOG: Mutex<Vec<(fmi2Status, String)>> = Mutex::new(Vec::new());
-
-/// The FMU's logger, with the layer's fixed `"%s", message` arguments (the x86-64 and AArch64
-/// System V ABIs pass a variadic call's leading arguments like a fixed call's).
-unsafe extern "C" fn logger(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    // SAFETY: the layer passes a NUL-terminated message.
-    let text = unsafe { CStr::from_ptr(message) }
-        .to_string_lossy()
-        .into_owned();
-    LOG.lock().unwrap().push((status, text));
-}
-
-extern "C" fn allocate(_n: usize, _size: usize) -> *mut c_void {
-    std::ptr::null_mut()
-}
-
-extern "C" fn free(_p: *mut c_void) {}
-
-type Fixed = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    *const c_char,
-);
-type Variadic = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    ...
-);
-
-fn callbacks() -> fmi2CallbackFunctions {
-    // SAFETY: see `logger`.
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    }
-}
+static LOG: MessageLog = MessageLog::new();
 
 fn instantiate(name: &str, guid: &str) -> fmi2Component {
     let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
-    let cb = callbacks();
+    let cb = callbacks(&LOG);
     // SAFETY: valid strings and callbacks, as the standard requires.
     unsafe {
         ffi::fmi2Instantiate(
@@ -113,7 +62,7 @@ fn instantiate(name: &str, guid: &str) -> fmi2Component {
 }
 
 fn last_message() -> (fmi2Status, String) {
-    LOG.lock().unwrap().last().cloned().unwrap_or_default()
+    LOG.last()
 }
 
 #[test]

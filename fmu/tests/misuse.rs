@@ -29,7 +29,7 @@ fn guid() -> CString {
 
 /// Logged messages so far, emptied.
 fn take(m: &Messages) -> Vec<(fmi2Status, String)> {
-    std::mem::take(&mut *m.0.lock().unwrap())
+    m.take()
 }
 
 fn last(m: &Messages) -> String {
@@ -110,7 +110,7 @@ impl Drop for Fmu<'_> {
 }
 
 fn expect_refusal(m: &Messages, status: fmi2Status, got: fmi2Status, words: &str) {
-    assert_eq!(got, status, "messages: {:?}", m.0.lock().unwrap());
+    assert_eq!(got, status, "messages: {:?}", m.messages());
     let text = last(m);
     assert!(text.contains(words), "`{text}` does not say `{words}`");
 }

@@ -2,15 +2,12 @@
 //! the library (in-process, the very functions the `.so` exports), a deterministic input
 //! schedule for each of the three models, and the outputs as bits for exact comparison.
 //!
-//! The logger is the master's variadic `fmi2CallbackLogger`; Rust cannot define a variadic
-//! function, so the logger here takes the layer's fixed `"%s", message` arguments explicitly
-//! (the x86-64 and AArch64 System V ABIs pass a variadic call's leading arguments like a fixed
-//! call's; the test files are compiled for those targets only).
+//! The logger is `fmi2_export::host`'s, which records each message of an instance in a
+//! [`Log`].
 #![allow(dead_code)] // each test binary uses a different part
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 use fmi2_export::description::{Causality, ModelDescription, VarType};
 use fmi_sys::fmi2::*;
@@ -22,63 +19,9 @@ pub const MODELS: [&str; 3] = ["Aerostat", "AerostatController", "AerostatFTC"];
 /// The default experiment's communication step and the controller's `Ts`, s.
 pub const TS: f64 = 0.01;
 
-/// Messages logged by one instance.
-#[derive(Default)]
-pub struct Log(pub Mutex<Vec<(fmi2Status, String)>>);
-
-unsafe extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    format: fmi2String,
-    arg: *const c_char,
-) {
-    // SAFETY: the layer passes "%s" and one NUL-terminated string; env is a live `Log`.
-    unsafe {
-        if CStr::from_ptr(format).to_bytes() != b"%s" {
-            return;
-        }
-        let text = CStr::from_ptr(arg).to_string_lossy().into_owned();
-        if let Ok(mut m) = (*env.cast::<Log>()).0.lock() {
-            m.push((status, text));
-        }
-    }
-}
-
-extern "C" fn allocate(_n: usize, _size: usize) -> *mut c_void {
-    null_mut() // never called: the layer does not use the master's allocator
-}
-extern "C" fn free(_p: *mut c_void) {}
-
-/// Callbacks whose environment is `log`.
-pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: see the module comment on the calling convention.
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: (log as *const Log).cast_mut().cast(),
-    }
-}
+/// Messages logged by one instance, and the callbacks that record them (the layer's host
+/// side: see there for how a Rust function stands in for the variadic logger).
+pub use fmi2_export::host::{callbacks, MessageLog as Log};
 
 /// One instance, freed on drop.
 pub struct Fmu {
@@ -144,11 +87,7 @@ impl Fmu {
 
     /// The messages logged so far (emptied).
     pub fn messages(&self) -> Vec<(fmi2Status, String)> {
-        self.log
-            .0
-            .lock()
-            .map(|mut m| std::mem::take(&mut *m))
-            .unwrap_or_default()
+        self.log.take()
     }
 
     /// Value reference of `name`, if the model has it.
