@@ -23,23 +23,27 @@ pub mod description;
 mod export;
 pub mod ffi;
 pub mod hash;
+pub mod host;
 pub mod instance;
 pub mod model;
 pub mod table;
 pub mod values;
 
 pub use instance::{Fmi2Status, Instance, LogSink, MachineState, Refusal};
-pub use model::{Model, ModelEntry, ModelError};
+pub use model::{restore_optional, save_optional, Model, ModelEntry, ModelError};
 pub use table::{Table, TableInfo};
 pub use values::{Values, VarError};
 
 /// What a model crate usually needs.
 pub mod prelude {
     pub use crate::description::{Causality, DefaultExperiment, Unit, Variability};
+    pub use crate::model::word;
     pub use crate::table::{
         constant, fields, input, output, parameter, tunable, Boolean, Booleans, Enum, Enumeration,
         Field, Fields, Header, Integer, Real, Reals, Table, TableBuilder, TableInfo,
     };
     pub use crate::values::Access;
-    pub use crate::{block, Model, ModelEntry, ModelError, Values};
+    pub use crate::{
+        block, restore_optional, save_optional, Model, ModelEntry, ModelError, Values,
+    };
 }

@@ -75,6 +75,42 @@ pub trait Model: Send {
     }
 }
 
+/// The internal part of a model whose state exists once it is initialised: `[0]` before,
+/// `[1]` and what `save` appends after. Read back by [`restore_optional`].
+pub fn save_optional<T>(state: Option<&T>, save: impl FnOnce(&T, &mut Vec<u8>)) -> Vec<u8> {
+    match state {
+        None => vec![0],
+        Some(state) => {
+            let mut bytes = vec![1];
+            save(state, &mut bytes);
+            bytes
+        }
+    }
+}
+
+/// Reads what [`save_optional`] wrote: `None` from `[0]`, and from `[1]` followed by `rest`
+/// what `restore` makes of `rest`. A refusal of `restore`, or bytes of neither form, is an
+/// [`ModelError::InvalidState`] whose sentence starts with `part` ("the controller part ...").
+pub fn restore_optional<T>(
+    part: &str,
+    bytes: &[u8],
+    restore: impl FnOnce(&[u8]) -> Result<T, String>,
+) -> Result<Option<T>, ModelError> {
+    let refused = |why: String| ModelError::InvalidState(format!("{part} {why}"));
+    match bytes.split_first() {
+        Some((0, [])) => Ok(None),
+        Some((1, rest)) => restore(rest).map(Some).map_err(refused),
+        _ => Err(refused("is not a flag byte and a saved state".into())),
+    }
+}
+
+/// Little-endian 8-byte word `k` of `bytes` (the caller has checked the length).
+pub fn word(bytes: &[u8], k: usize) -> [u8; 8] {
+    let mut w = [0u8; 8];
+    w.copy_from_slice(&bytes[8 * k..8 * k + 8]);
+    w
+}
+
 /// A model the shared library serves: its table and a constructor.
 #[derive(Clone, Copy)]
 pub struct ModelEntry {

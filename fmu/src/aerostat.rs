@@ -69,21 +69,12 @@ fn declare(t: &mut TableBuilder) -> Vars {
 
 /// The table of `Aerostat`, built once.
 pub static TABLE: LazyLock<Table<Vars>> = LazyLock::new(|| {
-    let header = Header {
-        model_name: "Aerostat",
-        model_identifier: "Aerostat",
-        description: "Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four \
-                      vectored propellers and their actuator faults, RK4 inside each step",
-        generation_tool: crate::GENERATION_TOOL,
-        units: plant_io::units(),
-        // The paper's tracking scenario: 200 s at 0.01 s steps.
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 200.0,
-            step_size: 0.01,
-        },
-    };
-    Table::built(header, declare)
+    let description = "Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four \
+                      vectored propellers and their actuator faults, RK4 inside each step";
+    Table::built(
+        crate::header("Aerostat", description, plant_io::units()),
+        declare,
+    )
 });
 
 /// The handles of `Aerostat`'s variables.
@@ -164,45 +155,30 @@ impl Model for AerostatModel {
         // The plant's state is in the outputs x..r and its parameters in the parameter
         // variables; internal are whether it exists and the accelerometer noise's generator
         // and sample (so a restored state replays the same noise).
-        let Some(plant) = &self.plant else {
-            return vec![0];
-        };
-        let noise = plant.noise_state();
-        let mut bytes = vec![1];
-        bytes.extend(noise.rng.to_le_bytes());
-        for x in noise.sample {
-            bytes.extend(x.to_le_bytes());
-        }
-        bytes
+        save_optional(self.plant.as_ref(), |plant, bytes| {
+            let noise = plant.noise_state();
+            bytes.extend(noise.rng.to_le_bytes());
+            for x in noise.sample {
+                bytes.extend(x.to_le_bytes());
+            }
+        })
     }
 
     fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
-        let bad = |why: String| ModelError::InvalidState(format!("the Aerostat part {why}"));
-        match bytes.split_first() {
-            Some((0, [])) => {
-                self.plant = None;
-                Ok(())
+        self.plant = restore_optional("the Aerostat part", bytes, |rest| {
+            if rest.len() != 40 {
+                return Err("is not a flag byte and the noise state".into());
             }
-            Some((1, rest)) if rest.len() == 40 => {
-                let word = |k: usize| {
-                    let mut w = [0u8; 8];
-                    w.copy_from_slice(&rest[8 * k..8 * k + 8]);
-                    w
-                };
-                let noise = plant::NoiseState {
-                    rng: u64::from_le_bytes(word(0)),
-                    sample: std::array::from_fn(|j| f64::from_le_bytes(word(j + 1))),
-                };
-                let mut plant =
-                    Self::build(values, &vars().outputs.state).map_err(|e| bad(e.to_string()))?;
-                plant
-                    .set_noise_state(noise)
-                    .map_err(|e| bad(e.to_string()))?;
-                self.plant = Some(plant);
-                Ok(())
-            }
-            _ => Err(bad("is not a flag byte and the noise state".into())),
-        }
+            let noise = plant::NoiseState {
+                rng: u64::from_le_bytes(word(rest, 0)),
+                sample: std::array::from_fn(|j| f64::from_le_bytes(word(rest, j + 1))),
+            };
+            let mut plant =
+                Self::build(values, &vars().outputs.state).map_err(|e| e.to_string())?;
+            plant.set_noise_state(noise).map_err(|e| e.to_string())?;
+            Ok(plant)
+        })?;
+        Ok(())
     }
 }
 

@@ -115,17 +115,14 @@ fn declare_dependencies(t: &mut TableBuilder, v: &Vars) {
 
 /// The table of `AerostatController`, built once.
 pub static TABLE: LazyLock<Table<Vars>> = LazyLock::new(|| {
-    let header = Header {
-        model_name: "AerostatController",
-        model_identifier: "AerostatController",
-        description: "Fault-tolerant tracking controller of the multi-vectored-propeller aerostat \
+    let description =
+        "Fault-tolerant tracking controller of the multi-vectored-propeller aerostat \
                       (Chen et al. 2022): thrust-offset observer, PID, fault compensation and \
-                      pinv or Clarabel allocation, sampled every Ts at the communication points",
-        generation_tool: crate::GENERATION_TOOL,
-        units: control_io::units(),
-        default_experiment: control_io::PAPER_EXPERIMENT,
-    };
-    Table::built(header, declare)
+                      pinv or Clarabel allocation, sampled every Ts at the communication points";
+    Table::built(
+        crate::header("AerostatController", description, control_io::units()),
+        declare,
+    )
 });
 
 /// The handles of `AerostatController`'s variables.
@@ -319,54 +316,41 @@ impl Model for ControllerModel {
     }
 
     fn save_internal(&self) -> Vec<u8> {
-        let Some(r) = &self.running else {
-            return vec![0];
-        };
-        let mut bytes = vec![1];
-        bytes.extend(r.samples.to_le_bytes());
-        bytes.extend(r.origin.unwrap_or(f64::NAN).to_le_bytes());
-        bytes.extend(r.now.to_le_bytes());
-        // Serialising plain numbers and options into a Vec cannot fail.
-        bytes.extend(serde_json::to_vec(&r.controller.memory()).unwrap_or_default());
-        bytes
+        save_optional(self.running.as_ref(), |r, bytes| {
+            bytes.extend(r.samples.to_le_bytes());
+            bytes.extend(r.origin.unwrap_or(f64::NAN).to_le_bytes());
+            bytes.extend(r.now.to_le_bytes());
+            // Serialising plain numbers and options into a Vec cannot fail.
+            bytes.extend(serde_json::to_vec(&r.controller.memory()).unwrap_or_default());
+        })
     }
 
     fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
-        let bad = |why: &str| ModelError::InvalidState(format!("the controller part {why}"));
-        match bytes.split_first() {
-            Some((0, [])) => {
-                self.running = None;
-                Ok(())
+        self.running = restore_optional("the controller part", bytes, |rest| {
+            if rest.len() < 24 {
+                return Err("is malformed".into());
             }
-            Some((1, rest)) if rest.len() >= 24 => {
-                let word = |k: usize| {
-                    let mut w = [0u8; 8];
-                    w.copy_from_slice(&rest[8 * k..8 * k + 8]);
-                    w
-                };
-                let samples = u64::from_le_bytes(word(0));
-                let origin = f64::from_le_bytes(word(1));
-                let now = f64::from_le_bytes(word(2));
-                if !now.is_finite() || now < 0.0 {
-                    return Err(bad("holds an invalid time"));
-                }
-                let memory: ControllerMemory = serde_json::from_slice(&rest[24..])
-                    .map_err(|e| bad(&format!("does not decode: {e}")))?;
-                let mut controller = build(values).map_err(|e| bad(&e.to_string()))?;
-                controller
-                    .restore_memory(&memory)
-                    .map_err(|e| bad(&e.to_string()))?;
-                self.running = Some(Running {
-                    controller,
-                    samples,
-                    origin: origin.is_finite().then_some(origin),
-                    now,
-                    pending: None,
-                });
-                Ok(())
+            let samples = u64::from_le_bytes(word(rest, 0));
+            let origin = f64::from_le_bytes(word(rest, 1));
+            let now = f64::from_le_bytes(word(rest, 2));
+            if !now.is_finite() || now < 0.0 {
+                return Err("holds an invalid time".into());
             }
-            _ => Err(bad("is malformed")),
-        }
+            let memory: ControllerMemory =
+                serde_json::from_slice(&rest[24..]).map_err(|e| format!("does not decode: {e}"))?;
+            let mut controller = build(values).map_err(|e| e.to_string())?;
+            controller
+                .restore_memory(&memory)
+                .map_err(|e| e.to_string())?;
+            Ok(Running {
+                controller,
+                samples,
+                origin: origin.is_finite().then_some(origin),
+                now,
+                pending: None,
+            })
+        })?;
+        Ok(())
     }
 }
 

@@ -67,18 +67,14 @@ fn declare(t: &mut TableBuilder) -> Vars {
 
 /// The table of `AerostatFTC`, built once.
 pub static TABLE: LazyLock<Table<Vars>> = LazyLock::new(|| {
-    let header = Header {
-        model_name: "AerostatFTC",
-        model_identifier: "AerostatFTC",
-        description: "Fault-tolerant tracking control of the multi-vectored-propeller aerostat \
+    let description = "Fault-tolerant tracking control of the multi-vectored-propeller aerostat \
                       (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset \
                       observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; \
-                      the default experiment is the paper's 200 s tracking run",
-        generation_tool: crate::GENERATION_TOOL,
-        units: control_io::units(),
-        default_experiment: control_io::PAPER_EXPERIMENT,
-    };
-    Table::built(header, declare)
+                      the default experiment is the paper's 200 s tracking run";
+    Table::built(
+        crate::header("AerostatFTC", description, control_io::units()),
+        declare,
+    )
 });
 
 /// The handles of `AerostatFTC`'s variables.
@@ -155,34 +151,21 @@ impl Model for FtcModel {
     }
 
     fn save_internal(&self) -> Vec<u8> {
-        match &self.cl {
-            None => vec![0],
-            Some(cl) => {
-                let mut bytes = vec![1];
-                // Serialising plain numbers and options into a Vec cannot fail.
-                bytes.extend(serde_json::to_vec(&cl.memory()).unwrap_or_default());
-                bytes
-            }
-        }
+        save_optional(self.cl.as_ref(), |cl, bytes| {
+            // Serialising plain numbers and options into a Vec cannot fail.
+            bytes.extend(serde_json::to_vec(&cl.memory()).unwrap_or_default());
+        })
     }
 
     fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
-        let bad = |why: String| ModelError::InvalidState(format!("the closed-loop part {why}"));
-        match bytes.split_first() {
-            Some((0, [])) => {
-                self.cl = None;
-                Ok(())
-            }
-            Some((1, rest)) => {
-                let memory = serde_json::from_slice(rest)
-                    .map_err(|e| bad(format!("does not decode: {e}")))?;
-                let mut cl = build(values).map_err(|e| bad(e.to_string()))?;
-                cl.restore_memory(&memory).map_err(|e| bad(e.to_string()))?;
-                self.cl = Some(cl);
-                Ok(())
-            }
-            _ => Err(bad("is malformed".into())),
-        }
+        self.cl = restore_optional("the closed-loop part", bytes, |rest| {
+            let memory =
+                serde_json::from_slice(rest).map_err(|e| format!("does not decode: {e}"))?;
+            let mut cl = build(values).map_err(|e| e.to_string())?;
+            cl.restore_memory(&memory).map_err(|e| e.to_string())?;
+            Ok(cl)
+        })?;
+        Ok(())
     }
 }
 

@@ -19,6 +19,24 @@ use fmi2_export::ModelEntry;
 /// `generationTool` of every model description.
 pub const GENERATION_TOOL: &str = "aerostat-ftc fmu crate";
 
+/// The header of one of this library's models: `modelName` = `modelIdentifier` = `name`,
+/// this library's `generationTool`, and the paper's tracking run (200 s at 0.01 s steps) as
+/// the default experiment.
+fn header(
+    name: &'static str,
+    description: &'static str,
+    units: Vec<fmi2_export::description::Unit>,
+) -> fmi2_export::table::Header {
+    fmi2_export::table::Header {
+        model_name: name,
+        model_identifier: name,
+        description,
+        generation_tool: GENERATION_TOOL,
+        units,
+        default_experiment: control_io::PAPER_EXPERIMENT,
+    }
+}
+
 /// Every model this library serves, selected by GUID at `fmi2Instantiate`.
 pub const MODELS: &[ModelEntry] = &[aerostat::ENTRY, controller::ENTRY, ftc::ENTRY];
 
