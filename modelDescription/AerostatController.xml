@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{2b998675-092a-f01e-900d-84919c161216}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{2b74b75b-1d8a-82e7-0c22-c64dc3bc1d00}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -514,6 +514,9 @@
     <ScalarVariable name="stuck_evidence[4]" valueReference="139" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
+    <ScalarVariable name="alloc_solver_builds" valueReference="140" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -580,6 +583,7 @@
       <Unknown index="138"/>
       <Unknown index="139"/>
       <Unknown index="140"/>
+      <Unknown index="141"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="78"/>
@@ -645,6 +649,7 @@
       <Unknown index="138"/>
       <Unknown index="139"/>
       <Unknown index="140"/>
+      <Unknown index="141"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

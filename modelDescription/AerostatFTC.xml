@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{53815e2e-6423-d223-a7a2-c9081ce6ad4c}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{c2acae61-a7e0-08d4-da7d-a403993d680b}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -664,6 +664,9 @@
     <ScalarVariable name="stuck_evidence[4]" valueReference="189" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
+    <ScalarVariable name="alloc_solver_builds" valueReference="190" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -774,6 +777,7 @@
       <Unknown index="188" dependencies=""/>
       <Unknown index="189" dependencies=""/>
       <Unknown index="190" dependencies=""/>
+      <Unknown index="191" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="84"/>
@@ -883,6 +887,7 @@
       <Unknown index="188"/>
       <Unknown index="189"/>
       <Unknown index="190"/>
+      <Unknown index="191"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

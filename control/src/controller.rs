@@ -217,6 +217,9 @@ pub struct ControlOutput {
     /// deviation 0), the observer's offsets and no wind, whose standard deviations are the
     /// identifier's priors (nothing is estimated of them).
     pub estimate: Estimate,
+    /// How many Clarabel solvers the allocator has built so far
+    /// ([`Allocator::solver_builds`]).
+    pub solver_builds: u64,
 }
 
 /// The fault-tolerant tracking controller: observer, PID and allocator with their states.
@@ -460,6 +463,7 @@ impl Controller {
             allocation,
             observer: seen.update,
             estimate,
+            solver_builds: self.allocator.solver_builds(),
         })
     }
 

@@ -168,6 +168,7 @@ block! {
             => "Standard deviations of the wind estimate",
         stuck_evidence: Reals<4> = output("stuck_evidence").unit("rad")
             => "Commanded angle travel that propeller {i}'s measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)",
+        solver_builds: Integer = output("alloc_solver_builds") => "Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)",
     }
 }
 
@@ -349,6 +350,7 @@ impl ControlOutputs {
             values.set(&self.stuck_hat, &[false; 4])?;
             values.set(&self.wind_hat, &[0.0; 3])?;
             values.set(&self.wind_hat_std, &[0.0; 3])?;
+            values.set(&self.solver_builds, &0)?;
             return values.set(&self.sigma_min, &0.0);
         };
         let a = &o.allocation;
@@ -360,13 +362,11 @@ impl ControlOutputs {
         values.set(&self.demand, &o.F_des)?;
         values.set(&self.alloc_error, &a.error)?;
         values.set(&self.alloc_status, &status_code(&a.status))?;
-        values.set(
-            &self.alloc_iterations,
-            &i32::try_from(a.iterations).unwrap_or(i32::MAX),
-        )?;
+        values.set(&self.alloc_iterations, &count(u64::from(a.iterations)))?;
         values.set(&self.saturated, &a.saturated)?;
         values.set(&self.dmu_meas, &o.dmu)?;
         values.set(&self.sigma_min, &o.observer.map_or(0.0, |u| u.sigma_min))?;
+        values.set(&self.solver_builds, &count(o.solver_builds))?;
         self.write_estimate(values, &o.estimate)
     }
 
@@ -382,4 +382,9 @@ impl ControlOutputs {
         values.set(&self.wind_hat_std, &c.wind_std)?;
         values.set(&self.stuck_evidence, &c.stuck_evidence)
     }
+}
+
+/// A count as an FMI Integer (saturating at `i32::MAX`).
+fn count(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
 }
