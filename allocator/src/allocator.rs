@@ -88,7 +88,7 @@ struct Cache {
 }
 
 /// Control allocator for `n` vectored propellers: pseudo-inverse (eq 25-26) or the Clarabel
-/// second-order-cone programme of DESIGN.md (Allocation).
+/// second-order-cone programme of `docs/architecture.md` (Allocation).
 #[derive(Clone)]
 pub struct Allocator {
     settings: Settings,

@@ -1,7 +1,7 @@
 //! From per-propeller forces to commands (eq 26, corrected for the known faults) and back to
 //! the force the propellers actually produce.
 //!
-//! Health model of propeller i (DESIGN.md, plant model; eq 10 and 12 exactly):
+//! Health model of propeller i (`docs/architecture.md`, Plant model; eq 10 and 12 exactly):
 //! actual thrust `(1 - e)(f_cmd + df)`, never below 0 (a propeller does not reverse), actual
 //! angle `mu_cmd + dmu`, or `mu_stuck` when stuck.
 

@@ -1,5 +1,5 @@
-//! Control allocation for vectored thrusters (Chen et al., 2022, Section 4.2.2 and DESIGN.md,
-//! Allocation).
+//! Control allocation for vectored thrusters (Chen et al., 2022, Section 4.2.2, and
+//! `docs/architecture.md`, Allocation).
 //!
 //! Two modes, chosen per call:
 //! - [`Mode::Pinv`]: the paper's eq (25) `f_HV = pinv(T) F`, eq (26) `f_i = |y_i|`,

@@ -11,7 +11,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 
-/// The paper's tracking scenario (DESIGN.md default experiment).
+/// The paper's tracking scenario (the default experiment, `docs/architecture.md`, FMU
+/// interfaces).
 const STOP: f64 = 200.0;
 const STEP: f64 = 0.01;
 

@@ -1,4 +1,5 @@
-//! 4-DOF kinematics (eq 1) and dynamics (eq 2) with the force terms of DESIGN.md, and RK4.
+//! 4-DOF kinematics (eq 1) and dynamics (eq 2) with the force terms of `docs/architecture.md`
+//! (Plant model), and RK4.
 //!
 //! Frames: the inertial frame has z pointing down; the body frame turns with the yaw angle
 //! `psi` only (roll and pitch are neglected, section 2.2). `eta = [x y z psi]` is inertial,

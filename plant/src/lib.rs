@@ -1,6 +1,7 @@
 //! Plant model of the multi-vectored-propeller aerostat (Chen et al., 2022, sections 2-3).
 //!
-//! - [`Params`]: Table 1 and the terms the paper leaves out (DESIGN.md), validated.
+//! - [`Params`]: Table 1 and the terms the paper leaves out (`docs/architecture.md`, Plant
+//!   model), validated.
 //! - [`propeller_forces`] (eq 3), [`allocation_matrix`] `T` (eq 4), [`actuate`]: actuator
 //!   limits and the four fault types applied exactly (eq 9, 10, 12).
 //! - [`linearised`]: the paper's fault-force formulas (eq 5-8, 11, 13, 16) for comparison.

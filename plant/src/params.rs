@@ -1,4 +1,5 @@
-//! Model parameters: Table 1 of the paper plus the terms the paper leaves out (DESIGN.md).
+//! Model parameters: Table 1 of the paper plus the terms the paper leaves out
+//! (`docs/architecture.md`, Plant model).
 
 use std::f64::consts::PI;
 
@@ -32,7 +33,8 @@ pub const DEFAULT_G: f64 = 9.81;
 pub const DEFAULT_RHO: f64 = 1.225;
 /// Drag coefficient of the flat spheroid, horizontal and vertical: 0.3 is the usual value
 /// for a blunt, smooth body of revolution at the Reynolds numbers of a few m/s on a 5.6 m hull
-/// (between a sphere's 0.47 subcritical and 0.2 supercritical; DESIGN.md).
+/// (between a sphere's 0.47 subcritical and 0.2 supercritical; `docs/architecture.md`, Plant
+/// model).
 pub const DEFAULT_CD: f64 = 0.3;
 /// Turbulent skin-friction coefficient of the hull used to derive the yaw damping: the rim
 /// of the hull turns at `r R` = 0.3-3 m/s for r = 0.1-1 rad/s, a Reynolds number on the
@@ -42,11 +44,11 @@ pub const DEFAULT_CF_SKIN: f64 = 0.005;
 /// Yaw rate, rad/s, at which the linear and quadratic yaw damping torques are equal (the
 /// choice behind `c_r1`, see [`Params::default`]).
 pub const DEFAULT_YAW_CROSSOVER_RATE: f64 = 0.1;
-/// Internal RK4 step, s (DESIGN.md: 1 ms). The fastest time constants of the model are those
-/// of the drag: `(m + m11) / (rho Cd_h A_h |V|)` = 1.5 s at 10 m/s and
-/// `(Iz + m66) / (2 c_r2 |r|)` = 1.1 s at 3 rad/s, so 1 ms is a thousandth of them and the RK4
-/// error (of order `(h / tau)^4`) is far below the rounding of the inputs; it also divides the
-/// 10 ms communication step of the default experiment into ten whole sub-steps.
+/// Internal RK4 step, s (`docs/architecture.md`, Plant model: 1 ms). The fastest time
+/// constants of the model are those of the drag: `(m + m11) / (rho Cd_h A_h |V|)` = 1.5 s at
+/// 10 m/s and `(Iz + m66) / (2 c_r2 |r|)` = 1.1 s at 3 rad/s, so 1 ms is a thousandth of them
+/// and the RK4 error (of order `(h / tau)^4`) is far below the rounding of the inputs; it also
+/// divides the 10 ms communication step of the default experiment into ten whole sub-steps.
 pub const DEFAULT_H_INT: f64 = 1e-3;
 
 /// Hull diameter, m, estimated from the propeller arm: the four propellers sit on the rim of
@@ -74,11 +76,13 @@ pub fn yaw_damping_quadratic(rho: f64, cf: f64, radius: f64, height: f64) -> f64
     PI * rho * cf * radius.powi(4) * (height + 0.4 * radius)
 }
 
-/// Parameters of the plant (eq 1-4 and the terms of DESIGN.md), SI units throughout.
+/// Parameters of the plant (eq 1-4 and the terms of `docs/architecture.md`, Plant model), SI
+/// units throughout.
 ///
 /// `Params::default()` holds the paper's values (Table 1, section 2.3) and the documented
-/// choices of DESIGN.md. Deserialisation fills missing fields from the defaults and refuses
-/// unknown ones; call [`Params::validate`] (or [`crate::Aerostat::new`], which does) before use.
+/// choices of `docs/architecture.md` (Plant model). Deserialisation fills missing fields from
+/// the defaults and refuses unknown ones; call [`Params::validate`] (or
+/// [`crate::Aerostat::new`], which does) before use.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
@@ -123,7 +127,8 @@ pub struct Params {
 }
 
 impl Default for Params {
-    /// The paper's values (Table 1, `f_max` of section 2.3) and the DESIGN.md choices.
+    /// The paper's values (Table 1, `f_max` of section 2.3) and the choices of
+    /// `docs/architecture.md` (Plant model).
     ///
     /// Derived defaults, with `D = 2 Rp` = 5.62 m ([`hull_diameter`]):
     /// - `area_h = pi/4 D (0.6 D)` = 14.884 m^2 and `area_v = pi/4 D^2` = 24.806 m^2;

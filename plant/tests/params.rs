@@ -1,4 +1,5 @@
-//! The default parameters are the paper's Table 1 (and the derived DESIGN.md values), and every
+//! The default parameters are the paper's Table 1 (and the values derived in
+//! `docs/architecture.md`, Plant model), and every
 //! invalid value (non-positive mass, negative area, NaN, ...) is refused with an error that
 //! names the field.
 

@@ -72,7 +72,8 @@ pub fn apply_t(t: &[Vec<f64>], y: &[[f64; 2]]) -> Vec<f64> {
         .collect()
 }
 
-/// The Qp objective 1/2 (T y - F)' W (T y - F) + 1/2 eps |y|^2 (DESIGN.md, Allocation).
+/// The Qp objective 1/2 (T y - F)' W (T y - F) + 1/2 eps |y|^2 (`docs/architecture.md`,
+/// Allocation).
 pub fn objective(t: &[Vec<f64>], w: &[f64], eps: f64, demand: &[f64], y: &[[f64; 2]]) -> f64 {
     let ty = apply_t(t, y);
     let fit: f64 = ty

@@ -313,9 +313,9 @@ pub fn excite(
     out
 }
 
-/// The soak's wind (fmu/examples/soak.rs): `wind_x = 2 sin(2 pi t / 3600 + a) +
-/// sin(2 pi t / 900)`, `wind_y = 2 cos(2 pi t / 3600 + b)`, `wind_z = 0.3 sin(2 pi t / 600)`,
-/// up to 3 m/s horizontally.
+/// The soak's wind (`control::scenario`, `SoakSchedule::wind`):
+/// `wind_x = 2 sin(2 pi t / 3600 + a) + sin(2 pi t / 900)`, `wind_y = 2 cos(2 pi t / 3600 + b)`,
+/// `wind_z = 0.3 sin(2 pi t / 600)`, up to 3 m/s horizontally.
 pub fn soak_wind(t: f64, a: f64, b: f64) -> [f64; 3] {
     use std::f64::consts::TAU;
     [

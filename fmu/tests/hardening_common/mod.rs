@@ -340,7 +340,7 @@ pub fn reference_run(model: &str, n: u64) -> Vec<Vec<u64>> {
     (0..n).map(|k| f.drive_step(k)).collect()
 }
 
-/// 64-bit FNV-1a, the blob checksum (`fmu/src/blob.rs`), to forge blobs that pass it.
+/// 64-bit FNV-1a, the blob checksum (`fmi2-export/src/blob.rs`), to forge blobs that pass it.
 pub fn fnv1a_64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)

@@ -4,8 +4,9 @@
 //! - `AerostatFTC.fmu`: the closed loop over the default experiment (0 to `STOP` s at 0.01 s)
 //!   with the paper's fault schedule (section 4.2.3, `control::paper_faults`) set as inputs.
 //! - `Aerostat.fmu` and `AerostatController.fmu` coupled by name (Gauss-Seidel at h = Ts, see
-//!   `fmu/README-ftc.md`): the plant gets the controller's commands and the paper's faults, the
-//!   controller a plausible measurement sequence, the plant's own outputs, every step.
+//!   `fmu/README.md`, Coupling by name): the plant gets the controller's commands and the
+//!   paper's faults, the controller a plausible measurement sequence, the plant's own outputs,
+//!   every step.
 //!
 //! Every 500 steps each instance also saves, serialises, deserialises and restores its FMU
 //! state, so that the state functions run under the checker too. The program fails if a call
@@ -22,7 +23,7 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 
-/// The default experiment's step (DESIGN.md; the controller's `Ts`).
+/// The default experiment's step (`docs/architecture.md`, FMU interfaces; the controller's `Ts`).
 const STEP: f64 = 0.01;
 /// The default experiment's stop time, s.
 const STOP: f64 = 200.0;
