@@ -4,18 +4,24 @@ tracking scenario (200 s at 0.01 s, the thrust and angle offsets of section 4.2.
 AerostatFTC.fmu in fmpy's `simulate_fmu`, for allocator = pinv and qp, best of 3 runs,
 recording the position and yaw only.
 
-Usage: bench_ftc_fmpy.py path/to/AerostatFTC.fmu"""
+Usage: fmpy_ftc.py path/to/AerostatFTC.fmu"""
 
 import contextlib
 import io
 import sys
 import time
+from pathlib import Path
 
 import fmpy
 from fmpy.model_description import read_model_description
 from numpy.lib.recfunctions import repack_fields
 
-from paper_scenario import PAPER_TARGET, enum_items, input_table, scenarios
+# The paper's scenario lives in examples/paper_scenario.py (one copy, shared with the main job
+# and the tests). Run as a script, only this file's folder (bench/) is on sys.path, whatever the
+# working directory, so the examples folder is added relative to this file.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))
+
+from paper_scenario import PAPER_TARGET, enum_items, input_table, scenarios  # noqa: E402
 
 REPEATS = 3
 
