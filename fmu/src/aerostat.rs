@@ -4,8 +4,9 @@
 //! Interface (the blocks of [`crate::plant_io`], in this order): inputs `f_cmd[i] mu_cmd[i]`,
 //! `fault.df[i] fault.dmu[i] fault.e[i] fault.stuck[i] fault.mu_stuck[i]`, `wind_x wind_y
 //! wind_z`; fixed parameters (Table 1, the plant's documented defaults, `h_int`), the initial
-//! state `x0 ... r0`; outputs `x y z psi u v w r`, `udot vdot wdot rdot`, `f[i] mu[i] fH[i]
-//! fV[i]`, `Fx Fy Fz Mpsi`, `dfH[i] dfV[i]`, `dFx dFy dFz dMpsi`.
+//! state `x0 ... r0`, the accelerometer's `accel_noise` and `noise_seed`; outputs
+//! `x y z psi u v w r`, `udot vdot wdot rdot`, `f[i] mu[i] fH[i] fV[i]`, `Fx Fy Fz Mpsi`,
+//! `dfH[i] dfV[i]`, `dFx dFy dFz dMpsi`.
 //!
 //! Output timing: after `fmi2DoStep` the outputs describe the end of the step: the new state,
 //! the actuation of the held inputs, and the acceleration at the new state under that
