@@ -440,6 +440,16 @@ impl ModelDescription {
             .and_then(|i| u32::try_from(i).ok())
     }
 
+    /// Value reference and name of every variable of `causality` and type `kind`, in
+    /// value-reference order (the Real outputs, say, for a master that records them all).
+    pub fn variables_of(&self, causality: Causality, kind: VarType) -> Vec<(u32, &str)> {
+        (0u32..)
+            .zip(&self.variables)
+            .filter(|(_, v)| v.causality == causality && v.kind == kind)
+            .map(|(vr, v)| (vr, v.name.as_str()))
+            .collect()
+    }
+
     fn xml_with_guid(&self, guid: &str) -> String {
         let mut x = String::new();
         // `write!` into a String cannot fail; the results are ignored on purpose.

@@ -124,11 +124,9 @@ impl Fmu {
         let outputs: Vec<(u32, String)> = self
             .inst
             .description()
-            .variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output && v.kind == VarType::Real)
-            .map(|(vr, v)| (vr as u32, v.name.clone()))
+            .variables_of(Causality::Output, VarType::Real)
+            .into_iter()
+            .map(|(vr, name)| (vr, name.to_owned()))
             .collect();
         for (vr, name) in outputs {
             let mut x = [f64::NAN];

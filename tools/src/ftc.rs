@@ -182,21 +182,18 @@ impl Ftc {
 
     /// Every Real output, for a finiteness check: (name, value).
     pub fn real_outputs(&mut self) -> Result<Vec<(String, f64)>, String> {
-        let names: Vec<(String, u32)> = self
+        let (vrs, names): (Vec<u32>, Vec<String>) = self
             .inst
             .description()
-            .variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output && v.kind == VarType::Real)
-            .map(|(k, v)| (v.name.clone(), k as u32))
-            .collect();
-        let vrs: Vec<u32> = names.iter().map(|n| n.1).collect();
+            .variables_of(Causality::Output, VarType::Real)
+            .into_iter()
+            .map(|(vr, name)| (vr, name.to_owned()))
+            .unzip();
         let mut values = vec![0.0; vrs.len()];
         self.inst
             .get_real(&vrs, &mut values)
             .map_err(|e| e.message)?;
-        Ok(names.into_iter().map(|n| n.0).zip(values).collect())
+        Ok(names.into_iter().zip(values).collect())
     }
 
     /// The saved state.

@@ -153,11 +153,9 @@ impl Outputs {
     fn of(inst: &Instance) -> Result<Self, String> {
         let (vrs, names): (Vec<u32>, Vec<String>) = inst
             .description()
-            .variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output && v.kind == VarType::Real)
-            .map(|(k, v)| (k as u32, v.name.clone()))
+            .variables_of(Causality::Output, VarType::Real)
+            .into_iter()
+            .map(|(vr, name)| (vr, name.to_owned()))
             .unzip();
         let at = |name: String| {
             names
