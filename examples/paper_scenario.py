@@ -5,8 +5,10 @@ AerostatFTC.fmu in fmpy (Chen et al., 2022, section 4.2.3).
 For each scenario and each allocator variant (`allocator` = pinv; qp with equal axis weights;
 qp with yaw priority, `w_alloc[4]` = 10) the closed-loop FMU is simulated with its faults given
 as an fmpy input table; the script writes the paper's Fig. 9-13 for the paper scenario and for
-its twin with actuator compensation, one tracking figure per scenario, and a summary table
-(Markdown and JSON) of
+its twin with actuator compensation, one tracking figure per scenario, the identification in
+wind (offsets, losses and wind estimated with `fault_knowledge = estimated`, against the truth;
+`wind_estimated_identification_qp.png`), and a summary table (Markdown and JSON) with a row
+per scenario, allocator and fault knowledge (`told`, the paper's setting, or `estimated`) of
 
 - RMS position error, m, and RMS yaw error, deg, over the run;
 - peak alloc_error: the largest `alloc_error`, the W-weighted norm of achieved minus demanded
@@ -69,6 +71,8 @@ def scenarios():
         stop=200.0,
         phases=[(t, df, dmu, {}) for t, df, dmu in PAPER_PHASES],
         compensation="force",
+        knowledge="told",
+        wind=(0.0, 0.0, 0.0),
         figures=True,
     )
     # The same with the faults compensated at the actuators (the allocator is told the
@@ -98,17 +102,27 @@ def scenarios():
             (100.0, PAPER_PHASES[2][1], PAPER_PHASES[2][2], dict(stuck, **{"fault.e[3]": 0.5})),
         ],
         compensation="actuator",
+        knowledge="told",
+        wind=(0.0, 0.0, 0.0),
         figures=False,
     )
-    return [paper, paper_actuator, hard]
+    # Identification in wind (issue 11): the paper's schedule in a steady wind (2, -1, 0) m/s,
+    # actuator compensation, the controller told the faults (and not the wind) against the
+    # controller that estimates offsets, losses, stuck angles and the wind itself.
+    wind = dict(paper_actuator, wind=(2.0, -1.0, 0.0), figures=False)
+    in_wind = "paper schedule in a steady wind (2, -1, 0) m/s"
+    wind_told = dict(wind, name="wind-told", title=in_wind + ", faults told (wind not)")
+    wind_estimated = dict(wind, name="wind-estimated", knowledge="estimated", identification=True)
+    wind_estimated["title"] = in_wind + ", faults and wind estimated"
+    return [paper, paper_actuator, hard, wind_told, wind_estimated]
 
 
-def input_table(phases, stop, target):
+def input_table(phases, stop, target, wind=(0.0, 0.0, 0.0)):
     """fmpy input table of every input: the fault schedule, with each step given as two rows at
     the same time (fmpy applies the right-hand value at a discontinuity), the constant setpoint
-    and no wind."""
+    and the constant wind (inertial, m/s)."""
     constant = dict(zip(["x_c", "y_c", "z_c", "psi_c"], target))
-    constant.update({"wind_x": 0.0, "wind_y": 0.0, "wind_z": 0.0})
+    constant.update(dict(zip(["wind_x", "wind_y", "wind_z"], wind)))
     names = list(constant) + [f"fault.df[{i}]" for i in IDX] + [f"fault.dmu[{i}]" for i in IDX]
     names += [f"fault.e[{i}]" for i in IDX] + [f"fault.mu_stuck[{i}]" for i in IDX]
     bools = [f"fault.stuck[{i}]" for i in IDX]
@@ -152,6 +166,8 @@ OUTPUTS = (
     + [f"d_hat[{i}]" for i in IDX]
     + [f"D[{j}]" for j in IDX]
     + ["dFx", "dFy", "dFz", "dMpsi"]
+    + [f"e_hat[{i}]" for i in IDX]
+    + ["wind_hat_x", "wind_hat_y", "wind_hat_z"]
 )
 
 
@@ -171,6 +187,7 @@ def simulate(fmu, md, scenario, variant):
     start_values = {
         "allocator": items["allocator"][allocator],
         "compensation": items["compensation"][scenario["compensation"]],
+        "fault_knowledge": items["fault_knowledge"][scenario["knowledge"]],
         **extra,
     }
     wall = time.perf_counter()
@@ -180,7 +197,9 @@ def simulate(fmu, md, scenario, variant):
         stop_time=scenario["stop"],
         output_interval=0.01,
         start_values=start_values,
-        input=input_table(scenario["phases"], scenario["stop"], scenario["target"]),
+        input=input_table(
+            scenario["phases"], scenario["stop"], scenario["target"], scenario["wind"]
+        ),
         output=OUTPUTS,
         model_description=md,
     )
@@ -223,6 +242,39 @@ def metrics(result, scenario):
         angle_reversals=int(np.sum(turn > math.pi / 2)),
         servo_travel_rad_s=float(np.sum(turn) / (t[-1] - t[0])),
     )
+
+
+def true_losses(phases, t):
+    """The efficiency losses of the schedule at the times t."""
+    out = np.zeros((len(t), N))
+    for start, _df, _dmu, extra in phases:
+        out[t >= start] = [extra.get(f"fault.e[{i}]", 0.0) for i in IDX]
+    return out
+
+
+def plot_identification(result, scenario, title, path):
+    """Estimates against the truth: thrust offsets, efficiency losses, wind."""
+    t = result["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    offsets = true_offsets(scenario["phases"], t)
+    losses = true_losses(scenario["phases"], t)
+    for i in IDX:
+        (line,) = axes[0].plot(t, result[f"d_hat[{i}]"], label=f"d_hat[{i}]")
+        axes[0].plot(t, offsets[:, i - 1], "--", color=line.get_color())
+        (line,) = axes[1].plot(t, result[f"e_hat[{i}]"], label=f"e_hat[{i}]")
+        axes[1].plot(t, losses[:, i - 1], "--", color=line.get_color())
+    for k, axis in enumerate("xyz"):
+        (line,) = axes[2].plot(t, result[f"wind_hat_{axis}"], label=f"wind_hat_{axis}")
+        axes[2].plot(t, np.full_like(t, scenario["wind"][k]), "--", color=line.get_color())
+    for ax, label in zip(axes, ["thrust offset (N)", "efficiency loss", "wind (m/s)"]):
+        ax.set_ylabel(label)
+        ax.grid(True)
+        ax.legend(loc="upper right", fontsize=7, ncol=2)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title + " (dashed: truth)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def plot_tracking(runs, scenario, path):
@@ -295,7 +347,15 @@ def main():
         for alloc, (result, wall) in runs.items():
             m = metrics(result, scenario)
             m.update(scenario=name, allocator=alloc, wall_s=wall, rtf=scenario["stop"] / wall)
+            m.update(fault_knowledge=scenario["knowledge"])
             summary.append(m)
+            if scenario.get("identification") and alloc == "qp":
+                plot_identification(
+                    result,
+                    scenario,
+                    f"Identification in wind ({name}, {alloc})",
+                    out / f"{prefix}_identification_{alloc}.png",
+                )
             if not scenario["figures"] or alloc not in ("pinv", "qp"):
                 continue
             offsets = true_offsets(scenario["phases"], result["time"])
@@ -330,6 +390,7 @@ def main():
     columns = [
         ("scenario", "scenario", "{}"),
         ("allocator", "allocator", "{}"),
+        ("fault_knowledge", "faults", "{}"),
         ("rms_position_m", "RMS position error (m)", "{:.3f}"),
         ("rms_yaw_deg", "RMS yaw error (deg)", "{:.3f}"),
         ("final_position_m", "final position error (m)", "{:.4f}"),
@@ -347,7 +408,11 @@ def main():
     for m in summary:
         lines.append("| " + " | ".join(fmt.format(m[key]) for key, _, fmt in columns) + " |")
     table = "\n".join(lines)
-    notes = "\n".join(f"- {s['name']}: {s['title']} (compensation `{s['compensation']}`)" for s in scenarios())
+    notes = "\n".join(
+        f"- {s['name']}: {s['title']} (compensation `{s['compensation']}`, "
+        f"fault_knowledge `{s['knowledge']}`)"
+        for s in scenarios()
+    )
     (out / "summary.md").write_text(
         "# pinv against qp: saturation study (AerostatFTC.fmu in fmpy)\n\n"
         + notes
