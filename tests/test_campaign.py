@@ -258,8 +258,11 @@ def test_steady_wind_offset_is_the_drag_over_the_position_gain(ftc_fmu, tmp_path
     offset = drag / ((72.0 + 10.8147) * 0.1)
     values = {n: 0.0 for n in scenarios.SCENARIO_VARIABLES}
     values.update({f"fault.stuck[{i}]": False for i in range(1, 5)})
+    # Told the (absent) faults: the paper's observer, no wind estimate fed forward, so the PID
+    # alone meets the drag.
     values.update(z0=20.0, z_c=20.0, wind_x=2.0, allocator=md_items["allocator"]["pinv"],
-                  compensation=md_items["compensation"]["none"])
+                  compensation=md_items["compensation"]["none"],
+                  fault_knowledge=md_items["fault_knowledge"]["told"])
     spec = dict(row=dict(scenario=0), start_values=values, target=(0.0, 0.0, 20.0, 0.0),
                 duration_s=120.0, output_interval_s=0.01,
                 hold=dict(radius_m=offset - 0.05, settled_fraction=0.4, window_s=10.0),
