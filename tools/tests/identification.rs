@@ -159,7 +159,6 @@ fn check_paper_in_wind(noise: f64, scale: f64) {
 }
 
 #[test]
-#[ignore = "issue 11, not met yet: noise-free, the thrust predicted 45 s after the 100 s step is off by 0.32 N (bound 0.25)"]
 fn the_paper_schedule_in_wind_is_identified() {
     check_paper_in_wind(0.0, 1.0);
 }
@@ -192,7 +191,7 @@ fn loss(noise: f64) -> (f64, f64) {
 }
 
 #[test]
-#[ignore = "issue 11, not met yet: e_hat[3] is 0.06 at 60 s (bound: within 0.05 of 0.3); the loss is not separated from the offset at hover"]
+#[ignore = "issue 11, not met yet: e_hat[3] is 0.12 at 60 s noise-free and 0.045 with noise (bound: within 0.05 of 0.3, 0.1 with noise); the vertical propeller's thrust is not swung enough to separate the loss from the offset (control/README.md, Limitations)"]
 fn an_efficiency_loss_is_found_and_healthy_propellers_stay_healthy() {
     for (noise, scale) in [(0.0, 1.0), (NOISE, 2.0)] {
         let (at_60, healthy) = loss(noise);

@@ -25,7 +25,7 @@
 use nalgebra::{DMatrix, SMatrix, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
-use super::model::{thrust_direction, Theta, DF, E, N_THETA};
+use super::model::{thrust_direction, Theta, DF, E, N_THETA, WIND};
 use super::{IdentificationError, IdentificationSettings};
 use crate::check::{check_rules, NON_NEGATIVE, POSITIVE};
 use plant::N_PROPELLERS;
@@ -51,6 +51,20 @@ pub struct ExcitationSettings {
     pub min_thrust: f64,
     /// Amplitude of the angle-command dither of a propeller flagged stuck, rad (0: none).
     pub angle_probe: f64,
+    /// The spread of thrust commands, N, over which the plan weighs a loss's error: the plan
+    /// lowers the uncertainty of the actual thrusts at the current commands and at commands
+    /// this far from them (see [`plan`]).
+    #[serde(default = "default_command_spread")]
+    pub command_spread: f64,
+}
+
+/// Default `command_spread`, N: 5 N, a quarter of the paper's f_max: a loss's error `de`
+/// misplaces `5 de` newtons over the commands of a manoeuvre (the paper's commands range over
+/// 0-12 N), an offset's error its own size.
+pub const DEFAULT_COMMAND_SPREAD: f64 = 5.0;
+
+fn default_command_spread() -> f64 {
+    DEFAULT_COMMAND_SPREAD
 }
 
 /// Default period, s: 2 s. A force that leaks at 0.5 Hz moves the hull by
@@ -70,6 +84,7 @@ impl Default for ExcitationSettings {
             period: DEFAULT_PERIOD,
             min_thrust: DEFAULT_MIN_THRUST,
             angle_probe: DEFAULT_ANGLE_PROBE,
+            command_spread: DEFAULT_COMMAND_SPREAD,
         }
     }
 }
@@ -88,6 +103,11 @@ impl ExcitationSettings {
             ("excitation.period", self.period, POSITIVE),
             ("excitation.min_thrust", self.min_thrust, NON_NEGATIVE),
             ("excitation.angle_probe", self.angle_probe, NON_NEGATIVE),
+            (
+                "excitation.command_spread",
+                self.command_spread,
+                NON_NEGATIVE,
+            ),
         ])?)
     }
 }
@@ -141,8 +161,14 @@ pub fn plan(
     if excitation.budget <= 0.0 || !forces.excited.iter().any(|&x| x) {
         return ExcitationPlan::default();
     }
-    let basis = free_basis(&forces.excited);
-    let Some((mut shape, score)) = most_informative(settings, theta, covariance, &forces, &basis)
+    let f_max = settings.nominal.f_max;
+    let angle_only: [bool; 4] = std::array::from_fn(|i| {
+        let (down, up) = thrust_room(f_max, theta, &forces, i);
+        forces.excited[i] && down.min(up) < ROOM_FRACTION * excitation.budget
+    });
+    let basis = free_basis(&forces, &angle_only);
+    let Some((mut shape, score)) =
+        most_informative(settings, excitation, theta, covariance, &forces, &basis)
     else {
         return ExcitationPlan::default();
     };
@@ -193,19 +219,48 @@ impl Forces<'_> {
     }
 }
 
-/// The null-space directions that leave the propellers that are not excited alone, as
-/// perturbations `[H_1..H_4, V_1..V_4]`: the null space of the frozen rows `C` of
-/// [`NULL_SPACE`] (at most 8 x 4), from the eigenvectors of `C'C` with a zero eigenvalue. All
-/// of [`NULL_SPACE`] when every propeller is excited.
-fn free_basis(excited: &[bool; 4]) -> Vec<[f64; 8]> {
-    let frozen_rows: Vec<usize> = (0..N_PROPELLERS)
-        .filter(|&i| !excited[i])
-        .flat_map(|i| [i, N_PROPELLERS + i])
-        .collect();
-    if frozen_rows.is_empty() {
+/// A propeller whose thrust command has less room than this fraction of the budget below it
+/// (to 0) or above it (to `f_max`) is excited across its force only (its angle), not along it:
+/// a sinusoid along its force would be clipped on one side and leak a force.
+const ROOM_FRACTION: f64 = 0.1;
+
+/// How far propeller `i`'s actual thrust may fall and rise, N, before its command `a / g - df`
+/// reaches 0 or `f_max`.
+fn thrust_room(f_max: f64, theta: &Theta, forces: &Forces, i: usize) -> (f64, f64) {
+    let g = (1.0 - theta.e[i]).max(super::model::G_MIN);
+    let command = forces.thrust[i] / g - theta.df[i];
+    ((g * command).max(0.0), (g * (f_max - command)).max(0.0))
+}
+
+/// The null-space directions that leave the propellers that are not excited alone and do not
+/// move the angle-only ones along their force, as perturbations `[H_1..H_4, V_1..V_4]`: the
+/// null space of the constraint rows `C` (unit rows `H_i`, `V_i` of a frozen propeller, the
+/// direction of the force of an angle-only one) applied to [`NULL_SPACE`], from the
+/// eigenvectors of `(C N')'(C N')` with a zero eigenvalue. All of [`NULL_SPACE`] when there is
+/// no constraint.
+fn free_basis(forces: &Forces, angle_only: &[bool; 4]) -> Vec<[f64; 8]> {
+    let mut rows: Vec<[f64; 8]> = Vec::new();
+    for i in 0..N_PROPELLERS {
+        if !forces.excited[i] {
+            for r in [i, N_PROPELLERS + i] {
+                let mut row = [0.0; 8];
+                row[r] = 1.0;
+                rows.push(row);
+            }
+        } else if angle_only[i] {
+            let (s, c) = forces.angle(i).sin_cos();
+            let mut row = [0.0; 8];
+            row[i] = s;
+            row[N_PROPELLERS + i] = -c;
+            rows.push(row);
+        }
+    }
+    if rows.is_empty() {
         return NULL_SPACE.to_vec();
     }
-    let c = DMatrix::from_fn(frozen_rows.len(), 4, |r, k| NULL_SPACE[k][frozen_rows[r]]);
+    let c = DMatrix::from_fn(rows.len(), 4, |r, k| {
+        (0..8).map(|j| rows[r][j] * NULL_SPACE[k][j]).sum::<f64>()
+    });
     let eig = SymmetricEigen::new(c.transpose() * &c);
     (0..4)
         .filter(|&k| eig.eigenvalues[k].abs() < 1e-12)
@@ -221,6 +276,7 @@ fn free_basis(excited: &[bool; 4]) -> Vec<[f64; 8]> {
 /// `D` the priors), and `v' G v`. `None` when there is no direction or it would teach nothing.
 fn most_informative(
     settings: &IdentificationSettings,
+    excitation: &ExcitationSettings,
     theta: &Theta,
     covariance: &[[f64; N_THETA]; N_THETA],
     forces: &Forces,
@@ -231,8 +287,8 @@ fn most_informative(
     }
     let t = settings.nominal.allocation_matrix();
     let r = settings.noise_variance();
-    let prior = settings.prior_std();
-    let p = SMatrix::<f64, N_THETA, N_THETA>::from_fn(|a, b| covariance[a][b] / prior[b]);
+    let p = SMatrix::<f64, N_THETA, N_THETA>::from_fn(|a, b| covariance[a][b])
+        * force_weights(settings, excitation, theta, forces);
     let a_mats: Vec<SMatrix<f64, 4, N_THETA>> = basis
         .iter()
         .map(|dy| jacobian_change(&t, &r, theta, forces, dy) * p)
@@ -254,6 +310,39 @@ fn most_informative(
     let v = eig.eigenvectors.column(best);
     let shape = std::array::from_fn(|row| (0..n).map(|k| basis[k][row] * v[k]).sum());
     Some((shape, score))
+}
+
+/// The factor `L` of the objective's weight `W = L L'`: `trace(W P)` is the variance, N^2,
+/// of the forces the controller relies on. Per propeller the actual thrust
+/// `a = (1 - e)(f + df)` at the commands `f' = f +- command_spread` around the current one:
+/// `da = g d(df) - (f + df) de` at `f` (the column `(g, -a / g)` in the rows `df_i, e_i`)
+/// and `command_spread de` for the spread (`(0, command_spread)`), so an offset counts by the
+/// newtons it misplaces now and a loss by the newtons it misplaces over the commands the
+/// allocator may ask for. The wind by the drag force its error makes on a hull at rest in the
+/// estimated wind, the slope `2 k |w|` (horizontal and vertical drag constants `k`): an
+/// unknown wind in calm air changes the drag only to second order.
+fn force_weights(
+    settings: &IdentificationSettings,
+    excitation: &ExcitationSettings,
+    theta: &Theta,
+    forces: &Forces,
+) -> SMatrix<f64, N_THETA, N_THETA> {
+    let mut l = SMatrix::<f64, N_THETA, N_THETA>::zeros();
+    for i in 0..N_PROPELLERS {
+        let g = (1.0 - theta.e[i]).max(super::model::G_MIN);
+        l[(DF + i, DF + i)] = g;
+        l[(E + i, DF + i)] = -forces.thrust[i] / g;
+        l[(E + i, E + i)] = excitation.command_spread;
+    }
+    let n = &settings.nominal;
+    let kh = 0.5 * n.rho * n.cd_h * n.area_h;
+    let kv = 0.5 * n.rho * n.cd_v * n.area_v;
+    let w = &theta.wind;
+    let horizontal = 2.0 * kh * w[0].hypot(w[1]);
+    l[(WIND, WIND)] = horizontal;
+    l[(WIND + 1, WIND + 1)] = horizontal;
+    l[(WIND + 2, WIND + 2)] = 2.0 * kv * w[2].abs();
+    l
 }
 
 /// `R^-1/2 dJ` for the perturbation `dy`: the change of the model's Jacobian when the excited
@@ -298,8 +387,8 @@ fn jacobian_change(
 }
 
 /// The largest amplitude of `shape` within the budget, within half of each excited
-/// propeller's thrust (so none crosses zero) and within its headroom to `f_max` (the command
-/// behind the thrust, `a / g - df`, may rise to `f_max`).
+/// propeller's thrust (so none crosses zero) and within the room of its command (the command
+/// behind the thrust, `a / g - df`, stays in [0, f_max], [`thrust_room`]).
 fn amplitude(budget: f64, f_max: f64, theta: &Theta, forces: &Forces, shape: &[f64; 8]) -> f64 {
     let mut amplitude = budget;
     for i in 0..N_PROPELLERS {
@@ -307,13 +396,11 @@ fn amplitude(budget: f64, f_max: f64, theta: &Theta, forces: &Forces, shape: &[f
             continue;
         }
         let da = forces.along(i, shape).abs();
-        if da > 0.0 {
-            let g = 1.0 - theta.e[i];
-            let command = forces.thrust[i] / g - theta.df[i];
-            let headroom = (g * (f_max - command)).max(0.0);
+        if da > 1e-9 {
+            let (down, up) = thrust_room(f_max, theta, forces, i);
             amplitude = amplitude
                 .min(0.5 * forces.thrust[i] / da)
-                .min(headroom / da);
+                .min(down.min(up) / da);
         }
     }
     amplitude

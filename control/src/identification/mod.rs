@@ -23,6 +23,7 @@
 //! makes the invisible ones visible without moving the aerostat.
 
 pub mod excitation;
+pub mod loss;
 pub mod model;
 pub mod observability;
 pub mod stuck;
@@ -32,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check::{check_finite, check_rules, Rule, NON_NEGATIVE, POSITIVE};
 use crate::controller::Measurement;
+use loss::LossTest;
 use model::{linearise_gains, Gains, Linearisation, Theta, C, G, G_MIN, N_THETA, WIND};
 use plant::{Command, Params, N_PROPELLERS};
 use stuck::{StuckSettings, StuckTracker};
@@ -148,6 +150,17 @@ pub struct IdentificationSettings {
     /// Most Gauss-Newton iterations of each sample's update (1 is the plain extended Kalman
     /// filter).
     pub iterations: u32,
+    /// Memory of each propeller's loss test, s ([`loss`]).
+    #[serde(default = "default_loss_window")]
+    pub loss_window: f64,
+    /// Threshold of the loss test's statistic (chi-square with one degree of freedom).
+    #[serde(default = "default_loss_threshold")]
+    pub loss_threshold: f64,
+    /// When a propeller's loss test fires, the standard deviation of its loss is raised to at
+    /// least this along the direction of a new loss at the same offset (`dc = df dg`); also
+    /// the cap of every loss's standard deviation when above `prior_e`.
+    #[serde(default = "default_boost_loss")]
+    pub boost_loss: f64,
     /// The stuck detector's settings.
     pub stuck: StuckSettings,
 }
@@ -213,6 +226,33 @@ pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
 /// then leaks into the others at every sample; in the closed-loop cases the leak did more harm
 /// (see `control/README.md`).
 pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.0;
+/// Default `loss_window`, s: 10 s, five periods of the default excitation. A loss `dg` of a
+/// propeller whose command swings by `A` N (rms `A / sqrt 2`) along a direction measured with
+/// the noise `sigma` N gives the statistic `dg^2 A^2 n / (2 sigma^2)` after `n` samples of the
+/// window: 30 % on a vertical propeller swung by 1 N at 0.02 m/s^2 (`sigma` = 1.7 N) reaches
+/// 25 in about 13 s, a tilted one (the yaw row, `sigma` = 0.25 N per newton of thrust) in well
+/// under a second.
+pub const DEFAULT_LOSS_WINDOW: f64 = 10.0;
+/// Default `loss_threshold`: 25, five standard deviations of the score (p about 6e-7 per
+/// independent window).
+pub const DEFAULT_LOSS_THRESHOLD: f64 = 25.0;
+/// Default `boost_loss`: 0.3. A new loss can be anything; 0.3 is its plausible size (the
+/// issue's, and the soak's draws), and with it the data of a few seconds of excitation, not
+/// the prior, decide the estimate.
+pub const DEFAULT_BOOST_LOSS: f64 = 0.3;
+
+fn default_loss_window() -> f64 {
+    DEFAULT_LOSS_WINDOW
+}
+
+fn default_loss_threshold() -> f64 {
+    DEFAULT_LOSS_THRESHOLD
+}
+
+fn default_boost_loss() -> f64 {
+    DEFAULT_BOOST_LOSS
+}
+
 /// Default `iterations`: 3. Gauss-Newton on one sample converges in two passes wherever the
 /// drag is smooth; the third covers a propeller crossing its kink in the same sample.
 pub const DEFAULT_ITERATIONS: u32 = 3;
@@ -255,6 +295,9 @@ impl Default for IdentificationSettings {
             kink_margin: DEFAULT_KINK_MARGIN,
             iterations: DEFAULT_ITERATIONS,
             min_on_probability: DEFAULT_MIN_ON_PROBABILITY,
+            loss_window: DEFAULT_LOSS_WINDOW,
+            loss_threshold: DEFAULT_LOSS_THRESHOLD,
+            boost_loss: DEFAULT_BOOST_LOSS,
             stuck: StuckSettings::default(),
         }
     }
@@ -282,6 +325,9 @@ impl IdentificationSettings {
             ("kink_margin", self.kink_margin, NON_NEGATIVE),
             ("min_on_probability", self.min_on_probability, PROBABILITY),
             ("iterations", f64::from(self.iterations), ONE_PASS),
+            ("loss_window", self.loss_window, POSITIVE),
+            ("loss_threshold", self.loss_threshold, POSITIVE),
+            ("boost_loss", self.boost_loss, NON_NEGATIVE),
         ])?;
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
@@ -301,6 +347,14 @@ impl IdentificationSettings {
         s[G..G + 4].fill(self.prior_e);
         s[WIND..WIND + 2].fill(self.prior_wind);
         s[WIND + 2] = self.prior_wind_z;
+        s
+    }
+
+    /// The cap of each posterior standard deviation: the prior's, the losses' raised to
+    /// `boost_loss` (a loss found by the loss test may be far from the healthy prior).
+    pub fn cap_std(&self) -> [f64; N_THETA] {
+        let mut s = self.prior_std();
+        s[G..G + 4].fill(self.prior_e.max(self.boost_loss));
         s
     }
 
@@ -397,6 +451,9 @@ pub struct IdentificationMemory {
     pub escape_average: [f64; 4],
     /// Changes detected so far.
     pub changes: u64,
+    /// Each propeller's loss test ([`loss`]).
+    #[serde(default)]
+    pub loss: [LossTest; 4],
     /// The stuck detector of each propeller.
     pub stuck: [StuckTracker; 4],
     /// The measured angles of the last update (`None` before the first).
@@ -434,6 +491,7 @@ impl IdentificationMemory {
             change_average: [0.0; 4],
             escape_average: [0.0; 4],
             changes: 0,
+            loss: [LossTest::default(); 4],
             stuck: [StuckTracker::default(); 4],
             last_mu: None,
             last_mu_command: None,
@@ -451,7 +509,7 @@ impl IdentificationMemory {
     /// error names the first refusal.
     pub fn validate(&self, settings: &IdentificationSettings) -> Result<(), IdentificationError> {
         self.check_gains(settings)?;
-        check_covariance(&self.covariance, &settings.prior_std())?;
+        check_covariance(&self.covariance, &settings.cap_std())?;
         self.check_detectors()?;
         self.check_commands(settings.nominal.f_max)
     }
@@ -477,6 +535,18 @@ impl IdentificationMemory {
     fn check_detectors(&self) -> Result<(), IdentificationError> {
         refuse_non_finite("change_average", &self.change_average)?;
         refuse_non_finite("escape_average", &self.escape_average)?;
+        for (i, t) in self.loss.iter().enumerate() {
+            refuse_if(
+                !t.variance.is_finite() || t.variance < 0.0,
+                || format!("loss[{}].variance", i + 1),
+                t.variance,
+                "must be finite and non-negative",
+            )?;
+            refuse_non_finite(
+                &format!("loss[{}].score_and_mean", i + 1),
+                &[t.score, t.mean_f],
+            )?;
+        }
         for (i, t) in self.stuck.iter().enumerate() {
             refuse_if(
                 !t.angle.is_finite()
@@ -717,7 +787,7 @@ impl Identifier {
     pub fn estimate(&self) -> Estimate {
         let x = self.gains();
         let theta = x.theta_at(&self.memory.last_f);
-        let prior = self.settings.prior_std();
+        let prior = self.settings.cap_std();
         let capped = |v: f64, cap: f64| {
             if v.is_finite() {
                 v.max(0.0).sqrt().min(cap)
@@ -845,7 +915,7 @@ impl Identifier {
     /// The extended Kalman filter step: drift, cap, iterated update with the kink, bounds,
     /// change detection.
     fn filter(&mut self, m: &Measurement, command: &Command) {
-        let prior = self.settings.prior_std();
+        let prior = self.settings.cap_std();
         let prediction = self.predict(m, command, &prior);
         let Some(posterior) = self.iterated_update(&prediction, &prior) else {
             return;
@@ -853,6 +923,7 @@ impl Identifier {
         self.last_nis = posterior.whitened.norm_squared();
         let mut p = posterior.p;
         let change_average = self.detect_change(&posterior.whitened, &mut p, &prior);
+        self.test_losses(&posterior, &mut p, &prior);
         self.commit(
             &posterior.x,
             &p,
@@ -907,7 +978,9 @@ impl Identifier {
             let Some(pass) = self.pass(prediction, &x_i) else {
                 break;
             };
-            first.get_or_insert_with(|| (pass.whitened(), pass.escape_average));
+            first.get_or_insert_with(|| {
+                (pass.whitened(), pass.escape_average, pass.thrust_columns())
+            });
             if !pass.x.iter().all(|v| v.is_finite()) || !pass.p.iter().all(|v| v.is_finite()) {
                 break;
             }
@@ -920,13 +993,14 @@ impl Identifier {
                 break;
             }
         }
-        let ((whitened, escape_average), (x, p, f)) = (first?, accepted?);
+        let ((whitened, escape_average, thrust_columns), (x, p, f)) = (first?, accepted?);
         Some(Posterior {
             x,
             p,
             f,
             whitened,
             escape_average,
+            thrust_columns,
         })
     }
 
@@ -973,6 +1047,7 @@ impl Identifier {
             x,
             p: p_new,
             f,
+            h,
         })
     }
 
@@ -1010,6 +1085,44 @@ impl Identifier {
             avg = [0.0; 4];
         }
         avg
+    }
+
+    /// Each propeller's loss test ([`loss`]) on the first pass's whitened innovation; where one
+    /// fires, the loss's variance is raised to at least `boost_loss^2` along `v = (dc, dg) =
+    /// (df_hat, 1)`, a new loss at the same offset (adding `k v v'` keeps P positive
+    /// semi-definite), capped.
+    fn test_losses(&mut self, posterior: &Posterior, p: &mut Cov, cap: &[f64; N_THETA]) {
+        let s = &self.settings;
+        let beta = (s.ts / s.loss_window).min(1.0);
+        let x = Gains::from_array(&posterior.x.into());
+        let mut fired = false;
+        for i in 0..N_PROPELLERS {
+            let (u, learns) = &posterior.thrust_columns[i];
+            let u = learns.then_some(u);
+            let test = &mut self.memory.loss[i];
+            if !test.update(
+                beta,
+                s.loss_threshold,
+                posterior.f[i],
+                u,
+                &posterior.whitened,
+            ) {
+                continue;
+            }
+            let df = x.c[i] / x.g[i].max(G_MIN);
+            let var = p[(G + i, G + i)];
+            let k = (s.boost_loss * s.boost_loss - var).max(0.0);
+            for (a, va) in [(C + i, df), (G + i, 1.0)] {
+                for (b, vb) in [(C + i, df), (G + i, 1.0)] {
+                    p[(a, b)] += k * va * vb;
+                }
+            }
+            fired = true;
+        }
+        if fired {
+            cap_covariance(p, cap);
+            self.last_change = true;
+        }
     }
 
     /// Keeps the posterior `x`, `p` and the detectors' averages, with the clipped thrust
@@ -1070,9 +1183,24 @@ struct Pass {
     p: Cov,
     /// The clipped thrust commands, N.
     f: [f64; 4],
+    /// The Jacobian of the pass.
+    h: SMatrix<f64, 4, N_THETA>,
 }
 
 impl Pass {
+    /// Per propeller the whitened offset column `L^-1 d h / d c_i` (`Phi b_i`) and whether
+    /// its gain learns (a non-zero gain column), for the loss tests.
+    fn thrust_columns(&self) -> [(nalgebra::Vector4<f64>, bool); 4] {
+        std::array::from_fn(|i| {
+            let u = self
+                .chol
+                .l()
+                .solve_lower_triangular(&self.h.column(C + i).into_owned())
+                .unwrap_or_default();
+            (u, self.h.column(G + i).iter().any(|&v| v != 0.0))
+        })
+    }
+
     /// The whitened innovation `L^-1 nu`, for the change detector and the NIS.
     fn whitened(&self) -> nalgebra::Vector4<f64> {
         self.chol
@@ -1094,6 +1222,9 @@ struct Posterior {
     whitened: nalgebra::Vector4<f64>,
     /// The first pass's escape averages.
     escape_average: [f64; 4],
+    /// The first pass's whitened thrust columns and whether each gain learns
+    /// ([`Pass::thrust_columns`]).
+    thrust_columns: [(nalgebra::Vector4<f64>, bool); 4],
 }
 
 /// Replaces the wind columns of `jacobian` by the drag's slope averaged over the wind's
