@@ -15,7 +15,7 @@ Ecos cannot set Enumeration variables (`set_integer` finds no int property), so 
 runs with the defaults: allocator pinv, fault_knowledge estimated (the fault identifier, which
 takes the delayed command for the one that acted, and is disturbed by it more than the paper's
 observer was). Measured over the paper's 200 s run (ecospy 0.7.2, fmpy 0.3.32) on 2026-12-20:
-the trajectories part from the second step on, differ by at most 0.16 m in position and 0.10 rad
+the trajectories part from the second step on, differ by at most 0.16 m in position and 0.17 rad
 in yaw, and end 0.14 m apart: AerostatFTC within 1 mm of the target, the Ecos run 0.14 m from it.
 An earlier measurement, before later identifier changes, had them end 8.5 mm apart; the cause
 of the change is not isolated (a candidate: the drag of the estimated wind fed forward since
