@@ -56,9 +56,13 @@ pub struct ClosedLoop {
     command: Command,
     actuation: Actuation,
     wind: [f64; 3],
-    last: Option<ControlOutput>,
+    /// The last controller output (boxed, as `fresh`: a step swaps the two pointers instead
+    /// of moving the outputs).
+    last: Box<Option<ControlOutput>>,
+    /// The output of the sample taken by the current step, until the step succeeds.
+    fresh: Box<Option<ControlOutput>>,
     /// The storage of the rollback snapshot of [`ClosedLoop::advance`], kept between steps.
-    scratch: Option<ClosedLoopMemory>,
+    scratch: Option<Box<ClosedLoopMemory>>,
 }
 
 impl ClosedLoop {
@@ -91,7 +95,8 @@ impl ClosedLoop {
             command,
             actuation,
             wind: [0.0; 3],
-            last: None,
+            last: Box::new(None),
+            fresh: Box::new(None),
             scratch: None,
         })
     }
@@ -125,7 +130,7 @@ impl ClosedLoop {
         // The controller checks its part before changing anything.
         self.controller.restore_memory(&memory.controller)?;
         self.restore_loop(memory);
-        self.last = None;
+        *self.last = None;
         Ok(())
     }
 
@@ -173,7 +178,7 @@ impl ClosedLoop {
 
     /// The last controller output (`None` before the first sample).
     pub fn last_output(&self) -> Option<&ControlOutput> {
-        self.last.as_ref()
+        (*self.last).as_ref()
     }
 
     /// What the sensors read now: state, body accelerations under the actuation of the last
@@ -218,10 +223,11 @@ impl ClosedLoop {
         // A refusal part-way (a non-finite state after an absurd input, say) rolls the loop back
         // to this memory: no clone of the controller, whose allocator keeps its solver.
         let before = self.snapshot();
+        *self.fresh = None;
         let outcome = match self.run(setpoint, faults, wind, dt) {
-            Ok(last) => {
-                if last.is_some() {
-                    self.last = last;
+            Ok(()) => {
+                if self.fresh.is_some() {
+                    std::mem::swap(&mut self.last, &mut self.fresh);
                 }
                 Ok(())
             }
@@ -236,9 +242,9 @@ impl ClosedLoop {
     }
 
     /// [`ClosedLoop::memory`] in the storage of the last snapshot (no allocation per step).
-    fn snapshot(&mut self) -> ClosedLoopMemory {
+    fn snapshot(&mut self) -> Box<ClosedLoopMemory> {
         let Some(mut m) = self.scratch.take() else {
-            return self.memory();
+            return Box::new(self.memory());
         };
         m.state = *self.plant.state();
         self.controller.memory_into(&mut m.controller);
@@ -251,22 +257,21 @@ impl ClosedLoop {
         m
     }
 
-    /// The samples and plant steps of [`ClosedLoop::advance`]; returns the last controller
-    /// output of the step, if it took a sample.
+    /// The samples and plant steps of [`ClosedLoop::advance`]; the last controller output of
+    /// the step, if it took a sample, is left in `fresh`.
     fn run(
         &mut self,
         setpoint: &[f64; 4],
         faults: &Faults,
         wind: &[f64; 3],
         dt: f64,
-    ) -> Result<Option<ControlOutput>, ControlError> {
+    ) -> Result<(), ControlError> {
         let ts = self.controller.settings().ts;
         let end = self.time + dt;
         // Sample instants closer than this to the current time count as now (round-off of
         // k * Ts against a sum of steps).
         let slack = 1e-9 * ts;
         let known = known_health(faults);
-        let mut last = None;
         loop {
             // Inputs set at a communication point act from that point on, so a sample due at
             // the end of this step is taken at the start of the next one.
@@ -278,7 +283,7 @@ impl ClosedLoop {
                 let m = self.measurement();
                 let out = self.controller.step(setpoint, &m, &known)?;
                 self.command = out.command;
-                last = Some(out);
+                *self.fresh = Some(out);
                 self.samples += 1;
                 continue;
             }
@@ -295,6 +300,6 @@ impl ClosedLoop {
             self.wind = *wind;
             self.time = t_next;
         }
-        Ok(last)
+        Ok(())
     }
 }

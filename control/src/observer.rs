@@ -194,8 +194,16 @@ impl Observer {
         for i in 0..4 {
             let f = command.f[i].clamp(0.0, nominal.f_max);
             let actual = ((1.0 - efficiency_loss[i]) * (f + self.d_hat[i])).max(0.0);
-            (h[i], v[i]) = plant::propeller_forces(actual, mu_measured[i]);
-            (h0[i], v0[i]) = plant::propeller_forces(f, plant::wrap_angle(command.mu[i]));
+            let (mu, mu0) = (mu_measured[i], plant::wrap_angle(command.mu[i]));
+            let unit = plant::unit_forces(mu);
+            // Without an angle offset the measured angle is the commanded one.
+            let unit0 = if mu0 == mu {
+                unit
+            } else {
+                plant::unit_forces(mu0)
+            };
+            (h[i], v[i]) = (actual * unit.0, actual * unit.1);
+            (h0[i], v0[i]) = (f * unit0.0, f * unit0.1);
         }
         let actual = plant::direct_forces(nominal.rp, &h, &v);
         let fault_free = plant::direct_forces(nominal.rp, &h0, &v0);

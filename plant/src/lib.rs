@@ -42,7 +42,8 @@ pub use error::PlantError;
 pub use fault::{Faults, PropellerFault};
 pub use params::Params;
 pub use propeller::{
-    actuate, allocation_matrix, direct_forces, propeller_forces, wrap_angle, Actuation, Command,
+    actuate, allocation_matrix, direct_forces, propeller_forces, unit_forces, wrap_angle,
+    Actuation, Command,
 };
 pub use sensors::{AccelNoise, NoiseState};
 

@@ -18,6 +18,13 @@ pub fn propeller_forces(f: f64, mu: f64) -> (f64, f64) {
     (f * s, -f * c)
 }
 
+/// The forces of a unit thrust at `mu`, `(sin mu, -cos mu)`: [`propeller_forces`] is `f`
+/// times it, to the bit, so a caller with two thrusts at one angle needs one sine and cosine.
+pub fn unit_forces(mu: f64) -> (f64, f64) {
+    let (s, c) = mu.sin_cos();
+    (s, -c)
+}
+
 /// Wraps an angle into (-pi, pi], rad. Angles already inside are returned unchanged (no
 /// rounding); NaN and infinities give NaN.
 pub fn wrap_angle(mu: f64) -> f64 {
@@ -138,7 +145,8 @@ pub fn actuate(cmd: &Command, faults: &Faults, params: &Params) -> Actuation {
     for i in 0..N_PROPELLERS {
         let f_nom = clip_thrust(cmd.f[i], params.f_max);
         let mu_nom = wrap_angle(cmd.mu[i]);
-        (nominal_h[i], nominal_v[i]) = propeller_forces(f_nom, mu_nom);
+        let unit_nom = unit_forces(mu_nom);
+        (nominal_h[i], nominal_v[i]) = (f_nom * unit_nom.0, f_nom * unit_nom.1);
 
         let fault = &faults[i];
         let f_act = (1.0 - fault.e) * (f_nom + fault.df).max(0.0);
@@ -149,7 +157,13 @@ pub fn actuate(cmd: &Command, faults: &Faults, params: &Params) -> Actuation {
         };
         a.f[i] = f_act;
         a.mu[i] = mu_act;
-        (a.f_h[i], a.f_v[i]) = propeller_forces(f_act, mu_act);
+        // Without an angle fault the actual angle is the commanded one: one sine and cosine.
+        let unit = if mu_act == mu_nom {
+            unit_nom
+        } else {
+            unit_forces(mu_act)
+        };
+        (a.f_h[i], a.f_v[i]) = (f_act * unit.0, f_act * unit.1);
         a.df_h[i] = a.f_h[i] - nominal_h[i];
         a.df_v[i] = a.f_v[i] - nominal_v[i];
     }

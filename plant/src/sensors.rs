@@ -9,6 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::PlantError;
 
+/// The increment of the splitmix64 generator per draw.
+const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
+
 /// The accelerometer: noise standard deviation and seed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AccelNoise {
@@ -56,6 +59,13 @@ impl NoiseState {
 
     /// Draws the next sample (all zero when `std` is 0, the generator still advancing).
     pub fn draw(&mut self, std: f64) {
+        if std == 0.0 {
+            // The generator advances as the four uniforms below would make it (splitmix64 adds
+            // its constant per draw), without the logarithms and sines of Box-Muller.
+            self.rng = self.rng.wrapping_add(GOLDEN.wrapping_mul(4));
+            self.sample = [0.0; 4];
+            return;
+        }
         let (a, b) = self.normal_pair();
         let (c, d) = self.normal_pair();
         self.sample = [a, b, c, d].map(|z| std * z);
@@ -74,7 +84,7 @@ impl NoiseState {
     }
 
     fn next_u64(&mut self) -> u64 {
-        self.rng = self.rng.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        self.rng = self.rng.wrapping_add(GOLDEN);
         let mut z = self.rng;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -96,6 +106,22 @@ impl NoiseState {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// std 0 skips Box-Muller but must leave the stream where four uniforms leave it, so a
+    /// saved state continues the same sequence whatever the noise level.
+    #[test]
+    fn a_silent_accelerometer_advances_the_generator_as_a_noisy_one() {
+        let (mut quiet, mut noisy) = (
+            NoiseState::new(&AccelNoise { std: 0.0, seed: 11 }),
+            NoiseState::new(&AccelNoise { std: 1.0, seed: 11 }),
+        );
+        for _ in 0..5 {
+            quiet.draw(0.0);
+            noisy.draw(1.0);
+            assert_eq!(quiet.sample, [0.0; 4]);
+            assert_eq!(quiet.rng, noisy.rng);
+        }
+    }
 
     /// Sample moments of 40 000 draws match a standard normal within their sampling error
     /// (the mean's standard error is 1/sqrt(160 000) = 0.0025, the variance's sqrt(2/160 000)
