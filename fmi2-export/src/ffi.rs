@@ -268,247 +268,141 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }
 
-/// `fmi2SetDebugLogging`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `categories` holds `nCategories` strings.
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: fmi2Component,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetDebugLogging", |inst| {
-            let raw = slice(categories, nCategories).ok_or_else(null_array)?;
-            let mut names = Vec::with_capacity(raw.len());
-            for &p in raw {
-                names.push(string_arg(p).ok_or_else(|| {
-                    Refusal::error("A log category is a null pointer or not UTF-8.")
-                })?);
-            }
-            inst.set_debug_logging(loggingOn != 0, &names)
-        })
-    }
-}
-
-/// `fmi2SetupExperiment`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2SetupExperiment(
-    c: fmi2Component,
-    _toleranceDefined: fmi2Boolean,
-    _tolerance: fmi2Real,
-    startTime: fmi2Real,
-    stopTimeDefined: fmi2Boolean,
-    stopTime: fmi2Real,
-) -> fmi2Status {
-    let stop = (stopTimeDefined != 0).then_some(stopTime);
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2SetupExperiment", |i| {
-            i.setup_experiment(startTime, stop)
-        })
-    }
-}
-
-macro_rules! simple_call {
-    ($(#[$doc:meta])* $name:ident, $method:ident) => {
-                $(#[$doc])*
+/// Defines one C entry that works on an instance: `$name(c, $args...)`, whose body runs with
+/// the instance bound to `$i` through [`with_instance`] (null `c` refused, panics caught, the
+/// outcome logged under the function's name).
+macro_rules! shim {
+    ($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),* $(,)?) |$i:pat_param| $body:expr) => {
+        $(#[$doc])*
         ///
         /// # Safety
-        /// `c` is null or a live instance from `fmi2Instantiate` ([`instantiate`]).
-        pub unsafe extern "C" fn $name(c: fmi2Component) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            unsafe { with_instance(c, stringify!($name), |i| i.$method()) }
+        /// `c` is null or a live instance from `fmi2Instantiate` ([`instantiate`]); the other
+        /// pointers are null or valid as the FMI 2.0 standard requires (an array holds as
+        /// many elements as its count says).
+        pub unsafe extern "C" fn $name(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
+            // SAFETY: forwarded contracts.
+            unsafe { with_instance(c, stringify!($name), |$i| $body) }
         }
     };
 }
 
-simple_call!(
-    /// `fmi2EnterInitializationMode`.
-    fmi2EnterInitializationMode,
-    enter_initialization_mode
-);
-simple_call!(
-    /// `fmi2ExitInitializationMode`.
-    fmi2ExitInitializationMode,
-    exit_initialization_mode
-);
-simple_call!(
-    /// `fmi2Terminate`.
-    fmi2Terminate,
-    terminate
-);
-simple_call!(
-    /// `fmi2Reset`.
-    fmi2Reset,
-    reset
-);
-
-/// `fmi2GetReal`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `vr` and `value` hold `nvr` elements.
-pub unsafe extern "C" fn fmi2GetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetReal", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let out = slice_mut(value, nvr).ok_or_else(null_array)?;
-            i.get_real(vrs, out)
-        })
-    }
+/// An entry without arguments that calls the instance method of the same name.
+macro_rules! simple_call {
+    ($name:ident, $method:ident) => {
+        shim!(
+            #[doc = concat!("`", stringify!($name), "`.")]
+            $name()
+                | i
+                | i.$method()
+        );
+    };
 }
 
-/// `fmi2GetInteger`.
-///
-/// # Safety
-/// As [`fmi2GetReal`].
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetInteger", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let out = slice_mut(value, nvr).ok_or_else(null_array)?;
-            i.get_integer(vrs, out)
-        })
-    }
-}
-
-/// `fmi2GetBoolean`.
-///
-/// # Safety
-/// As [`fmi2GetReal`].
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetBoolean", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let out = slice_mut(value, nvr).ok_or_else(null_array)?;
-            let mut b = vec![false; nvr];
-            i.get_boolean(vrs, &mut b)?;
-            for (o, v) in out.iter_mut().zip(b) {
-                *o = fmi2Boolean::from(v);
+/// A Get or Set of `nvr` typed values: the value references and the values (`$view`: `slice`
+/// to read them, `slice_mut` to write them) are passed to `$f` with the instance.
+macro_rules! array_call {
+    ($name:ident($ptr:ty) $view:ident => $f:path) => {
+        shim! {
+            #[doc = concat!("`", stringify!($name), "`.")]
+            $name(vr: *const fmi2ValueReference, nvr: usize, value: $ptr) |i| {
+                let vrs = slice(vr, nvr).ok_or_else(null_array)?;
+                $f(i, vrs, $view(value, nvr).ok_or_else(null_array)?)
             }
-            Ok(())
-        })
+        }
+    };
+}
+
+/// A status query: without a kind, there is never a status to give (`fmi2Discard`); with
+/// one, the status of that kind is `$value`, any other kind has none.
+macro_rules! status_call {
+    ($(#[$doc:meta])* $name:ident($ty:ty)) => {
+        shim! {
+            $(#[$doc])*
+            $name(_s: fmi2StatusKind, _value: *mut $ty) |i| {
+                i.check(Call::GetStatus)?;
+                Err(no_pending())
+            }
+        }
+    };
+    ($(#[$doc:meta])* $name:ident($ty:ty) $kind:ident => |$i:ident| $value:expr) => {
+        shim! {
+            $(#[$doc])*
+            $name(s: fmi2StatusKind, value: *mut $ty) |$i| {
+                let v: $ty = $value;
+                if s != $kind {
+                    return Err(no_pending());
+                }
+                *value.as_mut().ok_or_else(null_array)? = v;
+                Ok(())
+            }
+        }
+    };
+}
+
+shim! {
+    /// `fmi2SetDebugLogging`.
+    fmi2SetDebugLogging(loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) |i| {
+        let raw = slice(categories, nCategories).ok_or_else(null_array)?;
+        let mut names = Vec::with_capacity(raw.len());
+        for &p in raw {
+            names.push(string_arg(p).ok_or_else(|| {
+                Refusal::error("A log category is a null pointer or not UTF-8.")
+            })?);
+        }
+        i.set_debug_logging(loggingOn != 0, &names)
     }
 }
 
-/// `fmi2GetString` (no String variables: any value reference is refused).
-///
-/// # Safety
-/// As [`fmi2GetReal`].
-pub unsafe extern "C" fn fmi2GetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    _value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetString", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            i.string_access(Call::Get, vrs)
-        })
+shim! {
+    /// `fmi2SetupExperiment`.
+    fmi2SetupExperiment(
+        _toleranceDefined: fmi2Boolean,
+        _tolerance: fmi2Real,
+        startTime: fmi2Real,
+        stopTimeDefined: fmi2Boolean,
+        stopTime: fmi2Real,
+    ) |i| i.setup_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime))
+}
+
+simple_call!(fmi2EnterInitializationMode, enter_initialization_mode);
+simple_call!(fmi2ExitInitializationMode, exit_initialization_mode);
+simple_call!(fmi2Terminate, terminate);
+simple_call!(fmi2Reset, reset);
+
+/// The instance's Booleans as `fmi2Boolean`s.
+fn get_booleans(i: &mut Instance, vrs: &[u32], out: &mut [fmi2Boolean]) -> Result<(), Refusal> {
+    let mut b = vec![false; out.len()];
+    i.get_boolean(vrs, &mut b)?;
+    for (o, v) in out.iter_mut().zip(b) {
+        *o = fmi2Boolean::from(v);
+    }
+    Ok(())
+}
+
+/// `fmi2Boolean`s (any non-zero is true) to the instance.
+fn set_booleans(i: &mut Instance, vrs: &[u32], values: &[fmi2Boolean]) -> Result<(), Refusal> {
+    let b: Vec<bool> = values.iter().map(|&v| v != 0).collect();
+    i.set_boolean(vrs, &b)
+}
+
+array_call!(fmi2GetReal(*mut fmi2Real) slice_mut => Instance::get_real);
+array_call!(fmi2GetInteger(*mut fmi2Integer) slice_mut => Instance::get_integer);
+array_call!(fmi2GetBoolean(*mut fmi2Boolean) slice_mut => get_booleans);
+array_call!(fmi2SetReal(*const fmi2Real) slice => Instance::set_real);
+array_call!(fmi2SetInteger(*const fmi2Integer) slice => Instance::set_integer);
+array_call!(fmi2SetBoolean(*const fmi2Boolean) slice => set_booleans);
+
+shim! {
+    /// `fmi2GetString` (no String variables: any value reference is refused).
+    fmi2GetString(vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2String) |i| {
+        i.string_access(Call::Get, slice(vr, nvr).ok_or_else(null_array)?)
     }
 }
 
-/// `fmi2SetReal`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `vr` and `value` hold `nvr` elements.
-pub unsafe extern "C" fn fmi2SetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetReal", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let vals = slice(value, nvr).ok_or_else(null_array)?;
-            i.set_real(vrs, vals)
-        })
-    }
-}
-
-/// `fmi2SetInteger`.
-///
-/// # Safety
-/// As [`fmi2SetReal`].
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetInteger", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let vals = slice(value, nvr).ok_or_else(null_array)?;
-            i.set_integer(vrs, vals)
-        })
-    }
-}
-
-/// `fmi2SetBoolean`.
-///
-/// # Safety
-/// As [`fmi2SetReal`].
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetBoolean", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            let vals = slice(value, nvr).ok_or_else(null_array)?;
-            let b: Vec<bool> = vals.iter().map(|&v| v != 0).collect();
-            i.set_boolean(vrs, &b)
-        })
-    }
-}
-
-/// `fmi2SetString` (no String variables: any value reference is refused).
-///
-/// # Safety
-/// As [`fmi2SetReal`].
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    _value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetString", |i| {
-            let vrs = slice(vr, nvr).ok_or_else(null_array)?;
-            i.string_access(Call::Set, vrs)
-        })
+shim! {
+    /// `fmi2SetString` (no String variables: any value reference is refused).
+    fmi2SetString(vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2String) |i| {
+        i.string_access(Call::Set, slice(vr, nvr).ok_or_else(null_array)?)
     }
 }
 
@@ -554,329 +448,140 @@ unsafe fn store(slot: &mut fmi2FMUstate, blob: Vec<u8>) -> Result<(), Refusal> {
     Ok(())
 }
 
-/// `fmi2GetFMUstate`: saves the instance (a new state if `*FMUstate` is null, else overwrites it).
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `FMUstate` points to null or a state from this library.
-pub unsafe extern "C" fn fmi2GetFMUstate(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetFMUstate", |i| {
-            let slot = FMUstate.as_mut().ok_or_else(null_array)?;
-            let blob = i.save_state()?;
-            store(slot, blob)
-        })
+shim! {
+    /// `fmi2GetFMUstate`: saves the instance (a new state if `*FMUstate` is null, else
+    /// overwrites it).
+    fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate) |i| {
+        let slot = FMUstate.as_mut().ok_or_else(null_array)?;
+        let blob = i.save_state()?;
+        store(slot, blob)
     }
 }
 
-/// `fmi2SetFMUstate`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `FMUstate` a state from this library.
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SetFMUstate", |i| {
-            let s = saved(FMUstate)?;
-            i.restore_state(&s.blob)
-        })
+shim! {
+    /// `fmi2SetFMUstate`.
+    fmi2SetFMUstate(FMUstate: fmi2FMUstate) |i| i.restore_state(&saved(FMUstate)?.blob)
+}
+
+shim! {
+    /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to null.
+    fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate) |i| {
+        i.check(Call::FmuState)?;
+        let Some(slot) = FMUstate.as_mut() else {
+            return Ok(());
+        };
+        if slot.is_null() {
+            return Ok(());
+        }
+        saved(*slot)?;
+        drop(Box::from_raw(slot.cast::<SavedState>()));
+        *slot = std::ptr::null_mut();
+        Ok(())
     }
 }
 
-/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to null.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `FMUstate` points to null or a state from this library.
-pub unsafe extern "C" fn fmi2FreeFMUstate(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2FreeFMUstate", |i| {
-            i.check(Call::FmuState)?;
-            let Some(slot) = FMUstate.as_mut() else {
-                return Ok(());
-            };
-            if slot.is_null() {
-                return Ok(());
-            }
-            saved(*slot)?;
-            drop(Box::from_raw(slot.cast::<SavedState>()));
-            *slot = std::ptr::null_mut();
-            Ok(())
-        })
+shim! {
+    /// `fmi2SerializedFMUstateSize`.
+    fmi2SerializedFMUstateSize(FMUstate: fmi2FMUstate, size: *mut usize) |i| {
+        i.check(Call::FmuState)?;
+        let out = size.as_mut().ok_or_else(null_array)?;
+        *out = saved(FMUstate)?.blob.len();
+        Ok(())
     }
 }
 
-/// `fmi2SerializedFMUstateSize`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `FMUstate` a state from this library; `size` writable.
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SerializedFMUstateSize", |i| {
-            i.check(Call::FmuState)?;
-            let out = size.as_mut().ok_or_else(null_array)?;
-            *out = saved(FMUstate)?.blob.len();
-            Ok(())
-        })
+shim! {
+    /// `fmi2SerializeFMUstate`: copies the state's blob into `serializedState` (`size` bytes).
+    fmi2SerializeFMUstate(FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) |i| {
+        i.check(Call::FmuState)?;
+        let blob = &saved(FMUstate)?.blob;
+        if size < blob.len() {
+            return Err(Refusal::error(format!(
+                "The buffer of {size} bytes is smaller than the serialised state ({} bytes).",
+                blob.len()
+            )));
+        }
+        let out = slice_mut(serializedState.cast::<u8>(), blob.len()).ok_or_else(null_array)?;
+        out.copy_from_slice(blob);
+        Ok(())
     }
 }
 
-/// `fmi2SerializeFMUstate`: copies the state's blob into `serializedState`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `serializedState` holds `size` writable bytes.
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2SerializeFMUstate", |i| {
-            i.check(Call::FmuState)?;
-            let blob = &saved(FMUstate)?.blob;
-            if size < blob.len() {
-                return Err(Refusal::error(format!(
-                    "The buffer of {size} bytes is smaller than the serialised state ({} bytes).",
-                    blob.len()
-                )));
-            }
-            let out = slice_mut(serializedState.cast::<u8>(), blob.len()).ok_or_else(null_array)?;
-            out.copy_from_slice(blob);
-            Ok(())
-        })
+shim! {
+    /// `fmi2DeSerializeFMUstate`: checks the bytes fully and only then makes a state of them.
+    fmi2DeSerializeFMUstate(serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) |i| {
+        i.check(Call::FmuState)?;
+        let bytes = slice(serializedState.cast::<u8>(), size).ok_or_else(null_array)?;
+        let slot = FMUstate.as_mut().ok_or_else(null_array)?;
+        i.validate_state(bytes)?;
+        store(slot, bytes.to_vec())
     }
 }
 
-/// `fmi2DeSerializeFMUstate`: checks the bytes fully and only then makes a state of them.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `serializedState` holds `size` bytes; `FMUstate` points to
-/// null or a state from this library.
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-    c: fmi2Component,
-    serializedState: *const fmi2Byte,
-    size: usize,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2DeSerializeFMUstate", |i| {
-            i.check(Call::FmuState)?;
-            let bytes = slice(serializedState.cast::<u8>(), size).ok_or_else(null_array)?;
-            let slot = FMUstate.as_mut().ok_or_else(null_array)?;
-            i.validate_state(bytes)?;
-            store(slot, bytes.to_vec())
-        })
-    }
+shim! {
+    /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
+    fmi2GetDirectionalDerivative(
+        _vUnknown_ref: *const fmi2ValueReference,
+        _nUnknown: usize,
+        _vKnown_ref: *const fmi2ValueReference,
+        _nKnown: usize,
+        _dvKnown: *const fmi2Real,
+        _dvUnknown: *mut fmi2Real,
+    ) |_| Err(Refusal::error(
+        "Directional derivatives are not provided (providesDirectionalDerivative=false).",
+    ))
 }
 
-/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-    c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2GetDirectionalDerivative", |_| {
-            Err(Refusal::error(
-                "Directional derivatives are not provided (providesDirectionalDerivative=false).",
-            ))
-        })
-    }
+shim! {
+    /// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`).
+    fmi2SetRealInputDerivatives(_vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real)
+        |_| Err(Refusal::error("Input derivatives are not supported (canInterpolateInputs=false)."))
 }
 
-/// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`).
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2SetRealInputDerivatives", |_| {
-            Err(Refusal::error(
-                "Input derivatives are not supported (canInterpolateInputs=false).",
-            ))
-        })
-    }
+shim! {
+    /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
+    fmi2GetRealOutputDerivatives(_vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real)
+        |_| Err(Refusal::error("Output derivatives are not provided (maxOutputDerivativeOrder=0)."))
 }
 
-/// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2GetRealOutputDerivatives", |_| {
-            Err(Refusal::error(
-                "Output derivatives are not provided (maxOutputDerivativeOrder=0).",
-            ))
-        })
-    }
+shim! {
+    /// `fmi2DoStep`.
+    fmi2DoStep(
+        currentCommunicationPoint: fmi2Real,
+        communicationStepSize: fmi2Real,
+        _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    ) |i| i.do_step(currentCommunicationPoint, communicationStepSize)
 }
 
-/// `fmi2DoStep`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2DoStep(
-    c: fmi2Component,
-    currentCommunicationPoint: fmi2Real,
-    communicationStepSize: fmi2Real,
-    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2DoStep", |i| {
-            i.do_step(currentCommunicationPoint, communicationStepSize)
-        })
-    }
-}
-
-/// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2CancelStep", |_| {
-            Err(Refusal::error("Illegal call sequence."))
-        })
-    }
+shim! {
+    /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
+    fmi2CancelStep() |_| Err(Refusal::error("Illegal call sequence."))
 }
 
 fn no_pending() -> Refusal {
     Refusal::discard("Steps are synchronous: no asynchronous step status is available.")
 }
 
-/// `fmi2GetStatus`: there is never a pending step, so `fmi2Discard`.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: fmi2Component,
-    _s: fmi2StatusKind,
-    _value: *mut fmi2Status,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2GetStatus", |i| {
-            i.check(Call::GetStatus)?;
-            Err(no_pending())
-        })
+status_call!(
+    /// `fmi2GetStatus`: there is never a pending step, so `fmi2Discard`.
+    fmi2GetStatus(fmi2Status)
+);
+status_call!(
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the instance's time.
+    fmi2GetRealStatus(fmi2Real) fmi2StatusKind_fmi2LastSuccessfulTime => |i| i.last_successful_time()?
+);
+status_call!(
+    /// `fmi2GetIntegerStatus`: no integer status is defined for co-simulation.
+    fmi2GetIntegerStatus(fmi2Integer)
+);
+status_call!(
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is false (the models never ask to stop).
+    fmi2GetBooleanStatus(fmi2Boolean) fmi2StatusKind_fmi2Terminated => |i| {
+        i.check(Call::GetStatus)?;
+        fmi2False as fmi2Boolean
     }
-}
-
-/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the instance's time.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `value` writable.
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetRealStatus", |i| {
-            let t = i.last_successful_time()?;
-            if s != fmi2StatusKind_fmi2LastSuccessfulTime {
-                return Err(no_pending());
-            }
-            *value.as_mut().ok_or_else(null_array)? = t;
-            Ok(())
-        })
-    }
-}
-
-/// `fmi2GetIntegerStatus`: no integer status is defined for co-simulation.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    _s: fmi2StatusKind,
-    _value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2GetIntegerStatus", |i| {
-            i.check(Call::GetStatus)?;
-            Err(no_pending())
-        })
-    }
-}
-
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` is false (the models never ask to stop).
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `value` writable.
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contracts.
-    unsafe {
-        with_instance(c, "fmi2GetBooleanStatus", |i| {
-            i.check(Call::GetStatus)?;
-            if s != fmi2StatusKind_fmi2Terminated {
-                return Err(no_pending());
-            }
-            *value.as_mut().ok_or_else(null_array)? = fmi2False as fmi2Boolean;
-            Ok(())
-        })
-    }
-}
-
-/// `fmi2GetStringStatus`: there is never a pending step.
-///
-/// # Safety
-/// `c` as for [`fmi2FreeInstance`].
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    _s: fmi2StatusKind,
-    _value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(c, "fmi2GetStringStatus", |i| {
-            i.check(Call::GetStatus)?;
-            Err(no_pending())
-        })
-    }
-}
+);
+status_call!(
+    /// `fmi2GetStringStatus`: there is never a pending step.
+    fmi2GetStringStatus(fmi2String)
+);
