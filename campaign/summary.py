@@ -222,6 +222,27 @@ def plot_distributions(rows, names, path):
     plt.close(fig)
 
 
+# The scenarios by how many propellers are stuck: (label, test on a row).
+STUCK_GROUPS = [("0", lambda r: r["n_stuck"] == 0), ("1", lambda r: r["n_stuck"] == 1),
+                ("2+", lambda r: r["n_stuck"] >= 2)]
+
+
+def held_rates(groups, offset):
+    """The held rate of each non-empty group of rows, at x = the group's index + `offset`, with
+    the 95 % Wilson interval as error bars: (xs, rates, below, above)."""
+    xs, ys, lo, hi = [], [], [], []
+    for g, inside in enumerate(groups):
+        if not inside:
+            continue
+        k = sum(bool(r["held"]) for r in inside)
+        low, high = wilson(k, len(inside))
+        xs.append(g + offset)
+        ys.append(k / len(inside))
+        lo.append(k / len(inside) - low)
+        hi.append(high - k / len(inside))
+    return xs, ys, lo, hi
+
+
 def plot_held(rows, names, hold, path):
     import matplotlib
 
@@ -234,32 +255,13 @@ def plot_held(rows, names, hold, path):
     width = 0.8 / max(len(names), 1)
     for j, n in enumerate(names):
         mine = [r for r in ok if r["configuration"] == n]
-        xs, ys, lo, hi, counts = [], [], [], [], []
-        for b in range(len(edges) - 1):
-            inside = [r for r in mine if edges[b] <= r["severity"] < edges[b + 1]]
-            if not inside:
-                continue
-            k = sum(bool(r["held"]) for r in inside)
-            low, high = wilson(k, len(inside))
-            xs.append(b + (j - (len(names) - 1) / 2) * width)
-            ys.append(k / len(inside))
-            lo.append(k / len(inside) - low)
-            hi.append(high - k / len(inside))
-            counts.append(len(inside))
+        offset = (j - (len(names) - 1) / 2) * width
+        bins = [[r for r in mine if edges[b] <= r["severity"] < edges[b + 1]]
+                for b in range(len(edges) - 1)]
+        xs, ys, lo, hi = held_rates(bins, offset)
         ax1.errorbar(xs, ys, yerr=[lo, hi], fmt="o-", capsize=3, label=n, markersize=4)
-        groups = [("0", lambda r: r["n_stuck"] == 0), ("1", lambda r: r["n_stuck"] == 1),
-                  ("2+", lambda r: r["n_stuck"] >= 2)]
-        xs2, ys2, lo2, hi2 = [], [], [], []
-        for g, (_, test) in enumerate(groups):
-            inside = [r for r in mine if test(r)]
-            if not inside:
-                continue
-            k = sum(bool(r["held"]) for r in inside)
-            low, high = wilson(k, len(inside))
-            xs2.append(g + (j - (len(names) - 1) / 2) * width)
-            ys2.append(k / len(inside))
-            lo2.append(k / len(inside) - low)
-            hi2.append(high - k / len(inside))
+        xs2, ys2, lo2, hi2 = held_rates([[r for r in mine if test(r)] for _, test in STUCK_GROUPS],
+                                        offset)
         ax2.errorbar(xs2, ys2, yerr=[lo2, hi2], fmt="o", capsize=3, label=n, markersize=5)
     n_scen = {r["scenario"] for r in ok}
     per_bin = [sum(1 for s in {r["scenario"]: r["severity"] for r in ok}.values()
@@ -273,10 +275,9 @@ def plot_held(rows, names, hold, path):
     ax1.grid(True, alpha=0.3)
     ax1.legend(fontsize=8)
     stuck_counts = [sum(1 for r in ok if r["configuration"] == names[0] and t(r))
-                    for _, t in [("0", lambda r: r["n_stuck"] == 0),
-                                 ("1", lambda r: r["n_stuck"] == 1),
-                                 ("2+", lambda r: r["n_stuck"] >= 2)]] if names else [0, 0, 0]
-    ax2.set_xticks(range(3), [f"{g} stuck\n({c} sc.)" for g, c in zip(["0", "1", "2+"], stuck_counts)])
+                    for _, t in STUCK_GROUPS] if names else [0] * len(STUCK_GROUPS)
+    ax2.set_xticks(range(len(STUCK_GROUPS)),
+                   [f"{g} stuck\n({c} sc.)" for (g, _), c in zip(STUCK_GROUPS, stuck_counts)])
     ax2.set_ylabel("held rate (95 % Wilson interval)")
     ax2.set_xlabel("stuck propellers in the scenario")
     ax2.legend(fontsize=8)
