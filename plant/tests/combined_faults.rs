@@ -8,7 +8,9 @@ mod common;
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-use common::{assert_all_close, fig3_command, on_propeller_1};
+use common::{
+    assert_all_close, assert_change_on_1, fig3_command, fig3_with_fault_on_1, on_propeller_1,
+};
 use plant::{actuate, linearised, Command, Faults, Params, PropellerFault};
 
 const TOL: f64 = 1e-9;
@@ -28,20 +30,14 @@ fn combined_not_stuck_exact_against_eq_11() {
     // Exact (eq 10 left): thrust (1 - 0.2)(20 + 10) = 24 N at pi/2 + pi/18 = 100 deg:
     // f_1H = 24 sin(100 deg) = 24 cos(10 deg) = 23.635386 -> dfH = 3.635386;
     // f_1V = -24 cos(100 deg) = 24 sin(10 deg) = 4.167556 -> dfV = 4.167556.
-    let a = actuate(
-        &fig3_command(),
-        &on_propeller_1(non_stuck()),
-        &Params::default(),
-    );
+    let a = fig3_with_fault_on_1(non_stuck());
     let dfh = 24.0 * (PI / 18.0).cos() - 20.0;
     let dfv = 24.0 * (PI / 18.0).sin();
     assert!((dfh - 3.635386).abs() < 1e-6 && (dfv - 4.167556).abs() < 1e-6);
     assert!((a.f[0] - 24.0).abs() < TOL && (a.mu[0] - 10.0 * PI / 18.0).abs() < TOL);
-    assert_all_close("df_h", &a.df_h, &[dfh, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[dfv, 0.0, 0.0, 0.0], TOL);
     // Direct through column 1 and 5 of T: (sqrt2/2 dfH, -sqrt2/2 dfH, dfV, -Rp dfH).
     let want = [FRAC_1_SQRT_2 * dfh, -FRAC_1_SQRT_2 * dfh, dfv, -2.81 * dfh];
-    assert_all_close("fault_forces", &a.fault_forces, &want, TOL);
+    assert_change_on_1(&a, dfh, dfv, &want, TOL);
 
     // Eq (11): dfH = -0.2 * 20 * 1 + 0.8 (20 * 0 * pi/18 + 1 * 10) = 4;
     // dfV = 0.2 * 20 * 0 + 0.8 (20 * 1 * pi/18 - 0 * 10) = 16 pi / 18 = 2.792527.
@@ -65,16 +61,10 @@ fn combined_stuck_matches_eq_13_exactly() {
         stuck: true,
         mu_stuck: PI / 6.0,
     };
-    let a = actuate(&fig3_command(), &on_propeller_1(fault), &Params::default());
+    let a = fig3_with_fault_on_1(fault);
     let dfv = -12.0 * 3f64.sqrt();
-    assert_all_close("df_h", &a.df_h, &[-8.0, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[dfv, 0.0, 0.0, 0.0], TOL);
-    assert_all_close(
-        "fault_forces",
-        &a.fault_forces,
-        &[-8.0 * FRAC_1_SQRT_2, 8.0 * FRAC_1_SQRT_2, dfv, 8.0 * 2.81],
-        TOL,
-    );
+    let want = [-8.0 * FRAC_1_SQRT_2, 8.0 * FRAC_1_SQRT_2, dfv, 8.0 * 2.81];
+    assert_change_on_1(&a, -8.0, dfv, &want, TOL);
     let (lh, lv) = linearised::combined_stuck(20.0, PI / 2.0, 10.0, 0.2, PI / 6.0);
     assert_all_close("eq 13", &[lh, lv], &[-8.0, dfv], TOL);
 }

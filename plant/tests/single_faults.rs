@@ -7,7 +7,7 @@ mod common;
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-use common::{assert_all_close, fig3_command, on_propeller_1};
+use common::{assert_all_close, assert_change_on_1, fig3_command, fig3_with_fault_on_1};
 use plant::{actuate, linearised, Faults, Params, PropellerFault};
 
 const TOL: f64 = 1e-9;
@@ -42,20 +42,9 @@ fn thrust_offset_10n_moves_f1h_by_10() {
     // Eq (5): dfH = 10 sin(pi/2) = 10, dfV = -10 cos(pi/2) = 0. The actual thrust is 30 N,
     // beyond f_max: the offset is an output fault and is not clipped.
     // Direct: (7.0711, -7.0711, 0, -28.1).
-    let a = actuate(
-        &fig3_command(),
-        &on_propeller_1(PropellerFault::thrust_offset(10.0)),
-        &Params::default(),
-    );
+    let a = fig3_with_fault_on_1(PropellerFault::thrust_offset(10.0));
     assert!((a.f[0] - 30.0).abs() < TOL);
-    assert_all_close("df_h", &a.df_h, &[10.0, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[0.0; 4], TOL);
-    assert_all_close(
-        "fault_forces",
-        &a.fault_forces,
-        &direct_of_prop1(10.0, 0.0),
-        TOL,
-    );
+    assert_change_on_1(&a, 10.0, 0.0, &direct_of_prop1(10.0, 0.0), TOL);
     assert_all_close(
         "fault_forces (numbers)",
         &a.fault_forces,
@@ -73,22 +62,11 @@ fn angle_offset_10deg_moves_f1v_mostly() {
     // dfV = 3.472964. Linearised (eq 6 right): dfH = 20 cos(pi/2) pi/18 = 0,
     // dfV = 20 sin(pi/2) pi/18 = 3.490659.
     let dmu = PI / 18.0;
-    let a = actuate(
-        &fig3_command(),
-        &on_propeller_1(PropellerFault::angle_offset(dmu)),
-        &Params::default(),
-    );
+    let a = fig3_with_fault_on_1(PropellerFault::angle_offset(dmu));
     let dfh = 20.0 * ((PI / 18.0).cos() - 1.0);
     let dfv = 20.0 * (PI / 18.0).sin();
     assert!((dfh - -0.303845).abs() < 1e-6 && (dfv - 3.472964).abs() < 1e-6);
-    assert_all_close("df_h", &a.df_h, &[dfh, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[dfv, 0.0, 0.0, 0.0], TOL);
-    assert_all_close(
-        "fault_forces",
-        &a.fault_forces,
-        &direct_of_prop1(dfh, dfv),
-        TOL,
-    );
+    assert_change_on_1(&a, dfh, dfv, &direct_of_prop1(dfh, dfv), TOL);
     assert!((a.mu[0] - (PI / 2.0 + PI / 18.0)).abs() < TOL);
     let lin = linearised::angle_offset(20.0, PI / 2.0, dmu);
     assert_all_close(
@@ -103,16 +81,11 @@ fn angle_offset_10deg_moves_f1v_mostly() {
 fn angle_stuck_at_30deg_moves_both_components() {
     // Eq (7): f_1H = 20 sin(pi/6) = 10, dfH = 10 - 20 = -10; f_1V = -20 cos(pi/6)
     // = -17.320508, dfV = -17.320508 - 0. Direct: (-7.0711, 7.0711, -17.3205, 28.1).
-    let a = actuate(
-        &fig3_command(),
-        &on_propeller_1(PropellerFault::angle_stuck(PI / 6.0)),
-        &Params::default(),
-    );
+    let a = fig3_with_fault_on_1(PropellerFault::angle_stuck(PI / 6.0));
     let dfv = -10.0 * 3f64.sqrt();
-    assert_all_close("df_h", &a.df_h, &[-10.0, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[dfv, 0.0, 0.0, 0.0], TOL);
+    assert_change_on_1(&a, -10.0, dfv, &direct_of_prop1(-10.0, dfv), TOL);
     assert_all_close(
-        "fault_forces",
+        "fault_forces (numbers)",
         &a.fault_forces,
         &[-7.0710678, 7.0710678, -17.3205081, 28.1],
         1e-6,
@@ -126,16 +99,11 @@ fn angle_stuck_at_30deg_moves_both_components() {
 fn efficiency_loss_20_percent_cuts_f1h_by_4() {
     // Eq (8): actual thrust 0.8 * 20 = 16 N; dfH = -0.2 * 20 sin(pi/2) = -4,
     // dfV = 0.2 * 20 cos(pi/2) = 0. Direct: (-2.8284, 2.8284, 0, 11.24).
-    let a = actuate(
-        &fig3_command(),
-        &on_propeller_1(PropellerFault::efficiency_loss(0.2)),
-        &Params::default(),
-    );
+    let a = fig3_with_fault_on_1(PropellerFault::efficiency_loss(0.2));
     assert!((a.f[0] - 16.0).abs() < TOL);
-    assert_all_close("df_h", &a.df_h, &[-4.0, 0.0, 0.0, 0.0], TOL);
-    assert_all_close("df_v", &a.df_v, &[0.0; 4], TOL);
+    assert_change_on_1(&a, -4.0, 0.0, &direct_of_prop1(-4.0, 0.0), TOL);
     assert_all_close(
-        "fault_forces",
+        "fault_forces (numbers)",
         &a.fault_forces,
         &[-2.8284271, 2.8284271, 0.0, 11.24],
         1e-6,
