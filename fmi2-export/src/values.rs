@@ -69,6 +69,33 @@ fn type_name(v: &Value) -> &'static str {
     }
 }
 
+/// A Rust type a slot holds: `f64` (Real), `i32` (Integer, or an Enumeration's item
+/// number), `bool` (Boolean).
+pub trait Scalar: Copy {
+    /// The FMI type with its article, for errors: "a Real".
+    const NAME: &'static str;
+    /// The slot's value, if the slot holds this type.
+    fn of(slot: &Value) -> Option<Self>;
+}
+
+macro_rules! scalar {
+    ($t:ty, $variant:ident, $name:literal) => {
+        impl Scalar for $t {
+            const NAME: &'static str = $name;
+            fn of(slot: &Value) -> Option<Self> {
+                match slot {
+                    Value::$variant(x) => Some(*x),
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+scalar!(f64, Real, "a Real");
+scalar!(i32, Integer, "an Integer");
+scalar!(bool, Boolean, "a Boolean");
+
 /// The current value of every variable of an instance, indexed by value reference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
@@ -153,38 +180,27 @@ impl Values {
 
     /// The Real at `vr`.
     pub fn real(&self, vr: u32) -> Result<f64, VarError> {
-        match self.slot(vr)? {
-            Value::Real(x) => Ok(*x),
-            other => Err(VarError::WrongType {
-                vr,
-                expected: "a Real",
-                found: type_name(other),
-            }),
-        }
+        self.scalar(vr)
     }
 
     /// The Integer (or Enumeration item number) at `vr`.
     pub fn integer(&self, vr: u32) -> Result<i32, VarError> {
-        match self.slot(vr)? {
-            Value::Integer(k) => Ok(*k),
-            other => Err(VarError::WrongType {
-                vr,
-                expected: "an Integer",
-                found: type_name(other),
-            }),
-        }
+        self.scalar(vr)
     }
 
     /// The Boolean at `vr`.
     pub fn boolean(&self, vr: u32) -> Result<bool, VarError> {
-        match self.slot(vr)? {
-            Value::Boolean(b) => Ok(*b),
-            other => Err(VarError::WrongType {
-                vr,
-                expected: "a Boolean",
-                found: type_name(other),
-            }),
-        }
+        self.scalar(vr)
+    }
+
+    /// The value at `vr`, if the slot holds a `T`.
+    pub fn scalar<T: Scalar>(&self, vr: u32) -> Result<T, VarError> {
+        let slot = self.slot(vr)?;
+        T::of(slot).ok_or(VarError::WrongType {
+            vr,
+            expected: T::NAME,
+            found: type_name(slot),
+        })
     }
 
     /// The slots `first .. first + n` (one bounds check for a whole group).
