@@ -25,45 +25,52 @@ pub enum Fmi2Status {
     Fatal,
 }
 
-/// States of an FMI 2.0 co-simulation slave (the states of the standard's state machine that a
-/// synchronous slave can be in).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MachineState {
-    /// After `fmi2Instantiate` or `fmi2Reset`.
-    Instantiated,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode,
-    /// Initialised, ready for `fmi2DoStep` (slaveInitialized / stepComplete).
-    StepComplete,
-    /// A step returned `fmi2Discard`.
-    StepFailed,
-    /// After `fmi2Terminate`.
-    Terminated,
-    /// A call returned `fmi2Error`: only reading, `fmi2SetFMUstate`, `fmi2Reset` and
-    /// `fmi2FreeInstance` remain legal.
-    Error,
-    /// A call returned `fmi2Fatal` (a panic was caught): only `fmi2FreeInstance` remains.
-    Fatal,
+/// Declares an enum without data and `ALL`, its variants in declaration order (the order
+/// that gives each its code).
+macro_rules! enum_with_all {
+    ($(#[$m:meta])* pub enum $name:ident { $($(#[$doc:meta])* $v:ident,)* }) => {
+        $(#[$m])*
+        pub enum $name {
+            $($(#[$doc])* $v,)*
+        }
+
+        impl $name {
+            const ALL: &'static [Self] = &[$(Self::$v),*];
+        }
+    };
+}
+
+enum_with_all! {
+    /// States of an FMI 2.0 co-simulation slave (the states of the standard's state machine
+    /// that a synchronous slave can be in).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum MachineState {
+        /// After `fmi2Instantiate` or `fmi2Reset`.
+        Instantiated,
+        /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+        InitializationMode,
+        /// Initialised, ready for `fmi2DoStep` (slaveInitialized / stepComplete).
+        StepComplete,
+        /// A step returned `fmi2Discard`.
+        StepFailed,
+        /// After `fmi2Terminate`.
+        Terminated,
+        /// A call returned `fmi2Error`: only reading, `fmi2SetFMUstate`, `fmi2Reset` and
+        /// `fmi2FreeInstance` remain legal.
+        Error,
+        /// A call returned `fmi2Fatal` (a panic was caught): only `fmi2FreeInstance` remains.
+        Fatal,
+    }
 }
 
 impl MachineState {
+    /// Its code in a saved state: its position in the declaration.
     pub(crate) fn code(self) -> u8 {
         self as u8
     }
 
     pub(crate) fn from_code(c: u8) -> Option<Self> {
-        use MachineState::*;
-        [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            Terminated,
-            Error,
-            Fatal,
-        ]
-        .get(c as usize)
-        .copied()
+        Self::ALL.get(c as usize).copied()
     }
 }
 
