@@ -90,17 +90,18 @@ pub fn save_optional<T>(state: Option<&T>, save: impl FnOnce(&T, &mut Vec<u8>)) 
 
 /// Reads what [`save_optional`] wrote: `None` from `[0]`, and from `[1]` followed by `rest`
 /// what `restore` makes of `rest`. A refusal of `restore`, or bytes of neither form, is an
-/// [`ModelError::InvalidState`] whose sentence starts with `part` ("the controller part ...").
+/// [`ModelError::InvalidState`] whose sentence starts with `part` ("the controller part ...")
+/// and goes on with the refusal's text (any error converts, so `restore` can use `?`).
 pub fn restore_optional<T>(
     part: &str,
     bytes: &[u8],
-    restore: impl FnOnce(&[u8]) -> Result<T, String>,
+    restore: impl FnOnce(&[u8]) -> Result<T, Box<dyn std::error::Error>>,
 ) -> Result<Option<T>, ModelError> {
-    let refused = |why: String| ModelError::InvalidState(format!("{part} {why}"));
+    let refused = |why: &dyn std::fmt::Display| ModelError::InvalidState(format!("{part} {why}"));
     match bytes.split_first() {
         Some((0, [])) => Ok(None),
-        Some((1, rest)) => restore(rest).map(Some).map_err(refused),
-        _ => Err(refused("is not a flag byte and a saved state".into())),
+        Some((1, rest)) => restore(rest).map(Some).map_err(|e| refused(&e)),
+        _ => Err(refused(&"is not a flag byte and a saved state")),
     }
 }
 
@@ -121,10 +122,22 @@ pub struct ModelEntry {
 }
 
 impl ModelEntry {
+    /// The entry of model `M`, created by `M::default()`, with the table behind `info`.
+    pub const fn of<M: Model + Default + 'static>(info: fn() -> &'static TableInfo) -> Self {
+        Self {
+            info,
+            create: create_default::<M>,
+        }
+    }
+
     /// The model's `modelIdentifier`.
     pub fn identifier(&self) -> &'static str {
         (self.info)().description.model_identifier
     }
+}
+
+fn create_default<M: Model + Default + 'static>() -> Box<dyn Model> {
+    Box::new(M::default())
 }
 
 /// The entry among `models` whose `modelIdentifier` is `identifier`.

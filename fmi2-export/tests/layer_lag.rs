@@ -93,10 +93,7 @@ impl Model for Lag {
     }
 }
 
-const ENTRY: ModelEntry = ModelEntry {
-    info: || &TABLE.info,
-    create: || Box::new(Lag::default()),
-};
+const ENTRY: ModelEntry = ModelEntry::of::<Lag>(|| &TABLE.info);
 
 #[derive(Clone, Default)]
 struct Collect(Rc<RefCell<Vec<String>>>);

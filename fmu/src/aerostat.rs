@@ -174,9 +174,8 @@ impl Model for AerostatModel {
                 rng: u64::from_le_bytes(word(rest, 0)),
                 sample: std::array::from_fn(|j| f64::from_le_bytes(word(rest, j + 1))),
             };
-            let mut plant =
-                Self::build(values, &vars().outputs.state).map_err(|e| e.to_string())?;
-            plant.set_noise_state(noise).map_err(|e| e.to_string())?;
+            let mut plant = Self::build(values, &vars().outputs.state)?;
+            plant.set_noise_state(noise)?;
             Ok(plant)
         })?;
         Ok(())
@@ -184,7 +183,4 @@ impl Model for AerostatModel {
 }
 
 /// The registry entry of the `Aerostat` FMU.
-pub const ENTRY: ModelEntry = ModelEntry {
-    info: || &TABLE.info,
-    create: || Box::new(AerostatModel::default()),
-};
+pub const ENTRY: ModelEntry = ModelEntry::of::<AerostatModel>(|| &TABLE.info);

@@ -338,10 +338,8 @@ impl Model for ControllerModel {
             }
             let memory: ControllerMemory =
                 serde_json::from_slice(&rest[24..]).map_err(|e| format!("does not decode: {e}"))?;
-            let mut controller = build(values).map_err(|e| e.to_string())?;
-            controller
-                .restore_memory(&memory)
-                .map_err(|e| e.to_string())?;
+            let mut controller = build(values)?;
+            controller.restore_memory(&memory)?;
             Ok(Running {
                 controller,
                 samples,
@@ -355,7 +353,4 @@ impl Model for ControllerModel {
 }
 
 /// The registry entry of the `AerostatController` FMU.
-pub const ENTRY: ModelEntry = ModelEntry {
-    info: || &TABLE.info,
-    create: || Box::new(ControllerModel::default()),
-};
+pub const ENTRY: ModelEntry = ModelEntry::of::<ControllerModel>(|| &TABLE.info);

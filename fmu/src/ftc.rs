@@ -161,8 +161,8 @@ impl Model for FtcModel {
         self.cl = restore_optional("the closed-loop part", bytes, |rest| {
             let memory =
                 serde_json::from_slice(rest).map_err(|e| format!("does not decode: {e}"))?;
-            let mut cl = build(values).map_err(|e| e.to_string())?;
-            cl.restore_memory(&memory).map_err(|e| e.to_string())?;
+            let mut cl = build(values)?;
+            cl.restore_memory(&memory)?;
             Ok(cl)
         })?;
         Ok(())
@@ -170,7 +170,4 @@ impl Model for FtcModel {
 }
 
 /// The registry entry of the `AerostatFTC` FMU.
-pub const ENTRY: ModelEntry = ModelEntry {
-    info: || &TABLE.info,
-    create: || Box::new(FtcModel::default()),
-};
+pub const ENTRY: ModelEntry = ModelEntry::of::<FtcModel>(|| &TABLE.info);
