@@ -44,6 +44,6 @@ pub mod prelude {
     };
     pub use crate::values::Access;
     pub use crate::{
-        block, restore_optional, save_optional, Model, ModelEntry, ModelError, Values,
+        block, blocks, restore_optional, save_optional, Model, ModelEntry, ModelError, Values,
     };
 }

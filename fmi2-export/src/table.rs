@@ -574,6 +574,57 @@ macro_rules! block {
     };
 }
 
+/// Declares a struct of blocks (a model's whole table, say) and its [`Block`] impl: each field
+/// is declared in field order, by [`TableBuilder::block`], or, for a field written
+/// `name: Type = spec`, as one group by [`TableBuilder::add`] with that spec. Composition is
+/// so declared: a model made of others' blocks lists them.
+///
+/// ```ignore
+/// fmi2_export::blocks! {
+///     /// The variables of the model.
+///     pub struct Vars {
+///         /// The inputs.
+///         pub inputs: Inputs,
+///         /// The parameters.
+///         pub params: Fields<Params> = parameters(),
+///     }
+/// }
+/// ```
+#[macro_export]
+macro_rules! blocks {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident {
+            $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty $(= $spec:expr)? ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone)]
+        $vis struct $name {
+            $( $(#[$fmeta])* pub $field: $ty, )*
+        }
+
+        impl $crate::table::Block for $name {
+            fn declare(t: &mut $crate::table::TableBuilder) -> Self {
+                $( let $field = $crate::__declare_part!(t $(, $spec)?); )*
+                Self { $( $field ),* }
+            }
+        }
+    };
+}
+
+/// One field of [`crate::blocks!`]: a block, or a group from its spec.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __declare_part {
+    ($t:ident) => {
+        $t.block()
+    };
+    ($t:ident, $spec:expr) => {
+        $t.add($spec)
+    };
+}
+
 macro_rules! scalar_handle {
     ($(#[$doc:meta])* $name:ident, $t:ty, $read:ident, $value:ident) => {
         $(#[$doc])*

@@ -21,35 +21,28 @@ use plant::{actuate, Aerostat, Params};
 
 use crate::plant_io::{self, Commands, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
-/// The variables of `Aerostat`.
-#[derive(Debug, Clone)]
-pub struct Vars {
-    /// `f_cmd`, `mu_cmd`.
-    pub commands: Commands,
-    /// `fault.*`.
-    pub faults: FaultInputs,
-    /// `wind_*`.
-    pub wind: Wind,
-    /// The plant parameters.
-    pub params: Fields<Params>,
-    /// `x0 ... r0`.
-    pub initial: InitialState,
-    /// The accelerometer's noise.
-    pub sensors: Sensors,
-    /// Everything the plant reports.
-    pub outputs: PlantOutputs,
+blocks! {
+    /// The variables of `Aerostat`.
+    pub struct Vars {
+        /// `f_cmd`, `mu_cmd`.
+        pub commands: Commands,
+        /// `fault.*`.
+        pub faults: FaultInputs,
+        /// `wind_*`.
+        pub wind: Wind,
+        /// The plant parameters.
+        pub params: Fields<Params> = plant_io::plant_parameters(),
+        /// `x0 ... r0`.
+        pub initial: InitialState,
+        /// The accelerometer's noise.
+        pub sensors: Sensors,
+        /// Everything the plant reports.
+        pub outputs: PlantOutputs,
+    }
 }
 
 fn declare(t: &mut TableBuilder) -> Vars {
-    let v = Vars {
-        commands: t.block(),
-        faults: t.block(),
-        wind: t.block(),
-        params: t.add(plant_io::plant_parameters()),
-        initial: t.block(),
-        sensors: t.block(),
-        outputs: t.block(),
-    };
+    let v: Vars = t.block();
     let o = &v.outputs;
     // States have no direct feedthrough; the accelerations depend on every input, the
     // actuation of a propeller on that propeller's inputs, the direct forces on the actuators.

@@ -38,32 +38,26 @@ use crate::control_io::{
     self, ControlOutputs, ControlParams, KnownFaults, Measurements, Setpoint, Tunables,
 };
 
-/// The variables of `AerostatController`.
-#[derive(Debug, Clone)]
-pub struct Vars {
-    /// `x_c ... psi_c`.
-    pub setpoint: Setpoint,
-    /// The measured plant outputs.
-    pub measurements: Measurements,
-    /// What the controller is told of the faults.
-    pub known: KnownFaults,
-    /// The controller parameters.
-    pub params: ControlParams,
-    /// The nominal plant model.
-    pub nominal: Fields<Params>,
-    /// The controller outputs.
-    pub outputs: ControlOutputs,
+blocks! {
+    /// The variables of `AerostatController`.
+    pub struct Vars {
+        /// `x_c ... psi_c`.
+        pub setpoint: Setpoint,
+        /// The measured plant outputs.
+        pub measurements: Measurements,
+        /// What the controller is told of the faults.
+        pub known: KnownFaults,
+        /// The controller parameters.
+        pub params: ControlParams,
+        /// The nominal plant model.
+        pub nominal: Fields<Params> = control_io::nominal_parameters(),
+        /// The controller outputs.
+        pub outputs: ControlOutputs,
+    }
 }
 
 fn declare(t: &mut TableBuilder) -> Vars {
-    let v = Vars {
-        setpoint: t.block(),
-        measurements: t.block(),
-        known: t.block(),
-        params: t.block(),
-        nominal: t.add(control_io::nominal_parameters()),
-        outputs: t.block(),
-    };
+    let v: Vars = t.block();
     declare_dependencies(t, &v);
     v
 }

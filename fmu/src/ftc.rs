@@ -24,42 +24,33 @@ use plant::Params;
 use crate::control_io::{self, ControlOutputs, ControlParams, Setpoint, Tunables};
 use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
-/// The variables of `AerostatFTC`.
-#[derive(Debug, Clone)]
-pub struct Vars {
-    /// `x_c ... psi_c`.
-    pub setpoint: Setpoint,
-    /// `fault.*`.
-    pub faults: FaultInputs,
-    /// `wind_*`.
-    pub wind: Wind,
-    /// The plant parameters (plant and nominal model).
-    pub params: Fields<Params>,
-    /// `x0 ... r0`.
-    pub initial: InitialState,
-    /// The accelerometer's noise.
-    pub sensors: Sensors,
-    /// The controller parameters.
-    pub control: ControlParams,
-    /// The plant's outputs.
-    pub plant: PlantOutputs,
-    /// The controller's outputs.
-    pub outputs: ControlOutputs,
+blocks! {
+    /// The variables of `AerostatFTC`.
+    pub struct Vars {
+        /// `x_c ... psi_c`.
+        pub setpoint: Setpoint,
+        /// `fault.*`.
+        pub faults: FaultInputs,
+        /// `wind_*`.
+        pub wind: Wind,
+        /// The plant parameters (plant and nominal model).
+        pub params: Fields<Params> =
+            plant_io::plant_parameters().note("plant and the controller's nominal model"),
+        /// `x0 ... r0`.
+        pub initial: InitialState,
+        /// The accelerometer's noise.
+        pub sensors: Sensors,
+        /// The controller parameters.
+        pub control: ControlParams,
+        /// The plant's outputs.
+        pub plant: PlantOutputs,
+        /// The controller's outputs.
+        pub outputs: ControlOutputs,
+    }
 }
 
 fn declare(t: &mut TableBuilder) -> Vars {
-    let params = plant_io::plant_parameters().note("plant and the controller's nominal model");
-    let v = Vars {
-        setpoint: t.block(),
-        faults: t.block(),
-        wind: t.block(),
-        params: t.add(params),
-        initial: t.block(),
-        sensors: t.block(),
-        control: t.block(),
-        plant: t.block(),
-        outputs: t.block(),
-    };
+    let v: Vars = t.block();
     // Inputs act from the next step on: no direct feedthrough.
     t.depends(v.plant.state.vrs().start..t.next_vr(), &[]);
     v
