@@ -28,25 +28,19 @@ pub(crate) fn check_finite(field: &'static str, values: &[f64]) -> Result<(), No
     }
 }
 
-impl From<NonFinite> for ControlError {
-    fn from(e: NonFinite) -> Self {
-        ControlError::Input {
-            field: e.field,
-            index: e.index,
-            value: e.value,
+/// `From<$from> for $error`: its variant `$variant` carrying the same fields.
+macro_rules! converts_into {
+    ($from:ident => $error:ident::$variant:ident { $($f:ident),+ }) => {
+        impl From<$from> for $error {
+            fn from(e: $from) -> Self {
+                $error::$variant { $($f: e.$f),+ }
+            }
         }
-    }
+    };
 }
 
-impl From<NonFinite> for IdentificationError {
-    fn from(e: NonFinite) -> Self {
-        IdentificationError::Input {
-            field: e.field,
-            index: e.index,
-            value: e.value,
-        }
-    }
-}
+converts_into!(NonFinite => ControlError::Input { field, index, value });
+converts_into!(NonFinite => IdentificationError::Input { field, index, value });
 
 /// What a setting must satisfy, and the reason an error gives when it does not.
 #[derive(Clone, Copy, Debug)]
@@ -93,12 +87,4 @@ pub(crate) fn check_rules(rows: &[(&'static str, f64, Rule)]) -> Result<(), Brok
     }
 }
 
-impl From<BrokenRule> for IdentificationError {
-    fn from(e: BrokenRule) -> Self {
-        IdentificationError::Setting {
-            field: e.field,
-            value: e.value,
-            reason: e.reason,
-        }
-    }
-}
+converts_into!(BrokenRule => IdentificationError::Setting { field, value, reason });
