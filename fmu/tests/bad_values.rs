@@ -121,13 +121,11 @@ impl Fmu {
     /// may still be read), or reading it is refused with a message: a NaN never reaches the
     /// master.
     fn check_outputs(&mut self, after: &str) {
-        let outputs: Vec<(u32, String)> = self
+        // The description is static: its names outlive the borrow of the instance.
+        let outputs = self
             .inst
             .description()
-            .variables_of(Causality::Output, VarType::Real)
-            .into_iter()
-            .map(|(vr, name)| (vr, name.to_owned()))
-            .collect();
+            .variables_of(Causality::Output, VarType::Real);
         for (vr, name) in outputs {
             let mut x = [f64::NAN];
             let r = self.inst.get_real(&[vr], &mut x);

@@ -182,18 +182,17 @@ impl Ftc {
 
     /// Every Real output, for a finiteness check: (name, value).
     pub fn real_outputs(&mut self) -> Result<Vec<(String, f64)>, String> {
-        let (vrs, names): (Vec<u32>, Vec<String>) = self
+        let (vrs, names): (Vec<u32>, Vec<&str>) = self
             .inst
             .description()
             .variables_of(Causality::Output, VarType::Real)
             .into_iter()
-            .map(|(vr, name)| (vr, name.to_owned()))
             .unzip();
         let mut values = vec![0.0; vrs.len()];
         self.inst
             .get_real(&vrs, &mut values)
             .map_err(|e| e.message)?;
-        Ok(names.into_iter().zip(values).collect())
+        Ok(names.into_iter().map(String::from).zip(values).collect())
     }
 
     /// The saved state.
