@@ -252,6 +252,31 @@ struct Session {
     time: f64,
 }
 
+/// An `fmi2Set*` of the C API, for [`set_values`].
+type SetFn<T> = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const T) -> fmi2Status;
+/// An `fmi2Get*` of the C API, for [`get_values`].
+type GetFn<T> = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut T) -> fmi2Status;
+
+/// Sets the `(value reference, value)` pairs through `set`.
+///
+/// # Safety
+/// `c` is a live instance.
+unsafe fn set_values<T: Copy>(c: fmi2Component, pairs: &[(u32, T)], set: SetFn<T>) -> fmi2Status {
+    let (v, x): (Vec<u32>, Vec<T>) = pairs.iter().copied().unzip();
+    // SAFETY: both arrays hold `v.len()` elements.
+    unsafe { set(c, v.as_ptr(), v.len(), x.as_ptr()) }
+}
+
+/// Reads the value references `v` through `get` into a buffer filled with `blank`.
+///
+/// # Safety
+/// `c` is a live instance.
+unsafe fn get_values<T: Clone>(c: fmi2Component, v: &[u32], blank: T, get: GetFn<T>) -> fmi2Status {
+    let mut x = vec![blank; v.len()];
+    // SAFETY: both arrays hold `v.len()` elements.
+    unsafe { get(c, v.as_ptr(), v.len(), x.as_mut_ptr()) }
+}
+
 impl Session {
     fn new(model: &str) -> Self {
         Self {
@@ -283,34 +308,16 @@ impl Session {
                 Op::Exit => fmi2ExitInitializationMode(c),
                 Op::Terminate => fmi2Terminate(c),
                 Op::Reset => fmi2Reset(c),
-                Op::SetReal(pairs) => {
-                    let (v, x): (Vec<u32>, Vec<f64>) = pairs.iter().copied().unzip();
-                    fmi2SetReal(c, v.as_ptr(), v.len(), x.as_ptr())
-                }
+                Op::SetReal(pairs) => set_values(c, pairs, fmi2SetReal),
                 Op::GetReal(v) => {
                     reals = vec![0.0; v.len()];
                     fmi2GetReal(c, v.as_ptr(), v.len(), reals.as_mut_ptr())
                 }
-                Op::SetInteger(pairs) => {
-                    let (v, x): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
-                    fmi2SetInteger(c, v.as_ptr(), v.len(), x.as_ptr())
-                }
-                Op::GetInteger(v) => {
-                    let mut x = vec![0; v.len()];
-                    fmi2GetInteger(c, v.as_ptr(), v.len(), x.as_mut_ptr())
-                }
-                Op::SetBoolean(pairs) => {
-                    let (v, x): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
-                    fmi2SetBoolean(c, v.as_ptr(), v.len(), x.as_ptr())
-                }
-                Op::GetBoolean(v) => {
-                    let mut x = vec![0; v.len()];
-                    fmi2GetBoolean(c, v.as_ptr(), v.len(), x.as_mut_ptr())
-                }
-                Op::GetString(v) => {
-                    let mut x = vec![std::ptr::null(); v.len()];
-                    fmi2GetString(c, v.as_ptr(), v.len(), x.as_mut_ptr())
-                }
+                Op::SetInteger(pairs) => set_values(c, pairs, fmi2SetInteger),
+                Op::GetInteger(v) => get_values(c, v, 0, fmi2GetInteger),
+                Op::SetBoolean(pairs) => set_values(c, pairs, fmi2SetBoolean),
+                Op::GetBoolean(v) => get_values(c, v, 0, fmi2GetBoolean),
+                Op::GetString(v) => get_values(c, v, std::ptr::null(), fmi2GetString),
                 Op::DoStep { at_time, t, h } => {
                     let t = if *at_time { self.time } else { *t };
                     let st = fmi2DoStep(c, t, *h, 0);
