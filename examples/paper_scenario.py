@@ -32,9 +32,15 @@ import math
 import pathlib
 import time
 
+import sys
+
 import numpy as np
 import fmpy
 from fmpy.model_description import read_model_description
+
+# The Enumeration items by name, as the fault campaign reads them (one copy, in campaign/).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from campaign.configurations import enum_items  # noqa: E402
 
 import matplotlib
 
@@ -206,17 +212,6 @@ def simulate(fmu, md, scenario, variant):
     return result, time.perf_counter() - wall
 
 
-def enum_items(md):
-    """Item numbers of the Enumeration parameters: {'allocator': {'pinv': 1, 'qp': 2}, ...}."""
-    types = {t.name: t for t in md.typeDefinitions}
-    out = {}
-    for v in md.modelVariables:
-        if v.type == "Enumeration":
-            t = types[v.declaredType.name]
-            out[v.name] = {item.name: int(item.value) for item in t.items}
-    return out
-
-
 def metrics(result, scenario):
     t = result["time"]
     target = np.array(scenario["target"])
@@ -242,6 +237,15 @@ def metrics(result, scenario):
         angle_reversals=int(np.sum(turn > math.pi / 2)),
         servo_travel_rad_s=float(np.sum(turn) / (t[-1] - t[0])),
     )
+
+
+def finish(fig, axes, title, path):
+    """The common end of every figure: time axis, title, saved and closed."""
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def true_losses(phases, t):
@@ -270,11 +274,7 @@ def plot_identification(result, scenario, title, path):
         ax.set_ylabel(label)
         ax.grid(True)
         ax.legend(loc="upper right", fontsize=7, ncol=2)
-    axes[-1].set_xlabel("t (s)")
-    axes[0].set_title(title + " (dashed: truth)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title + " (dashed: truth)", path)
 
 
 def plot_tracking(runs, scenario, path):
@@ -287,11 +287,7 @@ def plot_tracking(runs, scenario, path):
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(f"Fig. 9: tracking, {scenario['title']}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, f"Fig. 9: tracking, {scenario['title']}", path)
 
 
 def plot_per_propeller(result, series, ylabel, title, path, overlay=None):
@@ -305,11 +301,7 @@ def plot_per_propeller(result, series, ylabel, title, path, overlay=None):
         ax.set_ylabel(f"{ylabel} {i}")
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title, path)
 
 
 def plot_fault_forces(result, title, path):
@@ -322,11 +314,7 @@ def plot_fault_forces(result, title, path):
         ax.set_ylabel(units[j])
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title, path)
 
 
 def main():
