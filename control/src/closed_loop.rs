@@ -224,7 +224,8 @@ impl ClosedLoop {
         // to this memory: no clone of the controller, whose allocator keeps its solver.
         let before = self.snapshot();
         *self.fresh = None;
-        let outcome = match self.run(setpoint, faults, wind, dt) {
+        let known = known_health(faults);
+        let outcome = match self.run(setpoint, &known, faults, wind, dt) {
             Ok(()) => {
                 if self.fresh.is_some() {
                     std::mem::swap(&mut self.last, &mut self.fresh);
@@ -262,6 +263,7 @@ impl ClosedLoop {
     fn run(
         &mut self,
         setpoint: &[f64; 4],
+        known: &[KnownHealth; plant::N_PROPELLERS],
         faults: &Faults,
         wind: &[f64; 3],
         dt: f64,
@@ -271,7 +273,6 @@ impl ClosedLoop {
         // Sample instants closer than this to the current time count as now (round-off of
         // k * Ts against a sum of steps).
         let slack = 1e-9 * ts;
-        let known = known_health(faults);
         loop {
             // Inputs set at a communication point act from that point on, so a sample due at
             // the end of this step is taken at the start of the next one.
@@ -281,7 +282,7 @@ impl ClosedLoop {
             let next_sample = self.samples as f64 * ts;
             if next_sample <= self.time + slack {
                 let m = self.measurement();
-                let out = self.controller.step(setpoint, &m, &known)?;
+                let out = self.controller.step(setpoint, &m, known)?;
                 self.command = out.command;
                 *self.fresh = Some(out);
                 self.samples += 1;
