@@ -291,3 +291,78 @@ fn confidence_outputs_are_finite_and_within_their_priors() {
         }
     }
 }
+
+/// A soak run through `AerostatFTC` with `knowledge` (`told` or `estimated`), qp and actuator
+/// compensation, on the soak's seeded schedule with `knobs`, for `seconds`: (RMS position
+/// error over the run, largest `e_hat`, whether any `stuck_hat` was set).
+fn soak_run(
+    knowledge: &'static str,
+    knobs: control::scenario::SoakKnobs,
+    seconds: f64,
+) -> (f64, f64, bool) {
+    let settings = [
+        ("allocator", Setting::Item("qp")),
+        ("compensation", Setting::Item("actuator")),
+        ("fault_knowledge", Setting::Item(knowledge)),
+    ];
+    let mut f = Ftc::new(&settings, TS).unwrap();
+    let mut schedule = control::scenario::SoakSchedule::new(2022, knobs);
+    let mut target = TARGET;
+    let (mut sum_sq, mut max_e, mut flagged) = (0.0, 0.0_f64, false);
+    let steps = (seconds / TS).round() as u64;
+    for k in 0..steps {
+        let events = schedule.events(k);
+        if let Some(t) = events.target {
+            target = t;
+            f.set_setpoint(&target).unwrap();
+        }
+        if let Some(faults) = events.faults {
+            f.set_faults(&faults).unwrap();
+        }
+        f.set_wind(&schedule.wind(k as f64 * TS)).unwrap();
+        f.step().unwrap();
+        sum_sq += f.position_error(&target).unwrap().powi(2);
+        max_e = f
+            .reals::<4>("e_hat")
+            .unwrap()
+            .iter()
+            .fold(max_e, |m, &x| m.max(x));
+        flagged |= f.booleans("stuck_hat").unwrap().iter().any(|&s| s);
+    }
+    ((sum_sq / steps as f64).sqrt(), max_e, flagged)
+}
+
+/// Issue 11, no false alarms: 24 simulated hours of the soak schedule with no stuck
+/// propellers and no losses (thrust and angle offsets only, wind up to about 3 m/s, a new
+/// setpoint every 5 minutes): `stuck_hat` is never set and no `e_hat` exceeds 0.1. About
+/// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
+/// long_ -- --ignored`.
+#[test]
+#[ignore = "long: run in release"]
+fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
+    let knobs = control::scenario::SoakKnobs {
+        stuck: 0.0,
+        loss: 0.0,
+        ..control::scenario::SoakKnobs::default()
+    };
+    let (rms, max_e, flagged) = soak_run("estimated", knobs, 86_400.0);
+    eprintln!("24 h without stuck or loss: RMS error {rms:.3} m, max e_hat {max_e:.4}, stuck flag {flagged}");
+    assert!(!flagged, "a stuck flag without a stuck propeller");
+    assert!(max_e <= 0.1, "an e_hat of {max_e} without a loss");
+}
+
+/// Issue 11, against the oracle: one simulated hour of the soak's seeded fault schedule
+/// (offsets, angle offsets, stuck propellers and losses), RMS position error with the faults
+/// estimated within 20 % of the told controller's.
+#[test]
+#[ignore = "issue 11, not met yet (and long: run in release): RMS position error told 33.1 m, estimated 50.2 m on seed 2022 (2026-12-20)"]
+fn long_soak_with_estimated_faults_tracks_as_well_as_told() {
+    let knobs = control::scenario::SoakKnobs::default();
+    let (told, _, _) = soak_run("told", knobs.clone(), 3600.0);
+    let (estimated, _, _) = soak_run("estimated", knobs, 3600.0);
+    eprintln!("1 h soak: RMS position error told {told:.3} m, estimated {estimated:.3} m");
+    assert!(
+        estimated <= 1.2 * told,
+        "estimated {estimated} m against told {told} m"
+    );
+}
