@@ -157,6 +157,16 @@ impl Fmu {
         self.run_checked(10, "reset");
     }
 
+    /// Saves the state, runs `trial` (which may fail a step and leave the instance in the Error
+    /// state) and restores the saved state with `fmi2SetFMUstate`, which must succeed.
+    fn try_and_restore(&mut self, trial: impl FnOnce(&mut Self)) {
+        let saved = self.inst.save_state().expect("save");
+        trial(self);
+        let r = self.inst.restore_state(&saved);
+        let (status, msg) = self.call("fmi2SetFMUstate", r);
+        assert_eq!(status, Fmi2Status::Ok, "{}: {msg}", self.model);
+    }
+
     fn run_checked(&mut self, steps: usize, what: &str) {
         for _ in 0..steps {
             let (status, msg) = self.step(0.01);
@@ -402,16 +412,15 @@ fn all_zero_allocation_weights_are_refused_at_init_and_between_steps() {
         // brings the instance back, and it steps on with the old weights.
         let mut f = Fmu::ready(entry);
         f.run_checked(2, "defaults");
-        let saved = f.inst.save_state().expect("save");
-        for j in 1..=4 {
-            assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Fmi2Status::Ok);
-        }
-        let outcome = f.step(0.01);
-        assert_refused(model, &outcome, "weights", "all zero");
-        assert_eq!(f.inst.state(), MachineState::Error);
-        f.check_outputs("a failed step");
-        let r = f.inst.restore_state(&saved);
-        assert_eq!(f.call("fmi2SetFMUstate", r).0, Fmi2Status::Ok);
+        f.try_and_restore(|f| {
+            for j in 1..=4 {
+                assert_eq!(f.set(&format!("w_alloc[{j}]"), 0.0).0, Fmi2Status::Ok);
+            }
+            let outcome = f.step(0.01);
+            assert_refused(model, &outcome, "weights", "all zero");
+            assert_eq!(f.inst.state(), MachineState::Error);
+            f.check_outputs("a failed step");
+        });
         assert_eq!(f.inst.state(), MachineState::StepComplete);
         f.run_checked(5, "restoring a saved state");
     }
@@ -425,25 +434,24 @@ fn absurd_finite_inputs_are_refused_or_keep_every_output_finite() {
         let model = f.model;
         let inputs = settable_reals(&f, Causality::Input);
         for (vr, name, _) in inputs {
-            let saved = f.inst.save_state().expect("save");
             for x in [1e300, -1e300] {
-                let (status, msg) = f.set_vr(vr, Value::Real(x));
-                if status != Fmi2Status::Ok {
-                    assert_refused(model, &(status, msg), &name, "outside its range");
-                    continue;
-                }
-                f.check_outputs(&format!("`{name}` = {x}"));
-                for _ in 0..5 {
-                    let (status, msg) = f.step(0.01);
+                f.try_and_restore(|f| {
+                    let (status, msg) = f.set_vr(vr, Value::Real(x));
                     if status != Fmi2Status::Ok {
-                        assert!(!msg.is_empty(), "{model}: silent failure with `{name}`");
-                        f.check_outputs(&format!("a failed step with `{name}` = {x}"));
-                        break;
+                        assert_refused(model, &(status, msg), &name, "outside its range");
+                        return;
                     }
-                    f.check_outputs(&format!("a step with `{name}` = {x}"));
-                }
-                let r = f.inst.restore_state(&saved);
-                assert_eq!(f.call("fmi2SetFMUstate", r).0, Fmi2Status::Ok, "{model}");
+                    f.check_outputs(&format!("`{name}` = {x}"));
+                    for _ in 0..5 {
+                        let (status, msg) = f.step(0.01);
+                        if status != Fmi2Status::Ok {
+                            assert!(!msg.is_empty(), "{model}: silent failure with `{name}`");
+                            f.check_outputs(&format!("a failed step with `{name}` = {x}"));
+                            break;
+                        }
+                        f.check_outputs(&format!("a step with `{name}` = {x}"));
+                    }
+                });
             }
         }
         f.run_checked(3, "absurd inputs");
