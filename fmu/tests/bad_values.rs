@@ -431,30 +431,33 @@ fn absurd_finite_inputs_are_refused_or_keep_every_output_finite() {
     // 1e300 and -1e300 for each Real input in turn, for 0.05 s, then back to the start value.
     for entry in models() {
         let mut f = Fmu::ready(entry);
-        let model = f.model;
-        let inputs = settable_reals(&f, Causality::Input);
-        for (vr, name, _) in inputs {
+        for (vr, name, _) in settable_reals(&f, Causality::Input) {
             for x in [1e300, -1e300] {
-                f.try_and_restore(|f| {
-                    let (status, msg) = f.set_vr(vr, Value::Real(x));
-                    if status != Fmi2Status::Ok {
-                        assert_refused(model, &(status, msg), &name, "outside its range");
-                        return;
-                    }
-                    f.check_outputs(&format!("`{name}` = {x}"));
-                    for _ in 0..5 {
-                        let (status, msg) = f.step(0.01);
-                        if status != Fmi2Status::Ok {
-                            assert!(!msg.is_empty(), "{model}: silent failure with `{name}`");
-                            f.check_outputs(&format!("a failed step with `{name}` = {x}"));
-                            break;
-                        }
-                        f.check_outputs(&format!("a step with `{name}` = {x}"));
-                    }
-                });
+                f.try_and_restore(|f| absurd_input_for_five_steps(f, vr, &name, x));
             }
         }
         f.run_checked(3, "absurd inputs");
+    }
+}
+
+/// Sets input `name` (`vr`) to `x`: either refused as outside its range, or accepted and
+/// stepped 0.05 s with finite outputs throughout, a failed step saying why.
+fn absurd_input_for_five_steps(f: &mut Fmu, vr: u32, name: &str, x: f64) {
+    let model = f.model;
+    let (status, msg) = f.set_vr(vr, Value::Real(x));
+    if status != Fmi2Status::Ok {
+        assert_refused(model, &(status, msg), name, "outside its range");
+        return;
+    }
+    f.check_outputs(&format!("`{name}` = {x}"));
+    for _ in 0..5 {
+        let (status, msg) = f.step(0.01);
+        if status != Fmi2Status::Ok {
+            assert!(!msg.is_empty(), "{model}: silent failure with `{name}`");
+            f.check_outputs(&format!("a failed step with `{name}` = {x}"));
+            return;
+        }
+        f.check_outputs(&format!("a step with `{name}` = {x}"));
     }
 }
 
