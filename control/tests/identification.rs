@@ -606,21 +606,15 @@ fn believed_off_and_stuck_propellers_are_probed() {
         df: [-8.0, 0.0, 0.0, 0.0],
         ..Theta::default()
     };
+    // The prior covariance: no sample is fed, so it holds for the whole run.
     let id = Identifier::new(settings.clone()).unwrap();
+    let cov = id.theta_covariance();
     let y = [[0.0, 0.0], [3.0, -4.0], [-3.0, -4.0], [2.0, -5.0]];
     let movable = [true, true, true, false];
     let mut state = Excitation::default();
     for k in 0..400 {
         let t = k as f64 * TS;
-        let p = state.probe(
-            &settings,
-            &ex,
-            t,
-            &theta,
-            &id.theta_covariance(),
-            &y,
-            &movable,
-        );
+        let p = state.probe(&settings, &ex, t, &theta, &cov, &y, &movable);
         assert!(p.thrust[0] >= 0.0 && p.thrust[0] <= ex.budget + 1e-12);
         assert_eq!(p.thrust[1..], [0.0; 3]);
         assert!(p.angle[3].abs() <= ex.angle_probe + 1e-12);
