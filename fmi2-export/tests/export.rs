@@ -41,12 +41,11 @@ pub const MODELS: &[ModelEntry] = &[ModelEntry {
 }];
 fmi2_export::export_fmi2!(crate::MODELS);
 
-/// Messages logged by the FMU, for every instance of this test binary.
-static LOG: MessageLog = MessageLog::new();
-
-fn instantiate(name: &str, guid: &str) -> fmi2Component {
+/// An instance whose messages go to `log` (its own: the tests run in parallel), which must
+/// outlive it.
+fn instantiate(name: &str, guid: &str, log: &MessageLog) -> fmi2Component {
     let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
-    let cb = callbacks(&LOG);
+    let cb = callbacks(log);
     // SAFETY: valid strings and callbacks, as the standard requires.
     unsafe {
         ffi::fmi2Instantiate(
@@ -61,15 +60,12 @@ fn instantiate(name: &str, guid: &str) -> fmi2Component {
     }
 }
 
-fn last_message() -> (fmi2Status, String) {
-    LOG.last()
-}
-
 #[test]
 fn an_unknown_guid_is_refused_naming_the_models_served() {
-    let c = instantiate("wrong", "{not-a-guid}");
+    let log = MessageLog::new();
+    let c = instantiate("wrong", "{not-a-guid}", &log);
     assert!(c.is_null());
-    let (status, text) = last_message();
+    let (status, text) = log.last();
     assert_eq!(status, fmi2Status_fmi2Error);
     let expected = format!(
         "Wrong GUID `{{not-a-guid}}`; this library serves Panicky {}.",
@@ -80,7 +76,8 @@ fn an_unknown_guid_is_refused_naming_the_models_served() {
 
 #[test]
 fn a_panic_becomes_fmi2fatal_and_leaves_only_free_legal() {
-    let c = instantiate("p", &TABLE.info.guid);
+    let log = MessageLog::new();
+    let c = instantiate("p", &TABLE.info.guid, &log);
     assert!(!c.is_null());
     // Silence the default hook's report of the deliberate panic.
     let hook = std::panic::take_hook();
@@ -92,7 +89,7 @@ fn a_panic_becomes_fmi2fatal_and_leaves_only_free_legal() {
         let status = ffi::fmi2DoStep(c, 0.0, 0.1, 1);
         std::panic::set_hook(hook);
         assert_eq!(status, fmi2Status_fmi2Fatal);
-        let (s, text) = last_message();
+        let (s, text) = log.last();
         assert_eq!(s, fmi2Status_fmi2Fatal);
         assert!(
             text.contains("fmi2DoStep: internal error (deliberate)"),
