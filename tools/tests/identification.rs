@@ -338,7 +338,7 @@ fn soak_run(
 /// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
 /// long_ -- --ignored`.
 #[test]
-#[ignore = "issue 11, not met yet (and long: run in release): an e_hat reaches 1.0 and the loop drifts (RMS position error 1900 m over the 24 h, seed 2022, 2026-12-20); no stuck flag"]
+#[ignore = "issue 11, not met yet (and long: run in release): an e_hat reaches 0.61 without any loss (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-20); no stuck flag"]
 fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
     let knobs = control::scenario::SoakKnobs {
         stuck: 0.0,
