@@ -355,7 +355,7 @@ fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
 /// (offsets, angle offsets, stuck propellers and losses), RMS position error with the faults
 /// estimated within 20 % of the told controller's.
 #[test]
-#[ignore = "issue 11, not met yet (and long: run in release): RMS position error told 33.1 m, estimated 50.2 m on seed 2022 (2026-12-20)"]
+#[ignore = "issue 11, not met yet (and long: run in release): RMS position error told 33.1 m, estimated 55.3 m on seed 2022 (2026-12-20)"]
 fn long_soak_with_estimated_faults_tracks_as_well_as_told() {
     let knobs = control::scenario::SoakKnobs::default();
     let (told, _, _) = soak_run("told", knobs.clone(), 3600.0);
