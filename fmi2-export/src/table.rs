@@ -40,6 +40,7 @@ use crate::description::{
     ModelDescription, Unit, Value, VarType, Variability, Variable,
 };
 use crate::hash::fnv1a_64;
+pub use crate::values::Scalar;
 use crate::values::{Access, Values, VarError};
 
 /// Identifies the table (model) a handle or a value store belongs to.
@@ -50,35 +51,6 @@ impl TableId {
     /// The id of the model with this `modelIdentifier`.
     pub fn of(model_identifier: &str) -> Self {
         Self(fnv1a_64(model_identifier.as_bytes()))
-    }
-}
-
-/// A type whose values an FMI 2.0 scalar variable holds.
-pub trait Scalar: Copy + 'static {
-    /// The variable's base type.
-    const KIND: VarType;
-    /// As a layer value.
-    fn value(self) -> Value;
-}
-
-impl Scalar for f64 {
-    const KIND: VarType = VarType::Real;
-    fn value(self) -> Value {
-        Value::Real(self)
-    }
-}
-
-impl Scalar for bool {
-    const KIND: VarType = VarType::Boolean;
-    fn value(self) -> Value {
-        Value::Boolean(self)
-    }
-}
-
-impl Scalar for i32 {
-    const KIND: VarType = VarType::Integer;
-    fn value(self) -> Value {
-        Value::Integer(self)
     }
 }
 
@@ -675,7 +647,7 @@ macro_rules! scalar_handle {
 }
 
 macro_rules! array_handle {
-    ($(#[$doc:meta])* $name:ident, $t:ty, $read:ident, $value:ident) => {
+    ($(#[$doc:meta])* $name:ident, $t:ty) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Copy)]
         pub struct $name<const N: usize> {
@@ -717,24 +689,25 @@ macro_rules! array_handle {
                 let slots = values.group(self.first, N)?;
                 let mut out = [<$t>::default(); N];
                 for (k, (o, slot)) in out.iter_mut().zip(slots).enumerate() {
-                    match slot {
-                        Value::$value(x) => *o = *x,
-                        _ => return values.$read(self.first + k as u32).map(|_| out),
-                    }
+                    // A slot of another type: the single read names it in its error.
+                    *o = match <$t as Scalar>::of(slot) {
+                        Some(x) => x,
+                        None => values.scalar(self.first + k as u32)?,
+                    };
                 }
                 Ok(out)
             }
             fn write(&self, values: &mut Values, value: &[$t; N]) -> Result<(), VarError> {
                 let slots = values.group_mut(self.first, N)?;
-                if slots.iter().all(|s| matches!(s, Value::$value(_))) {
+                if slots.iter().all(|s| <$t as Scalar>::of(s).is_some()) {
                     for (slot, &x) in slots.iter_mut().zip(value) {
-                        *slot = Value::$value(x);
+                        *slot = x.value();
                     }
                     return Ok(());
                 }
                 // A slot of another type: the error names it.
                 for (i, &x) in value.iter().enumerate() {
-                    values.put(self.first + i as u32, Value::$value(x))?;
+                    values.put(self.first + i as u32, x.value())?;
                 }
                 Ok(())
             }
@@ -766,16 +739,12 @@ scalar_handle!(
 array_handle!(
     /// `N` Real variables (`name[1]` ... `name[N]`, or the names of [`Spec::names`]).
     Reals,
-    f64,
-    real,
-    Real
+    f64
 );
 array_handle!(
     /// `N` Boolean variables.
     Booleans,
-    bool,
-    boolean,
-    Boolean
+    bool
 );
 
 /// One Enumeration variable holding a value of `T`.

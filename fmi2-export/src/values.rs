@@ -69,11 +69,15 @@ fn type_name(v: &Value) -> &'static str {
     }
 }
 
-/// A Rust type a slot holds: `f64` (Real), `i32` (Integer, or an Enumeration's item
-/// number), `bool` (Boolean).
-pub trait Scalar: Copy {
+/// A Rust type an FMI 2.0 scalar variable and its slot hold: `f64` (Real), `i32` (Integer, or
+/// an Enumeration's item number), `bool` (Boolean).
+pub trait Scalar: Copy + 'static {
+    /// The variable's base type.
+    const KIND: VarType;
     /// The FMI type with its article, for errors: "a Real".
     const NAME: &'static str;
+    /// As a layer value.
+    fn value(self) -> Value;
     /// The slot's value, if the slot holds this type.
     fn of(slot: &Value) -> Option<Self>;
 }
@@ -81,7 +85,11 @@ pub trait Scalar: Copy {
 macro_rules! scalar {
     ($t:ty, $variant:ident, $name:literal) => {
         impl Scalar for $t {
+            const KIND: VarType = VarType::$variant;
             const NAME: &'static str = $name;
+            fn value(self) -> Value {
+                Value::$variant(self)
+            }
             fn of(slot: &Value) -> Option<Self> {
                 match slot {
                     Value::$variant(x) => Some(*x),

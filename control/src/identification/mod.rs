@@ -537,11 +537,10 @@ impl IdentificationMemory {
         refuse_non_finite("change_average", &self.change_average)?;
         refuse_non_finite("escape_average", &self.escape_average)?;
         for (i, t) in self.loss.iter().enumerate() {
-            refuse_if(
-                !t.variance.is_finite() || t.variance < 0.0,
+            refuse_broken(
+                NON_NEGATIVE,
                 || format!("loss[{}].variance", i + 1),
                 t.variance,
-                "must be finite and non-negative",
             )?;
             refuse_non_finite(
                 &format!("loss[{}].score_and_mean", i + 1),
@@ -557,11 +556,10 @@ impl IdentificationMemory {
                 t.angle,
                 "must be a finite angle in (-pi, pi]",
             )?;
-            refuse_if(
-                !t.unfollowed.is_finite() || t.unfollowed < 0.0,
+            refuse_broken(
+                NON_NEGATIVE,
                 || format!("stuck[{}].unfollowed", i + 1),
                 t.unfollowed,
-                "must be finite and non-negative",
             )?;
         }
         Ok(())
@@ -605,6 +603,15 @@ fn refuse_if(
     } else {
         Ok(())
     }
+}
+
+/// Refuses a memory field (as [`refuse_if`]) whose value breaks `rule`, giving its reason.
+fn refuse_broken(
+    rule: Rule,
+    field: impl FnOnce() -> String,
+    value: f64,
+) -> Result<(), IdentificationError> {
+    refuse_if(!(rule.holds)(value), field, value, rule.reason)
 }
 
 /// Refuses the first non-finite entry of the memory array `name` (`name[i]`, 1-based).
