@@ -236,10 +236,11 @@ pub const DEFAULT_LOSS_WINDOW: f64 = 10.0;
 /// Default `loss_threshold`: 25, five standard deviations of the score (p about 6e-7 per
 /// independent window).
 pub const DEFAULT_LOSS_THRESHOLD: f64 = 25.0;
-/// Default `boost_loss`: 0.05, the loss prior, which turns the loss test's reopening off. A new
-/// loss can be anything and 0.3 is its plausible size (the issue's, and the soak's draws), but
-/// with 0.3 a day of the soak schedule without any loss ended with an `e_hat` of 1.0 and the
-/// loop drifting away (control/README.md, the loss test); off until that is understood.
+/// Default `boost_loss`: 0.05, the loss prior: a firing loss test reopens a loss only to its
+/// prior. A new loss can be anything and 0.3 is its plausible size (the issue's, and the soak's
+/// draws), but with 0.3 a day of the soak schedule without any loss ended with an `e_hat` of
+/// 1.0 and the loop drifting away (control/README.md, the loss test); kept at the prior until
+/// that is understood.
 pub const DEFAULT_BOOST_LOSS: f64 = 0.05;
 
 fn default_loss_window() -> f64 {
