@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{2b74b75b-1d8a-82e7-0c22-c64dc3bc1d00}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{54d97721-b75e-2dc7-1587-4be01902a94a}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -75,6 +75,7 @@
       <Enumeration>
         <Item name="fixed" value="1" description="psi_c is the setpoint's yaw"/>
         <Item name="toward_target" value="2" description="psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target"/>
+        <Item name="reconfigure" value="3" description="psi_c while the steady demand is attainable there with margin; otherwise the heading where the demand has the most room, rate-limited (see attainable_margin, reconfigured)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="FaultKnowledge" description="Where the controller's knowledge of the faults comes from">
@@ -517,6 +518,39 @@
     <ScalarVariable name="alloc_solver_builds" valueReference="140" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="reconfigure_enter_margin" valueReference="141" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
+      <Real min="1.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigure_exit_margin" valueReference="142" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
+      <Real min="1.0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="heading_rate_max" valueReference="143" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigure_demand_tau" valueReference="144" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate_time" valueReference="145" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate_closing_speed" valueReference="146" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="arrival_radius" valueReference="147" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="attainable_margin" valueReference="148" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigured" valueReference="149" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate" valueReference="150" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_cmd" valueReference="151" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -584,6 +618,10 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="152" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="78"/>
@@ -650,6 +688,10 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{c2acae61-a7e0-08d4-da7d-a403993d680b}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{8b5fa3fb-29b2-5268-5785-1de6e37f18aa}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -75,6 +75,7 @@
       <Enumeration>
         <Item name="fixed" value="1" description="psi_c is the setpoint's yaw"/>
         <Item name="toward_target" value="2" description="psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target"/>
+        <Item name="reconfigure" value="3" description="psi_c while the steady demand is attainable there with margin; otherwise the heading where the demand has the most room, rate-limited (see attainable_margin, reconfigured)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="FaultKnowledge" description="Where the controller's knowledge of the faults comes from">
@@ -667,6 +668,39 @@
     <ScalarVariable name="alloc_solver_builds" valueReference="190" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="reconfigure_enter_margin" valueReference="191" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
+      <Real min="1.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigure_exit_margin" valueReference="192" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
+      <Real min="1.0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="heading_rate_max" valueReference="193" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigure_demand_tau" valueReference="194" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate_time" valueReference="195" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate_closing_speed" valueReference="196" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="arrival_radius" valueReference="197" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="attainable_margin" valueReference="198" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="reconfigured" valueReference="199" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stalemate" valueReference="200" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_cmd" valueReference="201" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -778,6 +812,10 @@
       <Unknown index="189" dependencies=""/>
       <Unknown index="190" dependencies=""/>
       <Unknown index="191" dependencies=""/>
+      <Unknown index="199" dependencies=""/>
+      <Unknown index="200" dependencies=""/>
+      <Unknown index="201" dependencies=""/>
+      <Unknown index="202" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="84"/>
@@ -888,6 +926,10 @@
       <Unknown index="189"/>
       <Unknown index="190"/>
       <Unknown index="191"/>
+      <Unknown index="199"/>
+      <Unknown index="200"/>
+      <Unknown index="201"/>
+      <Unknown index="202"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

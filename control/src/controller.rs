@@ -15,6 +15,9 @@ use crate::identification::{
 };
 use crate::observer::{Observer, ObserverSettings, ObserverUpdate};
 use crate::pid::{body_force, Gains, Pid, YawMode};
+use crate::reconfigure::{
+    steady_demand, Inputs, Reconfiguration, ReconfigureSettings, ReconfigureState,
+};
 
 /// A demanded force the allocation misses by more than this (N, N m) counts as a shortfall for
 /// the anti-windup; it is far above the allocator's solver tolerance (1e-6 of f_max) and far
@@ -108,6 +111,8 @@ pub struct ControllerSettings {
     /// its `budget` (N per propeller, 0 turns it off) bounds what it may change of any
     /// propeller's force.
     pub excitation: ExcitationSettings,
+    /// The heading rule and stalemate detection of [`YawMode::Reconfigure`].
+    pub reconfigure: ReconfigureSettings,
 }
 
 impl Default for ControllerSettings {
@@ -124,6 +129,7 @@ impl Default for ControllerSettings {
             fault_knowledge: FaultKnowledge::Told,
             accel_noise: DEFAULT_ACCEL_NOISE,
             excitation: ExcitationSettings::default(),
+            reconfigure: ReconfigureSettings::default(),
         }
     }
 }
@@ -134,6 +140,7 @@ impl ControllerSettings {
         self.nominal.validate()?;
         self.gains.validate()?;
         self.observer.validate()?;
+        self.reconfigure.validate()?;
         if !self.ts.is_finite() || self.ts <= 0.0 {
             return Err(ControlError::Setting {
                 field: "Ts",
@@ -189,6 +196,9 @@ pub struct ControllerMemory {
     pub excitation: Excitation,
     /// Samples taken (the excitation's clock).
     pub samples: u64,
+    /// The decisions of [`YawMode::Reconfigure`] (default for other modes).
+    #[serde(default)]
+    pub reconfigure: ReconfigureState,
 }
 
 /// The result of one controller step.
@@ -220,6 +230,18 @@ pub struct ControlOutput {
     /// How many Clarabel solvers the allocator has built so far
     /// ([`Allocator::solver_builds`]).
     pub solver_builds: u64,
+    /// The yaw the PID tracked this sample, rad (`psi_c`, the bearing, or the reconfigured
+    /// heading).
+    pub psi_cmd: f64,
+    /// With [`YawMode::Reconfigure`]: the margin of the steady demand at the commanded heading
+    /// (`crate::reconfigure`; above 1 the propellers can hold the aerostat at rest there);
+    /// `None` in the other modes, which do not compute it.
+    pub attainable_margin: Option<f64>,
+    /// The heading rule is engaged (the yaw setpoint is given up) or a stalemate is latched.
+    pub reconfigured: bool,
+    /// A stalemate is latched: the demand was unattainable and the aerostat did not close on
+    /// its target for the stalemate time.
+    pub stalemate: bool,
 }
 
 /// The fault-tolerant tracking controller: observer, PID and allocator with their states.
@@ -236,6 +258,9 @@ pub struct Controller {
     identifier: Option<Identifier>,
     excitation: Excitation,
     samples: u64,
+    /// The attainable-set machinery ([`YawMode::Reconfigure`] only).
+    reconfiguration: Option<Reconfiguration>,
+    reconfigure: ReconfigureState,
 }
 
 impl Controller {
@@ -249,7 +274,13 @@ impl Controller {
             FaultKnowledge::Told => None,
             FaultKnowledge::Estimated => Some(Identifier::new(settings.identification_settings())?),
         };
+        let reconfiguration = match settings.yaw {
+            YawMode::Reconfigure => Some(Reconfiguration::new(&settings.nominal)?),
+            _ => None,
+        };
         Ok(Self {
+            reconfiguration,
+            reconfigure: ReconfigureState::default(),
             settings,
             allocator,
             observer: Observer::default(),
@@ -320,6 +351,7 @@ impl Controller {
             identification: self.identifier.as_ref().map(Identifier::memory),
             excitation: self.excitation,
             samples: self.samples,
+            reconfigure: self.reconfigure,
         }
     }
 
@@ -334,6 +366,7 @@ impl Controller {
         out.identification = self.identifier.as_ref().map(Identifier::memory);
         out.excitation = self.excitation;
         out.samples = self.samples;
+        out.reconfigure = self.reconfigure;
     }
 
     /// Restores a memory taken from a controller with the same settings; refuses (and changes
@@ -343,6 +376,11 @@ impl Controller {
         numbers.extend(memory.pid.integral);
         numbers.extend(memory.pid.last_bearing);
         numbers.extend(memory.last_shortfall);
+        let r = &memory.reconfigure;
+        numbers.extend(r.psi_cmd);
+        numbers.extend(r.demand);
+        numbers.extend(r.target);
+        numbers.extend([r.closing, r.distance, r.stalled_for, r.margin]);
         if let Some(c) = &memory.last_command {
             numbers.extend(c.f);
             numbers.extend(c.mu);
@@ -375,6 +413,7 @@ impl Controller {
         self.identifier = identifier;
         self.excitation = memory.excitation;
         self.samples = memory.samples;
+        self.reconfigure = memory.reconfigure;
         Ok(())
     }
 
@@ -390,6 +429,10 @@ impl Controller {
         }
         self.excitation = Excitation::default();
         self.samples = 0;
+        self.reconfigure = ReconfigureState::default();
+        if let Some(r) = &mut self.reconfiguration {
+            r.reset();
+        }
     }
 
     /// One sample: update the observer (told) or the identifier (estimated) with the
@@ -417,8 +460,16 @@ impl Controller {
             }
             Some(id) => self.identify(id, measurement)?,
         };
-        let U = self.track(&mut pid, setpoint, measurement);
-        let (F_des, health) = self.compensate(&U, &seen, &believed, measurement);
+        let mut reconfigure = self.reconfigure;
+        let (yaw, decision) =
+            self.decide_heading(&mut reconfigure, &mut pid, setpoint, measurement, &believed)?;
+        let hold = decision.as_ref().map(|d| (d.hold_integrators, d.near));
+        let U = self.track(&mut pid, setpoint, yaw, hold, measurement);
+        let U_w = self.wind_feed_forward(&U, &believed, measurement);
+        if decision.is_some() {
+            self.feed_heading_demand(&mut reconfigure, &U_w, measurement.state.eta[3]);
+        }
+        let (F_des, health) = self.compensate(&U_w, &seen, &believed);
         let allocation = self
             .allocator
             .allocate(self.settings.allocator, &F_des, &health)?;
@@ -450,6 +501,7 @@ impl Controller {
         self.pid = pid;
         self.identifier = identifier;
         self.excitation = excitation;
+        self.reconfigure = reconfigure;
         self.samples += 1;
         self.last_command = Some(command);
         self.last_shortfall = shortfall(&F_des, &allocation.achieved, measurement.state.eta[3]);
@@ -464,7 +516,66 @@ impl Controller {
             observer: seen.update,
             estimate,
             solver_builds: self.allocator.solver_builds(),
+            psi_cmd: yaw,
+            attainable_margin: decision.as_ref().map(|d| d.margin),
+            reconfigured: decision.as_ref().is_some_and(|d| d.engaged || d.stalemate),
+            stalemate: decision.as_ref().is_some_and(|d| d.stalemate),
         })
+    }
+
+    /// The yaw the PID tracks this sample. With [`YawMode::Reconfigure`] the heading rule's
+    /// decision for the steady demand of `crate::reconfigure` (weight minus buoyancy, the
+    /// believed wind's drag, the PID's integral force); `None` in the other modes.
+    fn decide_heading(
+        &mut self,
+        state: &mut ReconfigureState,
+        pid: &mut Pid,
+        setpoint: &[f64; 4],
+        m: &Measurement,
+        believed: &Believed,
+    ) -> Result<(f64, Option<crate::reconfigure::Reconfigured>), ControlError> {
+        let Some(r) = &mut self.reconfiguration else {
+            let yaw = pid.yaw_command(self.settings.yaw, setpoint, &m.state.eta);
+            return Ok((yaw, None));
+        };
+        let s = &self.settings;
+        let mass = s.nominal.mass_diag();
+        let integral: [f64; 4] = std::array::from_fn(|j| {
+            if j < 3 {
+                mass[j] * s.gains.ki[j] * pid.integral[j]
+            } else {
+                0.0
+            }
+        });
+        let steady = steady_demand(&s.nominal, &believed.wind, &integral);
+        let health: [Health; N_PROPELLERS] = std::array::from_fn(|i| Health {
+            e: believed.e[i],
+            df: believed.df[i],
+            dmu: 0.0,
+            stuck: believed.stuck[i],
+        });
+        let inputs = Inputs {
+            setpoint,
+            eta: &m.state.eta,
+            steady,
+            health: &health,
+            ts: s.ts,
+        };
+        let d = r.update(&s.reconfigure, state, &inputs)?;
+        Ok((d.psi_cmd, Some(d)))
+    }
+
+    /// Folds the PID's force after the wind feed-forward (body axes at heading `psi`) into
+    /// the heading demand's filter.
+    fn feed_heading_demand(&self, state: &mut ReconfigureState, U_w: &[f64; 4], psi: f64) {
+        let (sn, cs) = psi.sin_cos();
+        let inertial = [cs * U_w[0] - sn * U_w[1], sn * U_w[0] + cs * U_w[1], U_w[2]];
+        Reconfiguration::feed(
+            &self.settings.reconfigure,
+            state,
+            &inertial,
+            self.settings.ts,
+        );
     }
 
     /// The told faults in the identifier's terms (see [`ControlOutput::estimate`]).
@@ -547,12 +658,28 @@ impl Controller {
     /// Eq (22)-(23): the PID force in body axes toward `setpoint`, integrating only the axes
     /// whose last demand the allocation did not miss in the direction the integrator pushes
     /// (conditional-integration anti-windup).
-    fn track(&self, pid: &mut Pid, setpoint: &[f64; 4], m: &Measurement) -> [f64; 4] {
+    ///
+    /// With [`YawMode::Reconfigure`], `hold = Some((unattainable, near))`: a position
+    /// integrator that would grow is frozen while the steady demand is unattainable at the
+    /// commanded heading (the integrators never ask for a steady force the propellers cannot
+    /// give), and within the arrival radius of the target (`near`) the position integrators
+    /// ignore the allocation's shortfall (the integral zone: a steady force larger than what
+    /// the allocation meets at this heading must still be learnt, or the heading rule never
+    /// sees it).
+    fn track(
+        &self,
+        pid: &mut Pid,
+        setpoint: &[f64; 4],
+        yaw: f64,
+        hold: Option<(bool, bool)>,
+        m: &Measurement,
+    ) -> [f64; 4] {
+        let (unattainable, near) = hold.unwrap_or((false, false));
         let s = &self.settings;
         let eta = &m.state.eta;
         let eta_dot = plant::dynamics::kinematics(eta, &m.state.nu);
         let mut target = *setpoint;
-        target[3] = pid.yaw_command(s.yaw, setpoint, eta);
+        target[3] = yaw;
         let integrate: [bool; 4] = std::array::from_fn(|j| {
             let e = if j == 3 {
                 plant::wrap_angle(target[3] - eta[3])
@@ -560,35 +687,39 @@ impl Controller {
                 target[j] - eta[j]
             };
             let short = self.last_shortfall[j];
-            !(short.abs() > SHORTFALL_TOL && short * e > 0.0)
+            let position = j < 3;
+            let grows = position && e * pid.integral[j] >= 0.0;
+            let missed = short.abs() > SHORTFALL_TOL && short * e > 0.0;
+            let zone = position && near;
+            !(missed && !zone || unattainable && grows)
         });
         let a = pid.acceleration(&s.gains, &target, eta, &eta_dot, s.ts, integrate);
         body_force(&s.nominal.mass_diag(), eta[3], &a)
     }
 
+    /// With an estimated wind, the drag the wind adds, `F_A(X, psi, w_hat) - F_A(X, psi, 0)`,
+    /// taken off the PID's force (the PID of eq 23 assumes still air): a steady wind then
+    /// leaves no proportional offset. Told, the wind is 0 and `U` passes unchanged.
+    fn wind_feed_forward(&self, U: &[f64; 4], believed: &Believed, m: &Measurement) -> [f64; 4] {
+        if believed.wind == [0.0; 3] {
+            return *U;
+        }
+        let nominal = &self.settings.nominal;
+        let (psi, nu) = (m.state.eta[3], &m.state.nu);
+        let with = plant::dynamics::aerodynamic(nominal, psi, nu, &believed.wind);
+        let still = plant::dynamics::aerodynamic(nominal, psi, nu, &[0.0; 3]);
+        std::array::from_fn(|j| U[j] + still[j] - with[j])
+    }
+
     /// Eq (24) and its alternatives: the demand handed to the allocator and the propeller
-    /// health it allocates with.
-    ///
-    /// With an estimated wind, both compensations also take the drag the wind adds,
-    /// `F_A(X, psi, w_hat) - F_A(X, psi, 0)`, off the demand (the PID of eq 23 assumes still
-    /// air): a steady wind then leaves no proportional offset. Told, the wind is 0 and this
-    /// term vanishes exactly.
+    /// health it allocates with, from the PID's force after the wind feed-forward.
     fn compensate(
         &self,
         U: &[f64; 4],
         seen: &Observation,
         believed: &Believed,
-        m: &Measurement,
     ) -> ([f64; 4], [Health; N_PROPELLERS]) {
-        let U: [f64; 4] = if believed.wind == [0.0; 3] {
-            *U
-        } else {
-            let nominal = &self.settings.nominal;
-            let (psi, nu) = (m.state.eta[3], &m.state.nu);
-            let with = plant::dynamics::aerodynamic(nominal, psi, nu, &believed.wind);
-            let still = plant::dynamics::aerodynamic(nominal, psi, nu, &[0.0; 3]);
-            std::array::from_fn(|j| U[j] + still[j] - with[j])
-        };
+        let U = *U;
         match self.settings.compensation {
             Compensation::None => (U, [Health::default(); N_PROPELLERS]),
             Compensation::Force => (

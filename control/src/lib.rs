@@ -14,6 +14,7 @@ mod error;
 pub mod identification;
 mod observer;
 mod pid;
+pub mod reconfigure;
 pub mod scenario;
 
 pub use allocator::{AllocStatus, Allocation, Mode};
@@ -26,4 +27,5 @@ pub use error::ControlError;
 pub use identification::{Estimate, IdentificationError, IdentificationSettings, Identifier};
 pub use observer::{Observer, ObserverSettings, ObserverUpdate, DEFAULT_P, DEFAULT_THRESHOLD};
 pub use pid::{body_force, Gains, Pid, YawMode, DEFAULT_YAW_RADIUS};
+pub use reconfigure::{ReconfigureSettings, ReconfigureState};
 pub use scenario::{paper_faults, PAPER_DURATION, PAPER_TARGET};

@@ -30,6 +30,23 @@ impl Default for Gains {
 }
 
 impl Gains {
+    /// The station-keeping preset (issue 12): integral action on every axis, for steady
+    /// forces the paper's position loop (ki = 0 for x, y, z) leaves as a proportional offset
+    /// (a 25 N drag in a 3 m/s wind: 25 / (82.8 kg * 0.1 1/s^2) = 3 m).
+    ///
+    /// `kp` = 0.25, `ki` = 0.02, `kd` = 1 for x, y, z and the paper's yaw gains. Per axis the
+    /// closed loop of eq (22) is `s^3 + kd s^2 + kp s + ki`, here with roots -0.672 and
+    /// -0.164 +- 0.054 i (about 6 s time constant; Routh: stable while `ki < kd kp` = 0.25); a
+    /// constant force leaves no steady error, and a ramp of `dF/dt` leaves
+    /// `(dF/dt) / (M ki)` (0.07 m for the soak's fastest wind changes, about 0.12 N/s).
+    pub fn station_keeping() -> Self {
+        Self {
+            kp: [0.25, 0.25, 0.25, 1.0],
+            ki: [0.02, 0.02, 0.02, 0.05],
+            kd: [1.0, 1.0, 1.0, 2.0],
+        }
+    }
+
     /// Refuses NaN, infinite or negative gains, naming the first one (`kp[1]` ... `kd[4]`).
     pub fn validate(&self) -> Result<(), ControlError> {
         const NAMES: [[&str; 4]; 3] = [
@@ -62,6 +79,10 @@ pub enum YawMode {
     /// [`DEFAULT_YAW_RADIUS`] of the target the bearing is ill-defined, so the last bearing is
     /// kept.
     TowardTarget,
+    /// `psi_c` is the setpoint's yaw while the steady demand is attainable there with margin;
+    /// otherwise the heading at which the demand has the most room, rate-limited (the
+    /// controller's reconfiguration, `crate::reconfigure`).
+    Reconfigure,
 }
 
 /// Horizontal distance, m, inside which [`YawMode::TowardTarget`] stops following the bearing:
@@ -82,7 +103,7 @@ impl Pid {
     /// The commanded yaw angle for this mode, rad.
     pub fn yaw_command(&mut self, mode: YawMode, setpoint: &[f64; 4], eta: &[f64; 4]) -> f64 {
         match mode {
-            YawMode::Fixed => setpoint[3],
+            YawMode::Fixed | YawMode::Reconfigure => setpoint[3],
             YawMode::TowardTarget => {
                 let (dx, dy) = (setpoint[0] - eta[0], setpoint[1] - eta[1]);
                 if dx.hypot(dy) > DEFAULT_YAW_RADIUS {

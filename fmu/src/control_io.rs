@@ -8,7 +8,7 @@
 use control::identification::excitation::ExcitationSettings;
 use control::{
     Compensation, ControlOutput, Controller, ControllerSettings, FaultKnowledge, Gains,
-    KnownHealth, Measurement, Mode, ObserverSettings, YawMode,
+    KnownHealth, Measurement, Mode, ObserverSettings, ReconfigureSettings, YawMode,
 };
 use fmi2_export::block;
 use fmi2_export::description::DefaultExperiment;
@@ -172,6 +172,70 @@ block! {
     }
 }
 
+block! {
+    /// The reconfiguration of `yaw_mode = reconfigure` (issue 12): its parameters and outputs,
+    /// declared after every older variable so that no value reference moved.
+    pub struct Reconfig {
+        enter_margin: Real = parameter("reconfigure_enter_margin", reconfigure_defaults().enter_margin).min(1.0)
+            => "yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this",
+        exit_margin: Real = parameter("reconfigure_exit_margin", reconfigure_defaults().exit_margin).min(1.0)
+            => "... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)",
+        heading_rate: Real = parameter("heading_rate_max", reconfigure_defaults().heading_rate).unit("rad/s").min(0.0)
+            => "Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)",
+        demand_tau: Real = parameter("reconfigure_demand_tau", reconfigure_defaults().demand_tau).unit("s").min(0.0)
+            => "Time constant of the filters of the heading demand (the PID force) and of the closing speed",
+        stalemate_time: Real = parameter("stalemate_time", reconfigure_defaults().stalemate_time).unit("s").min(0.0)
+            => "A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages",
+        closing_speed: Real = parameter("stalemate_closing_speed", reconfigure_defaults().closing_speed).unit("m/s").min(0.0)
+            => "Closing speed on the target below which the aerostat counts as not closing",
+        arrival_radius: Real = parameter("arrival_radius", reconfigure_defaults().arrival_radius).unit("m").min(0.0)
+            => "Within this distance of the target there is no stalemate; reaching it clears one",
+        attainable_margin: Real = output("attainable_margin")
+            => "yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample",
+        reconfigured: Boolean = output("reconfigured")
+            => "yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)",
+        stalemate: Boolean = output("stalemate")
+            => "A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time",
+        psi_cmd: Real = output("psi_cmd").unit("rad")
+            => "The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)",
+    }
+}
+
+fn reconfigure_defaults() -> ReconfigureSettings {
+    ReconfigureSettings::default()
+}
+
+impl Reconfig {
+    /// The reconfiguration settings (checked with the rest of the controller settings).
+    pub fn settings(&self, values: &Values) -> Result<ReconfigureSettings, VarError> {
+        Ok(ReconfigureSettings {
+            enter_margin: values.get(&self.enter_margin)?,
+            exit_margin: values.get(&self.exit_margin)?,
+            heading_rate: values.get(&self.heading_rate)?,
+            demand_tau: values.get(&self.demand_tau)?,
+            stalemate_time: values.get(&self.stalemate_time)?,
+            closing_speed: values.get(&self.closing_speed)?,
+            arrival_radius: values.get(&self.arrival_radius)?,
+        })
+    }
+
+    /// Writes the outputs (`None`: before the first sample).
+    pub fn write(
+        &self,
+        values: &mut Values,
+        output: Option<&ControlOutput>,
+    ) -> Result<(), VarError> {
+        let o = output;
+        values.set(
+            &self.attainable_margin,
+            &o.map_or(0.0, |o| o.attainable_margin.unwrap_or(-1.0)),
+        )?;
+        values.set(&self.reconfigured, &o.is_some_and(|o| o.reconfigured))?;
+        values.set(&self.stalemate, &o.is_some_and(|o| o.stalemate))?;
+        values.set(&self.psi_cmd, &o.map_or(0.0, |o| o.psi_cmd))
+    }
+}
+
 /// The plant parameters as the controller's nominal model (all but the integration step
 /// `h_int`, which a controller has no use for).
 pub fn nominal_parameters() -> fmi2_export::table::FieldsSpec<Params> {
@@ -286,6 +350,7 @@ impl ControlParams {
         &self,
         values: &Values,
         nominal: Params,
+        reconfig: &Reconfig,
     ) -> Result<ControllerSettings, ModelError> {
         let t = self.tunables(values)?;
         let settings = ControllerSettings {
@@ -306,6 +371,7 @@ impl ControlParams {
                 budget: values.get(&self.excitation_budget)?,
                 ..ExcitationSettings::default()
             },
+            reconfigure: reconfig.settings(values)?,
         };
         settings
             .validate()

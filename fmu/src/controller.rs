@@ -35,7 +35,7 @@ use fmi2_export::prelude::*;
 use plant::Params;
 
 use crate::control_io::{
-    self, ControlOutputs, ControlParams, KnownFaults, Measurements, Setpoint, Tunables,
+    self, ControlOutputs, ControlParams, KnownFaults, Measurements, Reconfig, Setpoint, Tunables,
 };
 
 blocks! {
@@ -53,6 +53,8 @@ blocks! {
         pub nominal: Fields<Params> = control_io::nominal_parameters(),
         /// The controller outputs.
         pub outputs: ControlOutputs,
+        /// The reconfiguration's parameters and outputs.
+        pub reconfig: Reconfig,
     }
 }
 
@@ -102,6 +104,10 @@ fn declare_dependencies(t: &mut TableBuilder, v: &Vars) {
         o.alloc_status.vrs(),
         o.alloc_iterations.vrs(),
         o.saturated.vrs(),
+        v.reconfig.attainable_margin.vrs(),
+        v.reconfig.reconfigured.vrs(),
+        v.reconfig.stalemate.vrs(),
+        v.reconfig.psi_cmd.vrs(),
     ] {
         t.depends(r, &inputs);
     }
@@ -191,6 +197,7 @@ impl Running {
         self.restore(&before)?;
         let output = outcome?;
         vars().outputs.write(values, Some(&output))?;
+        vars().reconfig.write(values, Some(&output))?;
         self.pending = Some(Pending {
             key: sample_key(values),
             after,
@@ -225,6 +232,7 @@ impl Running {
         }
         if let Some(o) = &last {
             vars().outputs.write(values, Some(o))?;
+            vars().reconfig.write(values, Some(o))?;
         }
         self.samples = samples;
         Ok(())
@@ -239,7 +247,9 @@ pub struct ControllerModel {
 
 fn build(values: &Values) -> Result<Controller, ModelError> {
     let v = vars();
-    let settings = v.params.settings(values, values.get(&v.nominal)?)?;
+    let settings = v
+        .params
+        .settings(values, values.get(&v.nominal)?, &v.reconfig)?;
     Controller::new(settings).map_err(|e| ModelError::InvalidParameters(e.to_string()))
 }
 

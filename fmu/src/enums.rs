@@ -56,6 +56,11 @@ pub static YAW_MODE: Enumeration<YawMode> = Enumeration::new(
             "toward_target",
             "psi_c = atan2(y_c - y, x_c - x), kept within 1 m of the target",
         ),
+        (
+            YawMode::Reconfigure,
+            "reconfigure",
+            "psi_c while the steady demand is attainable there with margin; otherwise the heading where the demand has the most room, rate-limited (see attainable_margin, reconfigured)",
+        ),
     ],
 );
 

@@ -21,7 +21,7 @@ use control::ClosedLoop;
 use fmi2_export::prelude::*;
 use plant::Params;
 
-use crate::control_io::{self, ControlOutputs, ControlParams, Setpoint, Tunables};
+use crate::control_io::{self, ControlOutputs, ControlParams, Reconfig, Setpoint, Tunables};
 use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
 blocks! {
@@ -46,6 +46,8 @@ blocks! {
         pub plant: PlantOutputs,
         /// The controller's outputs.
         pub outputs: ControlOutputs,
+        /// The reconfiguration's parameters and outputs.
+        pub reconfig: Reconfig,
     }
 }
 
@@ -78,13 +80,14 @@ fn write_outputs(cl: &ClosedLoop, values: &mut Values) -> Result<(), ModelError>
     let nu_dot = cl.measurement().nu_dot;
     v.plant
         .write(values, cl.plant().state(), &nu_dot, cl.actuation())?;
-    Ok(v.outputs.write(values, cl.last_output())?)
+    v.outputs.write(values, cl.last_output())?;
+    Ok(v.reconfig.write(values, cl.last_output())?)
 }
 
 fn build(values: &Values) -> Result<ClosedLoop, ModelError> {
     let v = vars();
     let params = values.get(&v.params)?;
-    let mut settings = v.control.settings(values, params.clone())?;
+    let mut settings = v.control.settings(values, params.clone(), &v.reconfig)?;
     let initial = plant_io::state_of(values.get(&v.initial.state0)?);
     let noise = v.sensors.read(values)?;
     // The identifier assumes at least the noise the plant makes: the two stay in step.

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use control::scenario::{SoakEvents, SoakKnobs, SoakSchedule};
-use control::Compensation;
+use control::{Compensation, FaultKnowledge, Gains, YawMode};
 use fmi2_export::description::{Causality, VarType};
 use fmi2_export::instance::{Fmi2Status, Instance, LogSink, Refusal};
 
@@ -34,6 +34,12 @@ pub struct SoakOptions {
     pub knobs: SoakKnobs,
     /// The controller's fault compensation.
     pub compensation: Compensation,
+    /// The yaw mode (`reconfigure`: issue 12's heading rule).
+    pub yaw: YawMode,
+    /// PID gains (`None`: the FMU's defaults, the paper's).
+    pub gains: Option<Gains>,
+    /// Where the fault knowledge comes from (`None`: the FMU's default, `estimated`).
+    pub knowledge: Option<FaultKnowledge>,
 }
 
 impl Default for SoakOptions {
@@ -41,9 +47,36 @@ impl Default for SoakOptions {
         Self {
             knobs: SoakKnobs::default(),
             compensation: Compensation::Force,
+            yaw: YawMode::Fixed,
+            gains: None,
+            knowledge: None,
         }
     }
 }
+
+/// One settled window (the last [`SETTLED_WINDOW`] s of a setpoint).
+#[derive(Debug, Clone, Default)]
+pub struct Window {
+    /// Start of the window, s.
+    pub start: f64,
+    /// Smallest `attainable_margin` in the window (-1: not computed, `yaw_mode` is not
+    /// `reconfigure`).
+    pub margin: f64,
+    /// Largest position error in the window, m.
+    pub max_error: f64,
+    /// RMS position error in the window, m.
+    pub rms_error: f64,
+    /// `reconfigured` at some step of the window.
+    pub reconfigured: bool,
+    /// The fault set in force at the end of the window.
+    pub faults: plant::Faults,
+    /// The setpoint.
+    pub target: [f64; 4],
+}
+
+/// Windows whose smallest margin is at least this count as attainable (issue 12: "attainable
+/// with margin").
+pub const ATTAINABLE_MARGIN: f64 = 1.2;
 
 /// Figures of one soak run.
 #[derive(Debug, Clone, Default)]
@@ -66,6 +99,19 @@ pub struct SoakReport {
     pub fault_changes: usize,
     /// Setpoints applied.
     pub setpoint_changes: usize,
+    /// Every settled window.
+    pub windows: Vec<Window>,
+}
+
+impl SoakReport {
+    /// Max and RMS position error over the windows `keep` selects, and their count.
+    pub fn error_over(&self, keep: impl Fn(&Window) -> bool) -> (f64, f64, usize) {
+        let chosen: Vec<&Window> = self.windows.iter().filter(|w| keep(w)).collect();
+        let max = chosen.iter().map(|w| w.max_error).fold(0.0, f64::max);
+        let mean_sq = chosen.iter().map(|w| w.rms_error.powi(2)).sum::<f64>();
+        let rms = (mean_sq / chosen.len().max(1) as f64).sqrt();
+        (max, rms, chosen.len())
+    }
 }
 
 struct Quiet;
@@ -91,23 +137,34 @@ fn fail(what: &str) -> impl Fn(Refusal) -> String + '_ {
     move |e| format!("{what}: {}", e.message)
 }
 
-/// The `AerostatFTC` instance of a soak, initialised with qp and `compensation`.
-fn instance(compensation: Compensation) -> Result<Instance, String> {
+/// The `AerostatFTC` instance of a soak, initialised with qp and the options.
+fn instance(options: &SoakOptions) -> Result<Instance, String> {
     let entry = fmu::model("AerostatFTC").ok_or("no AerostatFTC model")?;
     let mut inst = Instance::new("soak", entry, false, Box::new(Quiet));
     let v = &fmu::ftc::vars().control;
-    let (alloc, comp) = (v.allocator.vr(), v.compensation.vr());
-    let items = [
+    let mut vrs = vec![v.allocator.vr(), v.compensation.vr(), v.yaw_mode.vr()];
+    let mut items = vec![
         fmu::enums::ALLOCATOR.item(control::Mode::Qp),
-        fmu::enums::COMPENSATION.item(compensation),
+        fmu::enums::COMPENSATION.item(options.compensation),
+        fmu::enums::YAW_MODE.item(options.yaw),
     ];
-    let [Some(qp), Some(c)] = items else {
-        return Err("qp or the compensation is not an item".into());
-    };
+    if let Some(k) = options.knowledge {
+        vrs.push(v.fault_knowledge.vr());
+        items.push(fmu::enums::FAULT_KNOWLEDGE.item(k));
+    }
+    let items: Vec<i32> = items
+        .into_iter()
+        .collect::<Option<_>>()
+        .ok_or("an option is not an item of its enumeration")?;
     inst.setup_experiment(0.0, None).map_err(fail("setup"))?;
     inst.enter_initialization_mode().map_err(fail("init"))?;
-    inst.set_integer(&[alloc, comp], &[qp, c])
-        .map_err(fail("qp"))?;
+    inst.set_integer(&vrs, &items).map_err(fail("options"))?;
+    if let Some(g) = options.gains {
+        for (h, x) in [(&v.kp, g.kp), (&v.ki, g.ki), (&v.kd, g.kd)] {
+            let vrs: Vec<u32> = h.vrs().collect();
+            inst.set_real(&vrs, &x).map_err(fail("gains"))?;
+        }
+    }
     inst.exit_initialization_mode().map_err(fail("init"))?;
     Ok(inst)
 }
@@ -223,15 +280,24 @@ pub fn soak_with(
     options: &SoakOptions,
 ) -> Result<SoakReport, String> {
     const STEP: f64 = SoakSchedule::STEP;
-    let mut inst = instance(options.compensation)?;
+    let mut inst = instance(options)?;
     let mut outputs = Outputs::of(&inst)?;
     let saturated = fmu::ftc::vars().outputs.saturated.vr();
+    let reconfigured = fmu::ftc::vars().reconfig.reconfigured.vr();
+    let margin_at = outputs
+        .names
+        .iter()
+        .position(|n| n == "attainable_margin")
+        .ok_or("AerostatFTC has no output `attainable_margin`")?;
+    let mut window = Window::default();
+    let mut window_sq = 0.0;
     let mut schedule = SoakSchedule::new(seed, options.knobs.clone());
     let steps = (seconds / STEP).round() as u64;
     let per_setpoint = (SoakSchedule::SETPOINT_PERIOD / STEP).round() as u64;
     let per_sample = ((sample_every / STEP).round() as u64).max(1);
     let settled_from = ((SoakSchedule::SETPOINT_PERIOD - SETTLED_WINDOW) / STEP).round() as u64;
     let mut target = control::PAPER_TARGET;
+    let mut faults = plant::Faults::default();
     let mut report = SoakReport::default();
     let (mut sum_sq, mut settled_n, mut saturated_n) = (0.0, 0u64, 0u64);
     let start = Instant::now();
@@ -241,20 +307,41 @@ pub fn soak_with(
         target = events.target.unwrap_or(target);
         report.setpoint_changes += usize::from(events.target.is_some());
         report.fault_changes += usize::from(events.faults.is_some());
+        faults = events.faults.unwrap_or(faults);
         apply(&mut inst, &events, schedule.wind(t))?;
         inst.do_step(inst.time(), STEP)
             .map_err(|e| format!("step at t = {t}: {}", e.message))?;
         outputs.read(&mut inst, t)?;
-        let mut sat = [false];
-        inst.get_boolean(&[saturated], &mut sat)
+        let mut flags = [false; 2];
+        inst.get_boolean(&[saturated, reconfigured], &mut flags)
             .map_err(fail("saturated"))?;
-        saturated_n += u64::from(sat[0]);
+        saturated_n += u64::from(flags[0]);
         let err = outputs.position_error(&target);
         report.max_error = report.max_error.max(err);
-        if (k % per_setpoint) >= settled_from {
+        let in_window = k % per_setpoint;
+        if in_window >= settled_from {
             report.max_settled_error = report.max_settled_error.max(err);
             sum_sq += err * err;
             settled_n += 1;
+            let margin = outputs.values[margin_at];
+            if in_window == settled_from {
+                window = Window {
+                    start: t,
+                    margin,
+                    ..Window::default()
+                };
+                window_sq = 0.0;
+            }
+            window.margin = window.margin.min(margin);
+            window.max_error = window.max_error.max(err);
+            window.reconfigured |= flags[1];
+            window_sq += err * err;
+            if in_window + 1 == per_setpoint {
+                window.rms_error = (window_sq / (per_setpoint - settled_from) as f64).sqrt();
+                window.faults = faults;
+                window.target = target;
+                report.windows.push(std::mem::take(&mut window));
+            }
         }
         if (k + 1) % per_sample == 0 {
             sample_memory(&mut report.rss, t)?;
@@ -298,6 +385,31 @@ pub fn print_report(r: &SoakReport) {
         "  position error: max {:.2} m overall; settled (last {SETTLED_WINDOW} s of each setpoint): max {:.3} m, RMS {:.3} m",
         r.max_error, r.max_settled_error, r.rms_settled_error
     );
+    if r.windows.iter().any(|w| w.margin >= 0.0) {
+        let (max, rms, n) = r.error_over(|w| w.margin >= ATTAINABLE_MARGIN);
+        println!(
+            "  attainable windows (attainable_margin >= {ATTAINABLE_MARGIN} throughout): {n}: max {max:.3} m, RMS {rms:.3} m"
+        );
+        let drifting = r
+            .windows
+            .iter()
+            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > 5.0)
+            .count();
+        println!("  attainable but drifting (max error above 5 m): {drifting}");
+        let (max, rms, n) = r.error_over(|w| w.margin < ATTAINABLE_MARGIN);
+        println!("  not attainable: {n} windows: max {max:.3} m, RMS {rms:.3} m");
+        for w in r.windows.iter().filter(|w| w.margin < ATTAINABLE_MARGIN) {
+            println!(
+                "    t = {:>6.0} s: margin {:.3}, max {:.2} m, RMS {:.2} m{}",
+                w.start,
+                w.margin,
+                w.max_error,
+                w.rms_error,
+                if w.reconfigured { ", reconfigured" } else { "" }
+            );
+            println!("      faults {}", describe(&w.faults));
+        }
+    }
     if let (Some(first), Some(last)) = (r.rss.first(), r.rss.last()) {
         let peak = r.rss.iter().max().copied().unwrap_or(0);
         println!(
@@ -311,8 +423,39 @@ pub fn print_report(r: &SoakReport) {
     }
 }
 
+/// One line per fault set: each propeller's offset, loss and stuck angle.
+pub fn describe(faults: &plant::Faults) -> String {
+    let parts: Vec<String> = faults
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let stuck = if p.stuck {
+                format!(" stuck {:.2}", p.mu_stuck)
+            } else {
+                String::new()
+            };
+            format!("{}: df {:.2} e {:.2}{stuck}", i + 1, p.df, p.e)
+        })
+        .collect();
+    parts.join("; ")
+}
+
+/// The item of `items` named `name`, or an error listing the names.
+fn by_name<T: Copy + PartialEq>(
+    items: &fmi2_export::table::Enumeration<T>,
+    what: &str,
+    name: &str,
+) -> Result<T, String> {
+    items.by_name(name).ok_or_else(|| {
+        let known: Vec<&str> = items.items.iter().map(|i| i.1).collect();
+        format!("{what} must be one of {}, got {name:?}", known.join(", "))
+    })
+}
+
 /// The positional arguments of the soak tool, `[seconds 86400] [seed 2022] [wind factor 1]
-/// [stuck probability 0.1] [loss probability 0.1] [compensation none|force|actuator]`; an
+/// [stuck probability 0.1] [loss probability 0.1] [compensation none|force|actuator]
+/// [yaw mode fixed|toward_target|reconfigure] [gains paper|station] [fault knowledge
+/// told|estimated]`; an
 /// argument that is given but does not parse is an error (a silently ignored typo would run a
 /// different experiment than the one asked for).
 pub fn parse_args(args: &[String]) -> Result<(f64, u64, SoakOptions), String> {
@@ -327,21 +470,31 @@ pub fn parse_args(args: &[String]) -> Result<(f64, u64, SoakOptions), String> {
         s.parse()
             .map_err(|_| format!("seed must be a non-negative integer, got {s:?}"))
     })?;
-    let items = &fmu::enums::COMPENSATION;
     let compensation = match args.get(5) {
         None => Compensation::Force,
-        Some(name) => items.by_name(name).ok_or_else(|| {
-            let known: Vec<&str> = items.items.iter().map(|i| i.1).collect();
-            format!(
-                "compensation must be one of {}, got {name:?}",
-                known.join(", ")
-            )
-        })?,
+        Some(name) => by_name(&fmu::enums::COMPENSATION, "compensation", name)?,
     };
     let knobs = SoakKnobs {
         wind: num(2, "wind factor", 1.0)?,
         stuck: num(3, "stuck probability", 0.1)?,
         loss: num(4, "loss probability", 0.1)?,
+    };
+    let yaw = match args.get(6) {
+        None => YawMode::Fixed,
+        Some(name) => by_name(&fmu::enums::YAW_MODE, "yaw mode", name)?,
+    };
+    let gains = match args.get(7).map(String::as_str) {
+        None | Some("paper") => None,
+        Some("station") => Some(Gains::station_keeping()),
+        Some(other) => return Err(format!("gains must be paper or station, got {other:?}")),
+    };
+    let knowledge = match args.get(8) {
+        None => None,
+        Some(name) => Some(by_name(
+            &fmu::enums::FAULT_KNOWLEDGE,
+            "fault knowledge",
+            name,
+        )?),
     };
     Ok((
         seconds,
@@ -349,6 +502,9 @@ pub fn parse_args(args: &[String]) -> Result<(f64, u64, SoakOptions), String> {
         SoakOptions {
             knobs,
             compensation,
+            yaw,
+            gains,
+            knowledge,
         },
     ))
 }

@@ -1,0 +1,433 @@
+//! Reconfiguration under combined faults (issue 12): the margin of the steady demand, the
+//! heading rule of [`YawMode::Reconfigure`](crate::YawMode::Reconfigure) and stalemate
+//! detection.
+//!
+//! # The steady demand and its margin
+//!
+//! At rest (`nu = 0`) the propellers must cancel weight minus buoyancy and the drag of the
+//! wind, and they must deliver what the PID's integrators have learnt of the steady forces the
+//! controller does not model (the integral term of eq 22, `M ki int e`). In inertial axes, at
+//! zero yaw moment:
+//!
+//! `D_s = -F_GB - F_A(psi = 0, nu = 0, w_hat) + M ki int e`, with the yaw entry 0,
+//!
+//! (`F_A` at `psi = 0` is the inertial drag: the hull is axisymmetric). `w_hat` is the
+//! identifier's wind ([`FaultKnowledge::Estimated`](crate::FaultKnowledge::Estimated)); told, the
+//! controller knows no wind and the integrators carry it. The **attainable margin** is the
+//! margin of `D_s` ([`allocator::Attainable::margin`]) in body axes at the commanded heading,
+//! for the believed propeller health (offsets with their floors, losses, stuck angles): above 1
+//! the remaining propellers can hold the aerostat at rest there.
+//!
+//! # The heading rule
+//!
+//! The hull is a body of revolution, so its heading costs nothing in drag; it is the degree of
+//! freedom given up when the faults demand it. Each sample:
+//! - the **heading demand** is the PID's force after the wind feed-forward, `U_w` (eq 23, in
+//!   inertial axes, yaw entry 0), low-pass filtered with time constant
+//!   [`ReconfigureSettings::demand_tau`]: at a setpoint it is the steady demand, in transit the
+//!   force that moves the aerostat toward its target. [`allocator::HeadingChooser`] keeps the
+//!   heading at which it has the largest margin (ties keep the current heading);
+//! - the controller **engages** when the steady demand's margin at the setpoint's yaw `psi_c`
+//!   falls below [`ReconfigureSettings::enter_margin`], or on a **stalemate**: the heading
+//!   demand unattainable (margin below 1) at the commanded heading while the aerostat does not
+//!   close on its target (closing speed, low-pass filtered with `demand_tau`, below
+//!   [`ReconfigureSettings::closing_speed`]) farther than
+//!   [`ReconfigureSettings::arrival_radius`] away, for [`ReconfigureSettings::stalemate_time`];
+//! - engaged, the heading command moves toward the chooser's best heading at
+//!   [`ReconfigureSettings::heading_rate`] at most; otherwise toward `psi_c`, at the same rate;
+//! - it **disengages** (hysteresis) when the steady demand's margin at `psi_c` is at least
+//!   [`ReconfigureSettings::exit_margin`] and no stalemate is latched; a stalemate is latched
+//!   until the aerostat is within the arrival radius of its target or the setpoint moves.
+//!
+//! What the user gives up: while engaged the yaw setpoint is not tracked (the output
+//! `reconfigured` says so), and every setpoint yaw change is followed at `heading_rate`. A
+//! demand attainable at no heading keeps the best heading found (the chooser's tie rule keeps
+//! the current one when nothing is better), so the heading neither flips nor becomes NaN.
+//!
+//! # Anti-windup
+//!
+//! The controller's conditional integration freezes an axis whose demand the allocation missed
+//! in the direction its integrator pushes. With the attainable margin known it also freezes
+//! every position integrator that would grow while the steady demand is unattainable (margin
+//! below 1 at the commanded heading): the integrators never ask for a steady force the
+//! propellers cannot give.
+//!
+//! # State
+//!
+//! [`ReconfigureState`] (in the controller's memory) holds the decisions: heading command,
+//! filters, timers, latches. The chooser's tables and the margin solvers' warm starts are a
+//! cache: a restored memory keeps the decisions, and the tables are rebuilt over the next
+//! calls, so a replay after restoring a serialised state can take a few samples longer to
+//! settle on a heading than the original run (a rollback within one instance keeps the cache).
+
+use serde::{Deserialize, Serialize};
+
+use allocator::{
+    Attainable, HeadingChoice, HeadingChooser, HeadingOptions, Health, MarginStatus, Settings,
+};
+use plant::{wrap_angle, Params};
+
+use crate::error::ControlError;
+
+/// Settings of the reconfiguration ([`YawMode::Reconfigure`](crate::YawMode::Reconfigure)).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReconfigureSettings {
+    /// The controller engages when the steady demand's margin at `psi_c` falls below this,
+    /// >= 1 (default 1.2: the issue's "attainable with margin").
+    pub enter_margin: f64,
+    /// ... and disengages when it is back at or above this, >= `enter_margin` (default 1.5).
+    pub exit_margin: f64,
+    /// Largest rate of the commanded heading, rad/s, > 0 (default 0.1: a half turn in 31 s,
+    /// well inside the yaw loop's bandwidth of about 1 rad/s with the paper's gains).
+    pub heading_rate: f64,
+    /// Time constant of the heading demand's and the closing speed's filters, s, > 0 (default
+    /// 2 s: longer than the PID's derivative transients, shorter than a transit).
+    pub demand_tau: f64,
+    /// A stalemate is declared after this long without progress, s, > 0 (default 20 s).
+    pub stalemate_time: f64,
+    /// Closing speed below which the aerostat counts as not closing on its target, m/s, > 0
+    /// (default 0.05).
+    pub closing_speed: f64,
+    /// Within this distance of the target there is no stalemate, m, > 0 (default 2 m).
+    pub arrival_radius: f64,
+}
+
+impl Default for ReconfigureSettings {
+    fn default() -> Self {
+        Self {
+            enter_margin: 1.2,
+            exit_margin: 1.5,
+            heading_rate: 0.1,
+            demand_tau: 2.0,
+            stalemate_time: 20.0,
+            closing_speed: 0.05,
+            arrival_radius: 2.0,
+        }
+    }
+}
+
+impl ReconfigureSettings {
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        let bad = |field, value, reason| {
+            Err(ControlError::Setting {
+                field,
+                value,
+                reason,
+            })
+        };
+        if !(self.enter_margin.is_finite() && self.enter_margin >= 1.0) {
+            return bad(
+                "reconfigure_enter_margin",
+                self.enter_margin,
+                "must be finite and at least 1 (below 1 the demand is already unattainable)",
+            );
+        }
+        if !(self.exit_margin.is_finite() && self.exit_margin >= self.enter_margin) {
+            return bad(
+                "reconfigure_exit_margin",
+                self.exit_margin,
+                "must be finite and at least reconfigure_enter_margin (the hysteresis)",
+            );
+        }
+        let positive = [
+            ("heading_rate_max", self.heading_rate),
+            ("reconfigure_demand_tau", self.demand_tau),
+            ("stalemate_time", self.stalemate_time),
+            ("stalemate_closing_speed", self.closing_speed),
+            ("arrival_radius", self.arrival_radius),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(field, value, "must be finite and positive");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The decisions of the reconfiguration, part of the controller's memory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReconfigureState {
+    /// The heading command, rad (`None` before the first sample).
+    pub psi_cmd: Option<f64>,
+    /// Low-pass filtered heading demand, inertial `[Fx, Fy, Fz]`, N.
+    pub demand: [f64; 3],
+    /// Low-pass filtered closing speed on the target, m/s.
+    pub closing: f64,
+    /// Distance to the target at the last sample, m.
+    pub distance: f64,
+    /// The target of the last sample (a new target clears a latched stalemate).
+    pub target: [f64; 3],
+    /// Time without progress so far, s.
+    pub stalled_for: f64,
+    /// A stalemate is latched.
+    pub stalemate: bool,
+    /// The heading rule is engaged.
+    pub engaged: bool,
+    /// The last attainable margin (of the steady demand at the commanded heading).
+    pub margin: f64,
+    /// The demand filter has been fed (its first value is taken as it is).
+    pub fed: bool,
+    /// The health the margins are computed for: the believed health, updated only when a
+    /// field moves by more than [`HEALTH_TOLERANCE`] (of f_max, or in rad) or the stuck set
+    /// changes, so that the margin solvers can track their last solution (a change of the
+    /// constraint data means a new solve) while the estimates drift by noise.
+    pub health: Option<[Health; plant::N_PROPELLERS]>,
+}
+
+/// Largest drift of a believed offset (in units of f_max), loss or stuck angle (rad) before
+/// the margins are recomputed for the new health: 1 % of f_max is 0.2 N, a hundredth of a
+/// propeller's range.
+pub const HEALTH_TOLERANCE: f64 = 0.01;
+
+/// `believed` if it moved from `held` by more than [`HEALTH_TOLERANCE`], else `held`.
+fn refresh(held: Option<[Health; 4]>, believed: &[Health], f_max: f64) -> [Health; 4] {
+    let fresh: [Health; 4] = std::array::from_fn(|i| believed[i]);
+    let Some(h) = held else { return fresh };
+    let close = h.iter().zip(&fresh).all(|(a, b)| {
+        let stuck = match (a.stuck, b.stuck) {
+            (None, None) => true,
+            (Some(x), Some(y)) => wrap_angle(x - y).abs() <= HEALTH_TOLERANCE,
+            _ => false,
+        };
+        stuck
+            && (a.df - b.df).abs() <= HEALTH_TOLERANCE * f_max
+            && (a.e - b.e).abs() <= HEALTH_TOLERANCE
+    });
+    if close {
+        h
+    } else {
+        fresh
+    }
+}
+
+/// What [`Reconfiguration::update`] decided this sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reconfigured {
+    /// The yaw the PID tracks, rad.
+    pub psi_cmd: f64,
+    /// Margin of the steady demand at the commanded heading ([`crate::ControlOutput`]'s
+    /// `attainable_margin`).
+    pub margin: f64,
+    /// The steady demand is unattainable at the commanded heading (margin below 1): the
+    /// position integrators may not grow.
+    pub hold_integrators: bool,
+    /// The heading rule is engaged.
+    pub engaged: bool,
+    /// A stalemate is latched.
+    pub stalemate: bool,
+    /// Within [`ReconfigureSettings::arrival_radius`] of the target (the integral zone).
+    pub near: bool,
+}
+
+/// The attainable-set machinery of one controller: a margin solver for the steady demand and
+/// a heading chooser (module docs). Clones rebuild their solvers on first use.
+#[derive(Clone, Debug)]
+pub struct Reconfiguration {
+    /// Margins of the steady demand at `psi_c`.
+    steady: Attainable,
+    /// ... and at the commanded heading (a second solver: each tracks its own demand).
+    commanded: Attainable,
+    chooser: HeadingChooser,
+    f_max: f64,
+    /// The margin of the zero steady demand for a health (a zero direction cannot be tracked:
+    /// without this every sample of a calm, neutrally buoyant hover would solve).
+    zero: Option<([Health; 4], f64)>,
+}
+
+/// What one reconfiguration update reads.
+pub struct Inputs<'a> {
+    /// The setpoint `[x_c y_c z_c psi_c]`.
+    pub setpoint: &'a [f64; 4],
+    /// Measured position and yaw.
+    pub eta: &'a [f64; 4],
+    /// The steady demand `D_s`, inertial, yaw entry 0.
+    pub steady: [f64; 4],
+    /// The believed propeller health.
+    pub health: &'a [Health],
+    /// Sample period, s.
+    pub ts: f64,
+}
+
+impl Reconfiguration {
+    /// Set up for the nominal model's effectiveness matrix and thrust limit.
+    pub fn new(nominal: &Params) -> Result<Self, ControlError> {
+        let t = nominal.allocation_matrix();
+        let rows: Vec<Vec<f64>> = t.iter().map(|r| r.to_vec()).collect();
+        let settings = Settings::builder(4, plant::N_PROPELLERS)
+            .f_max(&[nominal.f_max; plant::N_PROPELLERS])
+            .build()?;
+        let options = HeadingOptions {
+            // The believed offsets move every sample (observer or identifier): keep a table
+            // while they stay within 1 % of f_max.
+            health_tolerance: 0.01,
+            evaluations_per_call: 2,
+            ..HeadingOptions::default()
+        };
+        Ok(Self {
+            steady: Attainable::new(&rows, &settings)?,
+            commanded: Attainable::new(&rows, &settings)?,
+            chooser: HeadingChooser::new(&rows, &settings, options)?,
+            f_max: nominal.f_max,
+            zero: None,
+        })
+    }
+
+    /// Forget the caches (tables, warm starts).
+    pub fn reset(&mut self) {
+        self.chooser.reset();
+    }
+
+    /// The margin of the steady demand at heading `psi` (body axes), never NaN: an
+    /// unreachable or failed solve counts as margin 0.
+    pub fn steady_margin(
+        &mut self,
+        steady: &[f64; 4],
+        psi: f64,
+        health: &[Health],
+    ) -> Result<f64, ControlError> {
+        let body = to_body(steady, psi);
+        if body == [0.0; 4] {
+            if let Some((h, m)) = &self.zero {
+                if h.as_slice() == health {
+                    return Ok(*m);
+                }
+            }
+        }
+        let m = self.steady.margin(&body, health)?;
+        let m = match m.status {
+            MarginStatus::Unreachable | MarginStatus::Failed => 0.0,
+            _ => m.margin,
+        };
+        if body == [0.0; 4] && health.len() == 4 {
+            self.zero = Some((std::array::from_fn(|i| health[i]), m));
+        }
+        Ok(m)
+    }
+
+    /// One sample of the heading rule (module docs), before the PID runs: updates `state`,
+    /// returns the decision. The heading demand is the filter of the earlier samples'
+    /// [`Reconfiguration::feed`].
+    pub fn update(
+        &mut self,
+        settings: &ReconfigureSettings,
+        state: &mut ReconfigureState,
+        x: &Inputs<'_>,
+    ) -> Result<Reconfigured, ControlError> {
+        let psi_c = wrap_angle(x.setpoint[3]);
+        let first = state.psi_cmd.is_none();
+        let psi_cmd = state.psi_cmd.unwrap_or(x.eta[3]);
+        let alpha = x.ts / (settings.demand_tau + x.ts);
+        let target = [x.setpoint[0], x.setpoint[1], x.setpoint[2]];
+        let d: [f64; 3] = std::array::from_fn(|j| target[j] - x.eta[j]);
+        let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let moved = first || target != state.target;
+        state.closing = if moved {
+            0.0
+        } else {
+            let closing = (state.distance - distance) / x.ts;
+            state.closing + alpha * (closing - state.closing)
+        };
+        state.distance = distance;
+        state.target = target;
+
+        let held = refresh(state.health, x.health, self.f_max);
+        state.health = Some(held);
+        let health = &held[..];
+        let margin_c = self.steady_margin(&x.steady, psi_c, health)?;
+        let demand = [state.demand[0], state.demand[1], state.demand[2], 0.0];
+        // The heading table is needed only while the rule is (or may become) engaged; otherwise
+        // the margin of the heading demand at the commanded heading is enough.
+        let watching = state.engaged || state.stalled_for > 0.0 || margin_c < settings.enter_margin;
+        let (current, psi_best) = if watching {
+            let choice: HeadingChoice = self.chooser.choose(&demand, psi_cmd, health)?;
+            (choice.current, choice.psi_best)
+        } else {
+            let body = to_body(&demand, psi_cmd);
+            (self.chooser.attainable().margin(&body, health)?, psi_cmd)
+        };
+        let unattained = match current.status {
+            MarginStatus::Unreachable | MarginStatus::Failed => true,
+            _ => current.margin < 1.0,
+        };
+
+        // Stalemate: unattainable at the commanded heading, far away, not closing.
+        if moved || distance <= settings.arrival_radius {
+            state.stalemate = false;
+            state.stalled_for = 0.0;
+        } else if unattained && state.closing < settings.closing_speed {
+            state.stalled_for += x.ts;
+            if state.stalled_for >= settings.stalemate_time {
+                state.stalemate = true;
+            }
+        } else {
+            state.stalled_for = 0.0;
+        }
+
+        if margin_c < settings.enter_margin || state.stalemate {
+            state.engaged = true;
+        } else if margin_c >= settings.exit_margin {
+            state.engaged = false;
+        }
+        let goal = if state.engaged { psi_best } else { psi_c };
+        let step = settings.heading_rate * x.ts;
+        let next = wrap_angle(psi_cmd + wrap_angle(goal - psi_cmd).clamp(-step, step));
+        state.psi_cmd = Some(next);
+        let margin = if next == psi_c {
+            margin_c
+        } else {
+            let body = to_body(&x.steady, next);
+            let m = self.commanded.margin(&body, health)?;
+            match m.status {
+                MarginStatus::Unreachable | MarginStatus::Failed => 0.0,
+                _ => m.margin,
+            }
+        };
+        state.margin = margin;
+        Ok(Reconfigured {
+            psi_cmd: next,
+            margin,
+            hold_integrators: margin < 1.0,
+            engaged: state.engaged,
+            stalemate: state.stalemate,
+            near: distance <= settings.arrival_radius,
+        })
+    }
+
+    /// Folds this sample's heading demand (inertial, `[Fx, Fy, Fz]`) into the filter of
+    /// `state`, after the PID ran.
+    pub fn feed(
+        settings: &ReconfigureSettings,
+        state: &mut ReconfigureState,
+        demand: &[f64; 3],
+        ts: f64,
+    ) {
+        let alpha = ts / (settings.demand_tau + ts);
+        if !state.fed {
+            state.demand = *demand;
+            state.fed = true;
+        } else {
+            for (d, x) in state.demand.iter_mut().zip(demand) {
+                *d += alpha * (x - *d);
+            }
+        }
+    }
+}
+
+/// Inertial `[Fx, Fy, rest..]` in body axes at heading psi (eq 23's rotation).
+fn to_body(d: &[f64; 4], psi: f64) -> [f64; 4] {
+    let (s, c) = psi.sin_cos();
+    [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2], d[3]]
+}
+
+/// The steady demand `D_s` of the module docs, inertial, yaw entry 0.
+pub fn steady_demand(nominal: &Params, wind: &[f64; 3], integral_force: &[f64; 4]) -> [f64; 4] {
+    let gb = plant::dynamics::gravity_buoyancy(nominal);
+    let drag = plant::dynamics::aerodynamic(nominal, 0.0, &[0.0; 4], wind);
+    let mut d = [0.0; 4];
+    for j in 0..3 {
+        d[j] = -gb[j] - drag[j] + integral_force[j];
+    }
+    d
+}

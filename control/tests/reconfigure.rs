@@ -1,0 +1,229 @@
+//! Reconfiguration (issue 12): integral action against steady forces, the heading rule of
+//! `yaw_mode = reconfigure` and its behaviour when nothing is attainable.
+//!
+//! The numbers come from the drag law and the attainable set's geometry:
+//! - a steady wind `v` drags the resting hull with `F = 1/2 rho Cd_h A_h v^2` (plant's
+//!   `aerodynamic`); the paper's proportional position loop (ki = 0) balances it with an offset
+//!   `F / (M kp)`, the station-keeping preset's integrator with none;
+//! - with propeller 1 dead the zero-moment horizontal forces form a hexagon whose widest
+//!   directions are the body azimuths 45 and 225 degrees (40 N) and whose pure -x reach is
+//!   20 sqrt(2) = 28.28 N (allocator tests, `one_dead_propeller`). A 35 N drag along +x needs
+//!   35 N along -x: not attainable at heading 0, attainable (margin 40 / 35) at the headings
+//!   whose body azimuth of the inertial 180-degree demand is 45 or 225 degrees: 135 or -45
+//!   degrees; from heading 0 the nearer one is -45 degrees.
+
+use std::f64::consts::PI;
+
+use control::{
+    ClosedLoop, Compensation, ControlError, ControllerSettings, FaultKnowledge, Gains, Mode,
+    ReconfigureSettings, YawMode,
+};
+use plant::{Faults, Params, PropellerFault, State};
+
+const DT: f64 = 0.01;
+
+fn settings(yaw: YawMode, gains: Gains) -> ControllerSettings {
+    ControllerSettings {
+        allocator: Mode::Qp,
+        compensation: Compensation::Actuator,
+        fault_knowledge: FaultKnowledge::Told,
+        yaw,
+        gains,
+        ..ControllerSettings::default()
+    }
+}
+
+/// The wind speed whose drag on the resting hull is `force`.
+fn wind_for_drag(force: f64) -> f64 {
+    let p = Params::default();
+    (force / (0.5 * p.rho * p.cd_h * p.area_h)).sqrt()
+}
+
+fn drag_of(v: f64) -> f64 {
+    let p = Params::default();
+    0.5 * p.rho * p.cd_h * p.area_h * v * v
+}
+
+/// Runs `seconds` toward `target` in `wind` with `faults`; returns the loop.
+fn run(
+    s: ControllerSettings,
+    target: [f64; 4],
+    faults: Faults,
+    wind: [f64; 3],
+    seconds: f64,
+) -> ClosedLoop {
+    let mut cl = ClosedLoop::new(Params::default(), State::default(), s).unwrap();
+    for _ in 0..(seconds / DT).round() as usize {
+        cl.advance(&target, &faults, &wind, DT).unwrap();
+    }
+    cl
+}
+
+fn position_error(cl: &ClosedLoop, target: &[f64; 4]) -> f64 {
+    let eta = cl.plant().state().eta;
+    (0..3)
+        .map(|j| (eta[j] - target[j]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn angle_error(a: f64, b: f64) -> f64 {
+    ((a - b + PI).rem_euclid(2.0 * PI) - PI).abs()
+}
+
+#[test]
+fn a_steady_wind_leaves_the_proportional_offset_with_the_paper_gains_and_none_with_the_preset() {
+    let v = 3.0;
+    let target = [0.0, 0.0, 0.0, 0.0];
+    let wind = [v, 0.0, 0.0];
+    let m = Params::default().mass_diag()[0];
+    // Paper gains, no compensation (the observer would explain the drag as thrust offsets and
+    // cancel it, issue 11): x offset F / (M kp) downwind (+x).
+    let mut s = settings(YawMode::Fixed, Gains::default());
+    s.compensation = Compensation::None;
+    let paper = run(s, target, Faults::default(), wind, 300.0);
+    let want = drag_of(v) / (m * Gains::default().kp[0]);
+    let x = paper.plant().state().eta[0];
+    assert!(
+        (x - want).abs() <= 0.05 * want,
+        "paper gains: x = {x} m, the proportional offset is {want} m"
+    );
+    // The preset: no steady error (0.2 m is the issue's bound).
+    let s = settings(YawMode::Fixed, Gains::station_keeping());
+    let preset = run(s.clone(), target, Faults::default(), wind, 300.0);
+    let e = position_error(&preset, &target);
+    assert!(e < 0.2, "station preset: settled error {e} m");
+    // ... also with reconfigure, which nothing here engages (margin far above 1.5).
+    let s = settings(YawMode::Reconfigure, Gains::station_keeping());
+    let rec = run(s, target, Faults::default(), wind, 300.0);
+    let out = rec.last_output().unwrap();
+    assert!(!out.reconfigured);
+    assert!(
+        out.attainable_margin.unwrap() > 1.5,
+        "{:?}",
+        out.attainable_margin
+    );
+    assert!(position_error(&rec, &target) < 0.2);
+    assert!(angle_error(rec.plant().state().eta[3], 0.0) < 1e-3);
+}
+
+fn dead_first() -> Faults {
+    let mut f = Faults::default();
+    f[0] = PropellerFault {
+        e: 1.0,
+        ..PropellerFault::default()
+    };
+    f
+}
+
+/// Told, with the observer practically off (P = 1e-9 1/s): the paper's observer would take the
+/// drag for thrust offsets (issue 11) and the margin would be computed for offsets that do not
+/// exist; without it the integrators carry the drag, and the steady demand is the drag.
+fn without_observer(mut s: ControllerSettings) -> ControllerSettings {
+    s.observer.p = [1e-9; 4];
+    s
+}
+
+#[test]
+fn a_dead_propeller_in_a_strong_wind_turns_to_the_hand_derived_heading_and_holds() {
+    let target = [0.0, 0.0, 0.0, 0.0];
+    let wind = [wind_for_drag(35.0), 0.0, 0.0];
+    let s = without_observer(settings(YawMode::Reconfigure, Gains::station_keeping()));
+    let cl = run(s, target, dead_first(), wind, 900.0);
+    let out = cl.last_output().unwrap();
+    let psi = cl.plant().state().eta[3];
+    assert!(out.reconfigured, "the yaw setpoint must be given up");
+    assert!(
+        angle_error(psi, -PI / 4.0) < 0.05,
+        "heading {} deg, want -45",
+        psi.to_degrees()
+    );
+    let margin = out.attainable_margin.unwrap();
+    assert!(
+        (margin - 40.0 / 35.0).abs() < 0.02,
+        "margin {margin}, want 40 / 35"
+    );
+    let e = position_error(&cl, &target);
+    assert!(e < 0.5, "position error {e} m");
+    // Fixed yaw: 28.28 N against 35 N, the aerostat is blown away.
+    let s = without_observer(settings(YawMode::Fixed, Gains::station_keeping()));
+    let fixed = run(s, target, dead_first(), wind, 900.0);
+    let (e, yaw) = (
+        position_error(&fixed, &target),
+        fixed.plant().state().eta[3],
+    );
+    // 28.28 N of the 35 N at heading 0: it cannot hold both its position and its heading.
+    assert!(
+        e > 1.0 || yaw.abs() > 0.1,
+        "fixed: error {e} m, yaw {yaw} rad"
+    );
+}
+
+/// Three propellers stuck, one of them with a positive offset (a floor of 3 N along its stuck
+/// line) that the single free propeller cannot cancel at zero yaw moment: zero force is not
+/// attainable at any heading (a soak fault set, seed 2022, t = 2520 s).
+#[test]
+fn a_demand_attainable_at_no_heading_holds_a_heading_and_reports_it() {
+    let mut f = Faults::default();
+    let stuck = |df: f64, mu: f64| PropellerFault {
+        df,
+        stuck: true,
+        mu_stuck: mu,
+        ..PropellerFault::default()
+    };
+    f[0] = stuck(-3.32, -1.26);
+    f[1] = stuck(-1.27, -0.75);
+    f[2] = stuck(3.05, 2.15);
+    f[3] = PropellerFault {
+        df: 0.74,
+        e: 0.11,
+        ..PropellerFault::default()
+    };
+    let target = [10.0, -5.0, 5.0, 0.5];
+    let s = settings(YawMode::Reconfigure, Gains::station_keeping());
+    let mut cl = ClosedLoop::new(Params::default(), State::default(), s).unwrap();
+    let (mut last, mut last_step, mut reversals) = (None::<f64>, 0.0f64, 0);
+    for _ in 0..(200.0 / DT) as usize {
+        cl.advance(&target, &f, &[0.0; 3], DT).unwrap();
+        let out = cl.last_output().unwrap();
+        assert!(out.psi_cmd.is_finite() && out.attainable_margin.unwrap().is_finite());
+        if let Some(p) = last {
+            let step = plant::wrap_angle(out.psi_cmd - p);
+            if step * last_step < 0.0 {
+                reversals += 1;
+            }
+            if step != 0.0 {
+                last_step = step;
+            }
+        }
+        last = Some(out.psi_cmd);
+    }
+    let out = cl.last_output().unwrap();
+    assert_eq!(out.attainable_margin, Some(0.0));
+    assert!(out.reconfigured);
+    assert!(
+        reversals <= 10,
+        "the heading command reversed {reversals} times in 200 s"
+    );
+}
+
+#[test]
+fn reconfiguration_settings_are_range_checked() {
+    type Spoil = fn(&mut ReconfigureSettings);
+    let cases: [(Spoil, &str); 6] = [
+        (|s| s.enter_margin = 0.9, "reconfigure_enter_margin"),
+        (|s| s.exit_margin = 1.1, "reconfigure_exit_margin"),
+        (|s| s.heading_rate = 0.0, "heading_rate_max"),
+        (|s| s.demand_tau = f64::NAN, "reconfigure_demand_tau"),
+        (|s| s.stalemate_time = -1.0, "stalemate_time"),
+        (|s| s.arrival_radius = f64::INFINITY, "arrival_radius"),
+    ];
+    for (spoil, name) in cases {
+        let mut s = settings(YawMode::Reconfigure, Gains::station_keeping());
+        spoil(&mut s.reconfigure);
+        match s.validate() {
+            Err(ControlError::Setting { field, .. }) => assert_eq!(field, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
