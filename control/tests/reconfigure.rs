@@ -1,6 +1,9 @@
 //! Reconfiguration (issue 12): integral action against steady forces, the heading rule of
 //! `yaw_mode = reconfigure` and its behaviour when nothing is attainable.
 //!
+//! The closed-loop cases take minutes in a debug build, so they are ignored there and
+//! `cargo xtask test` runs them in release.
+//!
 //! The numbers come from the drag law and the attainable set's geometry:
 //! - a steady wind `v` drags the resting hull with `F = 1/2 rho Cd_h A_h v^2` (plant's
 //!   `aerodynamic`); the paper's proportional position loop (ki = 0) balances it with an offset
@@ -72,6 +75,7 @@ fn angle_error(a: f64, b: f64) -> f64 {
 }
 
 #[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
 fn a_steady_wind_leaves_the_proportional_offset_with_the_paper_gains_and_none_with_the_preset() {
     let v = 3.0;
     let target = [0.0, 0.0, 0.0, 0.0];
@@ -125,6 +129,7 @@ fn without_observer(mut s: ControllerSettings) -> ControllerSettings {
 }
 
 #[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
 fn a_dead_propeller_in_a_strong_wind_turns_to_the_hand_derived_heading_and_holds() {
     let target = [0.0, 0.0, 0.0, 0.0];
     let wind = [wind_for_drag(35.0), 0.0, 0.0];
@@ -163,6 +168,7 @@ fn a_dead_propeller_in_a_strong_wind_turns_to_the_hand_derived_heading_and_holds
 /// line) that the single free propeller cannot cancel at zero yaw moment: zero force is not
 /// attainable at any heading (a soak fault set, seed 2022, t = 2520 s).
 #[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
 fn a_demand_attainable_at_no_heading_holds_a_heading_and_reports_it() {
     let mut f = Faults::default();
     let stuck = |df: f64, mu: f64| PropellerFault {
@@ -226,4 +232,109 @@ fn reconfiguration_settings_are_range_checked() {
             other => panic!("{name}: {other:?}"),
         }
     }
+}
+
+/// Runs the soak schedule's episode: the setpoint set at `t_setpoint`, the fault set that
+/// appears at `t_fault` (the one before it until then), the schedule's wind; the aerostat at
+/// rest on the previous setpoint at `t_setpoint`; returns the position error `hold` seconds
+/// after `t_fault`, and the episode's fault set.
+fn soak_episode(t_setpoint: f64, t_fault: f64, hold: f64, s: &ControllerSettings) -> (f64, Faults) {
+    use control::scenario::{SoakKnobs, SoakSchedule};
+    let mut schedule = SoakSchedule::new(2022, SoakKnobs::default());
+    let (mut before, mut episode_faults) = (Faults::default(), Faults::default());
+    let (mut previous, mut target) = ([0.0; 4], [0.0; 4]);
+    let step = SoakSchedule::STEP;
+    for k in 0..=(t_fault / step).round() as u64 {
+        let t = k as f64 * step;
+        let e = schedule.events(k);
+        if let Some(f) = e.faults {
+            if t < t_fault - 1e-6 {
+                before = f;
+            } else {
+                episode_faults = f;
+            }
+        }
+        if let Some(p) = e.target {
+            if t <= t_setpoint + 1e-6 {
+                previous = target;
+                target = p;
+            }
+        }
+    }
+    let start = State {
+        eta: previous,
+        ..State::default()
+    };
+    let mut cl = ClosedLoop::new(Params::default(), start, s.clone()).unwrap();
+    let n = ((t_fault + hold - t_setpoint) / DT).round() as usize;
+    for k in 0..n {
+        let t = t_setpoint + k as f64 * DT;
+        let f = if t < t_fault { before } else { episode_faults };
+        cl.advance(&target, &f, &schedule.wind(t), DT).unwrap();
+    }
+    (position_error(&cl, &target), episode_faults)
+}
+
+/// The snapshot case: the soak's episode at 68 580 s (seed 2022, default knobs): the setpoint
+/// set at 68 400 s, then propellers 2 and 3 stuck (3 with a thrust offset of +1.28 N: at its
+/// floor it still pushes 1.28 N along its stuck line) and propeller 4 at a loss of 0.43, in a
+/// wind of about 2 m/s. The propellers that can still push against the demand make a yaw
+/// moment that the fixed heading must cancel: the paper's loop ends the 300 s about 20 m off
+/// (the 24 h soak: 36 m). With `reconfigure` and no oracle (`estimated`), within 2 m.
+#[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
+fn the_soak_snapshot_of_two_stuck_propellers_reaches_its_setpoint_with_reconfigure() {
+    let estimated = |yaw, gains| ControllerSettings {
+        fault_knowledge: FaultKnowledge::Estimated,
+        ..settings(yaw, gains)
+    };
+    let (e, faults) = soak_episode(
+        68_400.0,
+        68_580.0,
+        300.0,
+        &estimated(YawMode::Reconfigure, Gains::station_keeping()),
+    );
+    let stuck: Vec<usize> = (0..4).filter(|&i| faults[i].stuck).collect();
+    assert_eq!(stuck, [1, 2], "the episode's fault set: {faults:?}");
+    assert!(faults[2].df > 1.0 && faults[3].e > 0.4);
+    assert!(
+        e < 2.0,
+        "reconfigure: {e} m from the setpoint 300 s after the faults"
+    );
+    let (fixed, _) = soak_episode(
+        68_400.0,
+        68_580.0,
+        300.0,
+        &estimated(YawMode::Fixed, Gains::default()),
+    );
+    assert!(
+        fixed > 10.0,
+        "the paper's loop held it ({fixed} m): not the stalemate"
+    );
+}
+
+/// A told case of the same kind: the episode at 7 920 s (two stuck, both with positive
+/// offsets), with the fault knowledge told: the paper's loop ends 13 m off, `reconfigure`
+/// within 2 m.
+#[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
+fn a_told_soak_episode_of_two_stuck_propellers_reaches_its_setpoint_with_reconfigure() {
+    let (e, faults) = soak_episode(
+        7_800.0,
+        7_920.0,
+        300.0,
+        &settings(YawMode::Reconfigure, Gains::station_keeping()),
+    );
+    assert_eq!((0..4).filter(|&i| faults[i].stuck).count(), 2);
+    assert!(
+        e < 2.0,
+        "reconfigure: {e} m from the setpoint 300 s after the faults"
+    );
+    let (fixed, _) = soak_episode(
+        7_800.0,
+        7_920.0,
+        300.0,
+        &settings(YawMode::Fixed, Gains::default()),
+    );
+    assert!(fixed > 5.0, "the paper's loop held it ({fixed} m)");
 }

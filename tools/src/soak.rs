@@ -59,9 +59,12 @@ impl Default for SoakOptions {
 pub struct Window {
     /// Start of the window, s.
     pub start: f64,
-    /// Smallest `attainable_margin` in the window (-1: not computed, `yaw_mode` is not
-    /// `reconfigure`).
+    /// `attainable_margin` at the end of the window, at the setpoint (-1: not computed,
+    /// `yaw_mode` is not `reconfigure`): the window counts as attainable when it is at least
+    /// [`ATTAINABLE_MARGIN`].
     pub margin: f64,
+    /// Smallest `attainable_margin` in the window (transients after a fault change included).
+    pub min_margin: f64,
     /// Largest position error in the window, m.
     pub max_error: f64,
     /// RMS position error in the window, m.
@@ -327,12 +330,13 @@ pub fn soak_with(
             if in_window == settled_from {
                 window = Window {
                     start: t,
-                    margin,
+                    min_margin: margin,
                     ..Window::default()
                 };
                 window_sq = 0.0;
             }
-            window.margin = window.margin.min(margin);
+            window.min_margin = window.min_margin.min(margin);
+            window.margin = margin;
             window.max_error = window.max_error.max(err);
             window.reconfigured |= flags[1];
             window_sq += err * err;
@@ -385,10 +389,23 @@ pub fn print_report(r: &SoakReport) {
         "  position error: max {:.2} m overall; settled (last {SETTLED_WINDOW} s of each setpoint): max {:.3} m, RMS {:.3} m",
         r.max_error, r.max_settled_error, r.rms_settled_error
     );
-    if r.windows.iter().any(|w| w.margin >= 0.0) {
+    if r.windows.iter().all(|w| w.margin < 0.0) {
+        // No margins (yaw_mode is not reconfigure): the drifting windows.
+        let drifting: Vec<&Window> = r.windows.iter().filter(|w| w.max_error > 5.0).collect();
+        println!("  windows with a max error above 5 m: {}", drifting.len());
+        for w in drifting {
+            println!(
+                "    t = {:>6.0} s: max {:.2} m, RMS {:.2} m; faults {}",
+                w.start,
+                w.max_error,
+                w.rms_error,
+                describe(&w.faults)
+            );
+        }
+    } else {
         let (max, rms, n) = r.error_over(|w| w.margin >= ATTAINABLE_MARGIN);
         println!(
-            "  attainable windows (attainable_margin >= {ATTAINABLE_MARGIN} throughout): {n}: max {max:.3} m, RMS {rms:.3} m"
+            "  attainable windows (attainable_margin >= {ATTAINABLE_MARGIN} at the setpoint): {n}: max {max:.3} m, RMS {rms:.3} m"
         );
         let drifting = r
             .windows
@@ -396,13 +413,29 @@ pub fn print_report(r: &SoakReport) {
             .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > 5.0)
             .count();
         println!("  attainable but drifting (max error above 5 m): {drifting}");
+        for w in r
+            .windows
+            .iter()
+            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > 5.0)
+        {
+            println!(
+                "    t = {:>6.0} s: margin {:.3} (min {:.3}), max {:.2} m, RMS {:.2} m; faults {}",
+                w.start,
+                w.margin,
+                w.min_margin,
+                w.max_error,
+                w.rms_error,
+                describe(&w.faults)
+            );
+        }
         let (max, rms, n) = r.error_over(|w| w.margin < ATTAINABLE_MARGIN);
         println!("  not attainable: {n} windows: max {max:.3} m, RMS {rms:.3} m");
         for w in r.windows.iter().filter(|w| w.margin < ATTAINABLE_MARGIN) {
             println!(
-                "    t = {:>6.0} s: margin {:.3}, max {:.2} m, RMS {:.2} m{}",
+                "    t = {:>6.0} s: margin {:.3} (min {:.3}), max {:.2} m, RMS {:.2} m{}",
                 w.start,
                 w.margin,
+                w.min_margin,
                 w.max_error,
                 w.rms_error,
                 if w.reconfigured { ", reconfigured" } else { "" }

@@ -135,6 +135,17 @@ fn test() -> Result<(), String> {
             "--ignored",
         ])
         .env("FMU_DIR", &built.fmu_dir))?;
+    // The closed-loop cases of the reconfiguration take minutes in a debug build: release.
+    run(cargo().args([
+        "test",
+        "--release",
+        "-p",
+        "control",
+        "--test",
+        "reconfigure",
+        "--",
+        "--ignored",
+    ]))?;
     valgrind_run(&built)?;
     let python = venv_python()?;
     run(Command::new(python)
