@@ -3,6 +3,7 @@
 use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
 use crate::input::{check_demand, check_health, effectiveness_matrix};
@@ -307,8 +308,9 @@ impl Allocator {
 
     /// Eq (25): `f_HV = pinv(T) F`, on the whole T (health is ignored here, as in the paper).
     fn pinv_forces(&self, demand: &[f64]) -> Vec<f64> {
-        let f = DVector::from_column_slice(demand);
-        (&self.t_pinv * f).as_slice().to_vec()
+        let mut y = vec![0.0; self.t_pinv.nrows()];
+        mat_vec(&self.t_pinv, demand, &mut y);
+        y
     }
 
     fn dead_mask(&self, health: &[Health]) -> Vec<bool> {
@@ -461,11 +463,14 @@ impl Allocator {
         }
         let cache = self.cache.as_ref()?;
         let n = self.settings.n_propellers;
-        let mut y = &cache.gain_f * DVector::from_column_slice(demand);
+        let mut y = vec![0.0; 2 * n];
+        mat_vec(&cache.gain_f, demand, &mut y);
         if self.settings.smoothness > 0.0 {
-            y += &cache.gain_prev * self.masked_prev(&call.dead);
+            let prev = self.masked_prev(&call.dead);
+            let mut pull: SmallVec<[f64; 16]> = SmallVec::from_elem(0.0, 2 * n);
+            mat_vec(&cache.gain_prev, prev.as_slice(), &mut pull);
+            y.iter_mut().zip(pull.iter()).for_each(|(v, p)| *v += p);
         }
-        let mut y = y.as_slice().to_vec();
         zero_dead(&mut y, &call.dead);
         let within = (0..n).all(|i| call.dead[i] || y[i].hypot(y[n + i]) <= call.capacity[i]);
         if !call.alive_stuck && within && cuts_hold(&call.cuts, &y) {
@@ -819,6 +824,24 @@ fn floor_active(cuts: &[Cut], y: &[f64]) -> bool {
         .any(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor * (1.0 + SATURATION_TOL))
 }
 
+/// `out = m x` in the order of nalgebra's matrix-vector product (column by column, each row
+/// starting from its first column's product and adding the others in turn), so the bits are
+/// those of `&m * DVector::from_column_slice(x)`, without its allocations.
+fn mat_vec(m: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
+    let rows = m.nrows();
+    debug_assert_eq!(out.len(), rows);
+    debug_assert_eq!(x.len(), m.ncols());
+    let mut columns = m.as_slice().chunks_exact(rows.max(1)).zip(x);
+    let Some((first, &x0)) = columns.next() else {
+        out.fill(0.0);
+        return;
+    };
+    out.iter_mut().zip(first).for_each(|(o, &a)| *o = a * x0);
+    for (col, &xj) in columns {
+        out.iter_mut().zip(col).for_each(|(o, &a)| *o += a * xj);
+    }
+}
+
 /// Set the forces of dead propellers to exactly 0.
 fn zero_dead(y: &mut [f64], dead: &[bool]) {
     let n = dead.len();
@@ -826,6 +849,39 @@ fn zero_dead(y: &mut [f64], dead: &[bool]) {
         if d {
             y[i] = 0.0;
             y[n + i] = 0.0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mat_vec` is nalgebra's matrix-vector product bit for bit (same operations, same order),
+    /// on entries whose sums round differently in another order, and a small exact case.
+    #[test]
+    fn mat_vec_is_nalgebras_product() {
+        // 1 + 1e-16 + 1e-16: left to right it stays 1, added the other way round it is not.
+        let m = DMatrix::from_row_slice(2, 3, &[1.0, 1e-16, 1e-16, 2.0, -3.0, 0.5]);
+        let x = [1.0, 1.0, 1.0];
+        let mut out = [0.0; 2];
+        mat_vec(&m, &x, &mut out);
+        assert_eq!(out, [1.0, -0.5]);
+        let mut seed = 1u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for (rows, cols) in [(8, 4), (4, 8), (3, 1), (1, 5)] {
+            let m = DMatrix::from_fn(rows, cols, |_, _| next() * 1e3);
+            let x: Vec<f64> = (0..cols).map(|_| next()).collect();
+            let mut out = vec![0.0; rows];
+            mat_vec(&m, &x, &mut out);
+            let expected = &m * DVector::from_column_slice(&x);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out), bits(expected.as_slice()));
         }
     }
 }

@@ -93,26 +93,41 @@ const NEWTON_STEPS: usize = 60;
 /// Solve exactly, starting from the activity guess `guess` (see [`guess`]) and the disk
 /// multipliers `nu0` (per propeller; zeros when nothing better is known: Newton then starts
 /// from the unconstrained point). Returns y (2n, column order of T) if the KKT conditions are
-/// verified.
+/// verified, with the gradient and scale they were verified with ([`gradient`] at y).
 pub(crate) fn solve(
     p: &DMatrix<f64>,
     q: &[f64],
     kinds: &[Kind],
     guess: &[Act],
     nu0: &[f64],
-) -> Option<Small<f64>> {
+) -> Option<Verified> {
     let n = kinds.len();
     let mut act: PerProp<Act> = guess.iter().copied().collect();
     // A bound on the number of active-set corrections: each propeller can enter and leave.
     for _ in 0..(3 * n + 3) {
         let sol = solve_active(p, q, kinds, &act, nu0)?;
-        match check(p, q, kinds, &act, &sol) {
-            Verdict::Optimal => return Some(sol.y),
+        let (grad, scale) = gradient(p, q, &sol.y);
+        match check(kinds, &act, &sol, &grad, scale) {
+            Verdict::Optimal => {
+                return Some(Verified {
+                    y: sol.y,
+                    grad,
+                    scale,
+                })
+            }
             Verdict::Fail => return None,
             Verdict::Add(i, a) | Verdict::Release(i, a) => act[i] = a,
         }
     }
     None
+}
+
+/// A verified point of [`solve`]: the forces, and the objective's gradient there with the scale
+/// of its terms (from [`gradient`]), which the caller's own tests reuse.
+pub(crate) struct Verified {
+    pub y: Small<f64>,
+    pub grad: Small<f64>,
+    pub scale: f64,
 }
 
 /// A floor cut on propeller i: its force must satisfy `d . y_i >= floor` (d a unit vector, the
@@ -178,8 +193,7 @@ pub(crate) fn solve_cut(
                 kinds[c.i]
             };
         }
-        let y = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
-        let (grad, scale) = gradient(p, q, &y);
+        let Verified { y, grad, scale } = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
         // The most violated inactive cut, else the most negative multiplier of an active one.
         let mut add: Option<(f64, usize)> = None;
         let mut release: Option<(f64, usize)> = None;
@@ -636,9 +650,9 @@ impl<'a> Secular<'a> {
 }
 
 /// Verify the KKT conditions at `pt`; otherwise say which constraint to add or release.
-fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -> Verdict {
+/// `grad` and `scale` are [`gradient`] at `pt.y`.
+fn check(kinds: &[Kind], act: &[Act], pt: &Point, grad: &[f64], scale: f64) -> Verdict {
     let n = kinds.len();
-    let (grad, scale) = gradient(p, q, &pt.y);
     let mut worst_violation: Option<(f64, usize, Act)> = None;
     let mut worst_multiplier: Option<(f64, usize)> = None;
     let mut stationary = true;
@@ -704,11 +718,38 @@ fn check(p: &DMatrix<f64>, q: &[f64], kinds: &[Kind], act: &[Act], pt: &Point) -
 
 /// The objective's gradient `P y + q` and the scale of its terms, `max |q| + max |P |y||` (a
 /// floor of the smallest positive number), for the relative KKT tests. The products are summed
-/// column by column, in the order of a matrix-vector product.
+/// column by column, in the order of a matrix-vector product. The aerostat's four propellers
+/// (nv = 8) take a fixed-size copy of the same loops, which the compiler unrolls: the same
+/// operations in the same order, so the same bits.
 fn gradient(p: &DMatrix<f64>, q: &[f64], y: &[f64]) -> (Small<f64>, f64) {
+    if q.len() == 8 {
+        return gradient_fixed::<8>(p, q, y);
+    }
     let nv = q.len();
     let mut grad: Small<f64> = SmallVec::from_elem(0.0, nv);
     let mut size: Small<f64> = SmallVec::from_elem(0.0, nv);
+    let scale = gradient_loops(p, q, y, &mut grad, &mut size);
+    (grad, scale)
+}
+
+/// [`gradient`] for `NV` variables.
+fn gradient_fixed<const NV: usize>(p: &DMatrix<f64>, q: &[f64], y: &[f64]) -> (Small<f64>, f64) {
+    let (mut grad, mut size) = ([0.0; NV], [0.0; NV]);
+    let scale = gradient_loops(p, &q[..NV], y, &mut grad, &mut size);
+    (Small::from_slice(&grad), scale)
+}
+
+/// The loops of [`gradient`] into `grad` and `size` (zeros, `q.len()` entries each); returns the
+/// scale.
+#[inline(always)]
+fn gradient_loops(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    y: &[f64],
+    grad: &mut [f64],
+    size: &mut [f64],
+) -> f64 {
+    let nv = q.len();
     // P is stored column-major: column c is the slice c nv .. (c + 1) nv.
     for (col, &yc) in p.as_slice().chunks_exact(nv).zip(y) {
         let ya = yc.abs();
@@ -724,7 +765,7 @@ fn gradient(p: &DMatrix<f64>, q: &[f64], y: &[f64]) -> (Small<f64>, f64) {
         q_max = q_max.max(q[r].abs());
         p_max = p_max.max(size[r].abs());
     }
-    (grad, q_max + p_max + f64::MIN_POSITIVE)
+    q_max + p_max + f64::MIN_POSITIVE
 }
 
 fn note_worst(slot: &mut Option<(f64, usize, Act)>, amount: f64, i: usize, a: Act) {
