@@ -19,12 +19,14 @@
 use nalgebra::DMatrix;
 use smallvec::SmallVec;
 
-/// The small vectors of one solve, stored inline: 16 entries hold the 2n forces of eight
-/// propellers, so a call makes no heap allocation for the aerostat's four (at 20-30 thousand
-/// instructions a call, allocation was a quarter of the cost).
-type Small<T> = SmallVec<[T; 16]>;
-/// Per-propeller vectors, inline up to eight propellers.
-type PerProp<T> = SmallVec<[T; 8]>;
+/// The small vectors of one solve, stored inline: 8 entries hold the 2n forces of the aerostat's
+/// four propellers, so a call makes no heap allocation (at 20-30 thousand instructions a call,
+/// allocation was a quarter of the cost). Sized for four, not eight: the solve moves these
+/// vectors by value, and the halved copies saved 1.1k of the 48k instructions of a `qp` +
+/// `actuator` doStep; a layout with more propellers gets the same results from heap storage.
+type Small<T> = SmallVec<[T; 8]>;
+/// Per-propeller vectors, inline up to four propellers.
+type PerProp<T> = SmallVec<[T; 4]>;
 /// The reduced k x k matrices, inline up to k = 8.
 type Square = SmallVec<[f64; 64]>;
 
