@@ -367,9 +367,11 @@ impl Allocator {
     }
 
     /// `y_prev` with dead propellers zeroed (they are decoupled from the objective).
-    fn masked_prev(&self, dead: &[bool]) -> DVector<f64> {
+    fn masked_prev(&self, dead: &[bool]) -> SmallVec<[f64; 16]> {
         let n = self.settings.n_propellers;
-        DVector::from_fn(2 * n, |j, _| if dead[j % n] { 0.0 } else { self.y_prev[j] })
+        (0..2 * n)
+            .map(|j| if dead[j % n] { 0.0 } else { self.y_prev[j] })
+            .collect()
     }
 
     /// Fill q, A values and b for this call (cache must be current).
@@ -378,7 +380,8 @@ impl Allocator {
         let f = DVector::from_column_slice(demand);
         let mut lin = &cache.taw * f;
         if self.settings.smoothness > 0.0 {
-            lin += self.masked_prev(&cache.dead) * self.settings.smoothness;
+            lin += DVector::from_column_slice(&self.masked_prev(&cache.dead))
+                * self.settings.smoothness;
         }
         let cs = cache.c * self.scale;
         self.q.clear();
@@ -438,15 +441,22 @@ impl Allocator {
                 (false, None) => Kind::Disk { r: capacity[i] },
             })
             .collect();
-        // Unscaled linear term q_u = -(T_a' W F + lambda y_prev).
-        let mut lin = &cache.taw * DVector::from_column_slice(demand);
+        // Unscaled linear term q_u = -(T_a' W F + lambda y_prev), in the operations of
+        // `-(&taw * F + prev * lambda)` on nalgebra vectors.
+        let mut q_u = vec![0.0; 2 * n];
+        mat_vec(&cache.taw, demand, &mut q_u);
         if self.settings.smoothness > 0.0 {
-            lin += self.masked_prev(&dead) * self.settings.smoothness;
+            let prev = self.masked_prev(&dead);
+            let lambda = self.settings.smoothness;
+            q_u.iter_mut()
+                .zip(&prev)
+                .for_each(|(v, p)| *v += p * lambda);
         }
+        q_u.iter_mut().for_each(|v| *v = -*v);
         let cuts = self.floor_cuts(health, &dead);
         Ok(QpCall {
             alive_stuck: (0..n).any(|i| health[i].stuck.is_some() && !dead[i]),
-            q_u: lin.iter().map(|v| -v).collect(),
+            q_u,
             dead,
             capacity,
             kinds,
@@ -468,7 +478,7 @@ impl Allocator {
         if self.settings.smoothness > 0.0 {
             let prev = self.masked_prev(&call.dead);
             let mut pull: SmallVec<[f64; 16]> = SmallVec::from_elem(0.0, 2 * n);
-            mat_vec(&cache.gain_prev, prev.as_slice(), &mut pull);
+            mat_vec(&cache.gain_prev, &prev, &mut pull);
             y.iter_mut().zip(pull.iter()).for_each(|(v, p)| *v += p);
         }
         zero_dead(&mut y, &call.dead);
