@@ -460,19 +460,18 @@ fn reduced(p: &DMatrix<f64>, q: &[f64], lay: &Layout) -> (Square, Small<f64>) {
     let (basis, y0) = (&lay.basis, &lay.y0);
     let nv = y0.len();
     let k = basis.len();
+    // P column-major (nv x nv): entry (r, c) at r + c nv, read from the slice directly.
+    let ps = p.as_slice();
+    let at = |r: usize, c: usize| ps[r + c * nv];
     let py0: Small<f64> = (0..nv)
-        .map(|r| q[r] + (0..nv).map(|c| p[(r, c)] * y0[c]).sum::<f64>())
+        .map(|r| q[r] + (0..nv).map(|c| at(r, c) * y0[c]).sum::<f64>())
         .collect();
     let mut h: Square = SmallVec::from_elem(0.0, k * k);
     for (a, ca) in basis.iter().enumerate() {
         for (b, cb) in basis.iter().enumerate() {
             h[a * k + b] = ca
                 .iter()
-                .map(|&(ia, va)| {
-                    cb.iter()
-                        .map(|&(ib, vb)| va * vb * p[(ia, ib)])
-                        .sum::<f64>()
-                })
+                .map(|&(ia, va)| cb.iter().map(|&(ib, vb)| va * vb * at(ia, ib)).sum::<f64>())
                 .sum();
         }
     }
