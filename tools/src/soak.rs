@@ -389,6 +389,22 @@ pub fn print_report(r: &SoakReport) {
         "  position error: max {:.2} m overall; settled (last {SETTLED_WINDOW} s of each setpoint): max {:.3} m, RMS {:.3} m",
         r.max_error, r.max_settled_error, r.rms_settled_error
     );
+    print_windows(r);
+    if let (Some(first), Some(last)) = (r.rss.first(), r.rss.last()) {
+        let peak = r.rss.iter().max().copied().unwrap_or(0);
+        println!(
+            "  resident set: {:.2} MiB at the first sample, {:.2} MiB at the last, peak {:.2} MiB ({} samples; bound on growth {:.0} MiB)",
+            mib(*first),
+            mib(*last),
+            mib(peak),
+            r.rss.len(),
+            mib(RSS_GROWTH_BOUND)
+        );
+    }
+}
+
+/// The settled windows: drifting ones without margins; by margin with `reconfigure`.
+fn print_windows(r: &SoakReport) {
     if r.windows.iter().all(|w| w.margin < 0.0) {
         // No margins (yaw_mode is not reconfigure): the drifting windows.
         let drifting: Vec<&Window> = r.windows.iter().filter(|w| w.max_error > 5.0).collect();
@@ -442,17 +458,6 @@ pub fn print_report(r: &SoakReport) {
             );
             println!("      faults {}", describe(&w.faults));
         }
-    }
-    if let (Some(first), Some(last)) = (r.rss.first(), r.rss.last()) {
-        let peak = r.rss.iter().max().copied().unwrap_or(0);
-        println!(
-            "  resident set: {:.2} MiB at the first sample, {:.2} MiB at the last, peak {:.2} MiB ({} samples; bound on growth {:.0} MiB)",
-            mib(*first),
-            mib(*last),
-            mib(peak),
-            r.rss.len(),
-            mib(RSS_GROWTH_BOUND)
-        );
     }
 }
 
