@@ -380,7 +380,7 @@ impl Controller {
         numbers.extend(r.psi_cmd);
         numbers.extend(r.demand);
         numbers.extend(r.target);
-        numbers.extend([r.closing, r.distance, r.stalled_for, r.margin]);
+        numbers.extend([r.closing, r.distance, r.stalled_for]);
         if let Some(c) = &memory.last_command {
             numbers.extend(c.f);
             numbers.extend(c.mu);
@@ -548,12 +548,7 @@ impl Controller {
             }
         });
         let steady = steady_demand(&s.nominal, &believed.wind, &integral);
-        let health: [Health; N_PROPELLERS] = std::array::from_fn(|i| Health {
-            e: believed.e[i],
-            df: believed.df[i],
-            dmu: 0.0,
-            stuck: believed.stuck[i],
-        });
+        let health = believed.health(&[0.0; 4]);
         let inputs = Inputs {
             setpoint,
             eta: &m.state.eta,
@@ -568,8 +563,8 @@ impl Controller {
     /// Folds the PID's force after the wind feed-forward (body axes at heading `psi`) into
     /// the heading demand's filter.
     fn feed_heading_demand(&self, state: &mut ReconfigureState, U_w: &[f64; 4], psi: f64) {
-        let (sn, cs) = psi.sin_cos();
-        let inertial = [cs * U_w[0] - sn * U_w[1], sn * U_w[0] + cs * U_w[1], U_w[2]];
+        let w = to_inertial(U_w, psi);
+        let inertial = [w[0], w[1], w[2]];
         Reconfiguration::feed(
             &self.settings.reconfigure,
             state,
@@ -726,19 +721,7 @@ impl Controller {
                 std::array::from_fn(|j| U[j] - seen.D[j]),
                 [Health::default(); N_PROPELLERS],
             ),
-            Compensation::Actuator => (
-                U,
-                std::array::from_fn(|i| Health {
-                    e: believed.e[i],
-                    df: believed.df[i],
-                    dmu: if believed.stuck[i].is_some() {
-                        0.0
-                    } else {
-                        seen.dmu[i]
-                    },
-                    stuck: believed.stuck[i],
-                }),
-            ),
+            Compensation::Actuator => (U, believed.health(&seen.dmu)),
         }
     }
 }
@@ -799,6 +782,17 @@ impl Believed {
             stuck: known.map(|k| k.stuck),
             wind: [0.0; 3],
         }
+    }
+
+    /// The allocator's health records of these faults, with the measured angle offsets `dmu`
+    /// (none for a stuck propeller: its angle is the stuck one).
+    fn health(&self, dmu: &[f64; 4]) -> [Health; N_PROPELLERS] {
+        std::array::from_fn(|i| Health {
+            e: self.e[i],
+            df: self.df[i],
+            dmu: if self.stuck[i].is_some() { 0.0 } else { dmu[i] },
+            stuck: self.stuck[i],
+        })
     }
 
     fn estimated(est: &Estimate) -> Self {
@@ -868,6 +862,11 @@ fn excite(
 /// Demanded minus achieved force, rotated from body into inertial axes.
 fn shortfall(demand: &[f64; 4], achieved: &[f64], psi: f64) -> [f64; 4] {
     let body: [f64; 4] = std::array::from_fn(|j| demand[j] - achieved[j]);
+    to_inertial(&body, psi)
+}
+
+/// Body-frame `[Fx, Fy, rest..]` at heading psi in inertial axes (`J(psi)`, eq 23 inverted).
+fn to_inertial(body: &[f64; 4], psi: f64) -> [f64; 4] {
     let (sn, cs) = psi.sin_cos();
     [
         cs * body[0] - sn * body[1],

@@ -63,7 +63,8 @@
 use serde::{Deserialize, Serialize};
 
 use allocator::{
-    Attainable, HeadingChoice, HeadingChooser, HeadingOptions, Health, MarginStatus, Settings,
+    Attainable, HeadingChoice, HeadingChooser, HeadingOptions, Health, Margin, MarginStatus,
+    Settings,
 };
 use plant::{wrap_angle, Params};
 
@@ -107,6 +108,11 @@ impl Default for ReconfigureSettings {
 }
 
 impl ReconfigureSettings {
+    /// The per-sample weight of the first-order filters with time constant `demand_tau`.
+    fn smoothing(&self, ts: f64) -> f64 {
+        ts / (self.demand_tau + ts)
+    }
+
     /// Checks every field, naming the first bad one.
     pub fn validate(&self) -> Result<(), ControlError> {
         let bad = |field, value, reason| {
@@ -165,8 +171,6 @@ pub struct ReconfigureState {
     pub stalemate: bool,
     /// The heading rule is engaged.
     pub engaged: bool,
-    /// The last attainable margin (of the steady demand at the commanded heading).
-    pub margin: f64,
     /// The demand filter has been fed (its first value is taken as it is).
     pub fed: bool,
     /// The health the margins are computed for: the believed health, updated only when a
@@ -295,11 +299,7 @@ impl Reconfiguration {
                 }
             }
         }
-        let m = self.steady.margin(&body, health)?;
-        let m = match m.status {
-            MarginStatus::Unreachable | MarginStatus::Failed => 0.0,
-            _ => m.margin,
-        };
+        let m = value(&self.steady.margin(&body, health)?);
         if body == [0.0; 4] && health.len() == 4 {
             self.zero = Some((std::array::from_fn(|i| health[i]), m));
         }
@@ -318,7 +318,7 @@ impl Reconfiguration {
         let psi_c = wrap_angle(x.setpoint[3]);
         let first = state.psi_cmd.is_none();
         let psi_cmd = state.psi_cmd.unwrap_or(x.eta[3]);
-        let alpha = x.ts / (settings.demand_tau + x.ts);
+        let alpha = settings.smoothing(x.ts);
         let target = [x.setpoint[0], x.setpoint[1], x.setpoint[2]];
         let d: [f64; 3] = std::array::from_fn(|j| target[j] - x.eta[j]);
         let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -347,10 +347,7 @@ impl Reconfiguration {
             let body = to_body(&demand, psi_cmd);
             (self.chooser.attainable().margin(&body, health)?, psi_cmd)
         };
-        let unattained = match current.status {
-            MarginStatus::Unreachable | MarginStatus::Failed => true,
-            _ => current.margin < 1.0,
-        };
+        let unattained = value(&current) < 1.0;
 
         // Stalemate: unattainable at the commanded heading, far away, not closing.
         if moved || distance <= settings.arrival_radius {
@@ -377,14 +374,8 @@ impl Reconfiguration {
         let margin = if next == psi_c {
             margin_c
         } else {
-            let body = to_body(&x.steady, next);
-            let m = self.commanded.margin(&body, health)?;
-            match m.status {
-                MarginStatus::Unreachable | MarginStatus::Failed => 0.0,
-                _ => m.margin,
-            }
+            value(&self.commanded.margin(&to_body(&x.steady, next), health)?)
         };
-        state.margin = margin;
         Ok(Reconfigured {
             psi_cmd: next,
             margin,
@@ -403,7 +394,7 @@ impl Reconfiguration {
         demand: &[f64; 3],
         ts: f64,
     ) {
-        let alpha = ts / (settings.demand_tau + ts);
+        let alpha = settings.smoothing(ts);
         if !state.fed {
             state.demand = *demand;
             state.fed = true;
@@ -412,6 +403,14 @@ impl Reconfiguration {
                 *d += alpha * (x - *d);
             }
         }
+    }
+}
+
+/// A margin as a number, never NaN: an unreachable demand or a failed solve counts as 0.
+fn value(m: &Margin) -> f64 {
+    match m.status {
+        MarginStatus::Unreachable | MarginStatus::Failed => 0.0,
+        _ => m.margin,
     }
 }
 

@@ -81,6 +81,10 @@ pub struct Window {
 /// with margin").
 pub const ATTAINABLE_MARGIN: f64 = 1.2;
 
+/// A settled window whose largest position error exceeds this drifts, m (issue 12's bound on
+/// the settled error).
+pub const DRIFT_BOUND: f64 = 5.0;
+
 /// Figures of one soak run.
 #[derive(Debug, Clone, Default)]
 pub struct SoakReport {
@@ -407,8 +411,15 @@ pub fn print_report(r: &SoakReport) {
 fn print_windows(r: &SoakReport) {
     if r.windows.iter().all(|w| w.margin < 0.0) {
         // No margins (yaw_mode is not reconfigure): the drifting windows.
-        let drifting: Vec<&Window> = r.windows.iter().filter(|w| w.max_error > 5.0).collect();
-        println!("  windows with a max error above 5 m: {}", drifting.len());
+        let drifting: Vec<&Window> = r
+            .windows
+            .iter()
+            .filter(|w| w.max_error > DRIFT_BOUND)
+            .collect();
+        println!(
+            "  windows with a max error above {DRIFT_BOUND} m: {}",
+            drifting.len()
+        );
         for w in drifting {
             println!(
                 "    t = {:>6.0} s: max {:.2} m, RMS {:.2} m; faults {}",
@@ -423,17 +434,16 @@ fn print_windows(r: &SoakReport) {
         println!(
             "  attainable windows (attainable_margin >= {ATTAINABLE_MARGIN} at the setpoint): {n}: max {max:.3} m, RMS {rms:.3} m"
         );
-        let drifting = r
+        let drifting: Vec<&Window> = r
             .windows
             .iter()
-            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > 5.0)
-            .count();
-        println!("  attainable but drifting (max error above 5 m): {drifting}");
-        for w in r
-            .windows
-            .iter()
-            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > 5.0)
-        {
+            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > DRIFT_BOUND)
+            .collect();
+        println!(
+            "  attainable but drifting (max error above {DRIFT_BOUND} m): {}",
+            drifting.len()
+        );
+        for w in drifting {
             println!(
                 "    t = {:>6.0} s: margin {:.3} (min {:.3}), max {:.2} m, RMS {:.2} m; faults {}",
                 w.start,
