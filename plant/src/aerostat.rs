@@ -4,6 +4,7 @@ use crate::dynamics::{Dynamics, State};
 use crate::error::PlantError;
 use crate::fault::{validate_faults, Faults};
 use crate::params::Params;
+use crate::propeller::wrap_angle;
 use crate::propeller::{actuate, check_finite, Actuation, Command};
 use crate::sensors::{AccelNoise, NoiseState};
 
@@ -26,6 +27,9 @@ pub struct Aerostat {
     /// The accelerometer and its noise, one sample per step.
     noise: AccelNoise,
     noise_state: NoiseState,
+    /// The angle of each vectoring servo (without angle offset), wrapped to (-pi, pi]
+    /// ([`crate::servo`]); with an instantaneous servo, the last command.
+    servo: [f64; 4],
 }
 
 impl Aerostat {
@@ -50,6 +54,7 @@ impl Aerostat {
             state: initial,
             noise,
             noise_state: NoiseState::new(&noise),
+            servo: [0.0; 4],
         })
     }
 
@@ -69,6 +74,38 @@ impl Aerostat {
         state.validate()?;
         self.noise_state = state;
         Ok(())
+    }
+
+    /// The angle of each vectoring servo, rad, in (-pi, pi] (0 at construction): where each
+    /// propeller points before its angle offset or a stuck fault. With an instantaneous servo
+    /// it is the last command.
+    pub fn servo_angles(&self) -> [f64; 4] {
+        self.servo
+    }
+
+    /// Places the servos (a start position, or a restored state); refuses a non-finite angle
+    /// and then changes nothing. Angles are wrapped to (-pi, pi].
+    pub fn set_servo_angles(&mut self, angles: [f64; 4]) -> Result<(), PlantError> {
+        check_finite("servo", &angles)?;
+        self.servo = angles.map(wrap_angle);
+        Ok(())
+    }
+
+    /// What the propellers do now for `cmd` and `faults`: [`actuate`] at the servos' angles
+    /// (the command's own angles when the servos are instantaneous).
+    pub fn actuation(&self, cmd: &Command, faults: &Faults) -> Actuation {
+        if self.params.servo().is_instantaneous() {
+            actuate(cmd, faults, &self.params)
+        } else {
+            actuate(
+                &Command {
+                    f: cmd.f,
+                    mu: self.servo,
+                },
+                faults,
+                &self.params,
+            )
+        }
     }
 
     /// The parameters.
@@ -139,34 +176,67 @@ impl Aerostat {
         cmd.validate()?;
         check_finite("wind", wind)?;
 
-        let act = actuate(cmd, faults, &self.params);
-        let h = self.params.h_int;
-        let ratio = dt / h;
-        let whole = ratio.round();
-        let mut state = self.state;
-        if whole >= 1.0 && (ratio - whole).abs() <= WHOLE_STEPS_TOL * whole {
-            let hs = dt / whole;
-            for _ in 0..whole as u64 {
-                state = self.dynamics.rk4_step(&state, &act.forces, wind, hs);
-            }
+        let servo = self.params.servo();
+        let target = cmd.mu.map(wrap_angle);
+        let s0 = self.servo;
+        let dynamics = self.dynamics;
+        let (act, state) = if servo.is_instantaneous() || s0 == target {
+            let act = actuate(cmd, faults, &self.params);
+            let forces = act.forces;
+            let state =
+                self.integrate(dt, |state, _, h| dynamics.rk4_step(state, &forces, wind, h));
+            (act, state)
         } else {
-            let full = ratio.floor();
-            for _ in 0..full as u64 {
-                state = self.dynamics.rk4_step(&state, &act.forces, wind, h);
-            }
-            let rest = dt - full * h;
-            if rest > 0.0 {
-                state = self.dynamics.rk4_step(&state, &act.forces, wind, rest);
-            }
-        }
+            let params = &self.params;
+            let at = |t: f64| {
+                let mu = std::array::from_fn(|i| servo.angle(s0[i], target[i], t));
+                actuate(&Command { f: cmd.f, mu }, faults, params)
+            };
+            let state = self.integrate(dt, |state, t, h| {
+                let ends = [at(t).forces, at(t + h / 2.0).forces, at(t + h).forces];
+                dynamics.rk4_step_varying(state, &ends, wind, h)
+            });
+            (at(dt), state)
+        };
         // Absurd but finite parameters or inputs (say a 1e300 N thrust offset) overflow the
         // integration; such a step is refused like a non-finite input and changes nothing.
         state.validate()?;
         let derivative = self.dynamics.derivatives(&state, &act.forces, wind);
         derivative.validate()?;
         self.state = state;
+        self.servo = if servo.is_instantaneous() {
+            target
+        } else {
+            std::array::from_fn(|i| servo.angle(s0[i], target[i], dt))
+        };
         self.noise_state.draw(self.noise.std);
         Ok((act, self.with_noise_sample(&derivative.nu)))
+    }
+
+    /// The state after `dt` from the current one, in RK4 steps of `h_int` (see
+    /// [`Aerostat::step`]); `rk4(state, t, h)` takes one step of length `h` from time `t`
+    /// after the start.
+    fn integrate(&self, dt: f64, mut rk4: impl FnMut(&State, f64, f64) -> State) -> State {
+        let h = self.params.h_int;
+        let ratio = dt / h;
+        let whole = ratio.round();
+        let mut state = self.state;
+        if whole >= 1.0 && (ratio - whole).abs() <= WHOLE_STEPS_TOL * whole {
+            let hs = dt / whole;
+            for k in 0..whole as u64 {
+                state = rk4(&state, k as f64 * hs, hs);
+            }
+        } else {
+            let full = ratio.floor();
+            for k in 0..full as u64 {
+                state = rk4(&state, k as f64 * h, h);
+            }
+            let rest = dt - full * h;
+            if rest > 0.0 {
+                state = rk4(&state, full * h, rest);
+            }
+        }
+        state
     }
 
     /// Body accelerations `X_dot = [u_dot v_dot w_dot r_dot]` at the current state under the

@@ -228,14 +228,28 @@ impl Dynamics {
     /// step; the stages, a fraction of a millirad away, get theirs by angle addition
     /// ([`sin_cos_near`]).
     pub fn rk4_step(&self, state: &State, thrust: &[f64; 4], wind: &[f64; 3], h: f64) -> State {
+        self.rk4_step_varying(state, &[*thrust; 3], wind, h)
+    }
+
+    /// [`Dynamics::rk4_step`] with a thrust that varies over the step, given at its start,
+    /// middle and end (`thrust[0..3]`): the classical RK4 of a non-autonomous system, whose
+    /// second and third stages sit at the middle.
+    pub fn rk4_step_varying(
+        &self,
+        state: &State,
+        thrust: &[[f64; 4]; 3],
+        wind: &[f64; 3],
+        h: f64,
+    ) -> State {
         let psi0 = state.eta[3];
         let sc0 = psi0.sin_cos();
-        let stage =
-            |s: &State| self.derivatives_at(s, sin_cos_near(sc0, psi0, s.eta[3]), thrust, wind);
-        let k1 = self.derivatives_at(state, sc0, thrust, wind);
-        let k2 = stage(&state.add_scaled(&k1, h / 2.0));
-        let k3 = stage(&state.add_scaled(&k2, h / 2.0));
-        let k4 = stage(&state.add_scaled(&k3, h));
+        let stage = |s: &State, f: &[f64; 4]| {
+            self.derivatives_at(s, sin_cos_near(sc0, psi0, s.eta[3]), f, wind)
+        };
+        let k1 = self.derivatives_at(state, sc0, &thrust[0], wind);
+        let k2 = stage(&state.add_scaled(&k1, h / 2.0), &thrust[1]);
+        let k3 = stage(&state.add_scaled(&k2, h / 2.0), &thrust[1]);
+        let k4 = stage(&state.add_scaled(&k3, h), &thrust[2]);
         let mut out = *state;
         for j in 0..4 {
             out.eta[j] += h / 6.0 * (k1.eta[j] + 2.0 * k2.eta[j] + 2.0 * k3.eta[j] + k4.eta[j]);

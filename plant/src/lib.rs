@@ -6,7 +6,8 @@
 //!   limits and the four fault types applied exactly (eq 9, 10, 12).
 //! - [`linearised`]: the paper's fault-force formulas (eq 5-8, 11, 13, 16) for comparison.
 //! - [`derivatives`] (eq 1-2 with [`dynamics`] force terms), [`rk4_step`], and [`Aerostat`],
-//!   the stepped plant with its actuators.
+//!   the stepped plant with its actuators;
+//! - [`servo`]: the vectoring servos, rate-limited and lagged (instantaneous by default).
 //!
 //! Units are SI; angles in rad; the inertial z axis points down, so `mu = 0` pushes up.
 //!
@@ -35,6 +36,7 @@ pub mod linearised;
 pub mod params;
 pub mod propeller;
 pub mod sensors;
+pub mod servo;
 
 pub use aerostat::Aerostat;
 pub use dynamics::{derivatives, rk4_step, Dynamics, State};
@@ -46,6 +48,7 @@ pub use propeller::{
     Actuation, Command,
 };
 pub use sensors::{AccelNoise, NoiseState};
+pub use servo::{servo_angle, Servo};
 
 /// Number of vectored propellers.
 pub const N_PROPELLERS: usize = 4;

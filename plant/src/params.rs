@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::PlantError;
 use crate::propeller::allocation_matrix;
+use crate::servo::Servo;
 
 /// Mass of the aerostat, kg (Table 1).
 pub const TABLE1_M: f64 = 72.0;
@@ -124,6 +125,13 @@ pub struct Params {
     pub c_r2: f64,
     /// Internal RK4 step of [`crate::Aerostat::step`], s (1e-3).
     pub h_int: f64,
+    /// Largest angular rate of each vectoring servo, rad/s, > 0 (default `f64::INFINITY`: no
+    /// limit, the paper's instantaneous actuator); see [`crate::servo`]. Serialised as `null`
+    /// when infinite (JSON has no infinity).
+    #[serde(with = "unlimited")]
+    pub mu_rate_max: f64,
+    /// Time constant of each vectoring servo's first-order lag, s, >= 0 (default 0: no lag).
+    pub servo_tau: f64,
 }
 
 impl Default for Params {
@@ -161,6 +169,8 @@ impl Default for Params {
             c_r1: c_r2 * DEFAULT_YAW_CROSSOVER_RATE,
             c_r2,
             h_int: DEFAULT_H_INT,
+            mu_rate_max: f64::INFINITY,
+            servo_tau: 0.0,
         }
     }
 }
@@ -184,8 +194,8 @@ fn check(field: &'static str, value: f64, positive: bool) -> Result<(), PlantErr
 
 impl Params {
     /// Refuses NaN and infinite values, non-positive `m`, `iz`, `rp`, `f_max` and `h_int`,
-    /// and negative added masses, `g`, `buoyancy`, density, drag coefficients, areas and yaw
-    /// damping. The first bad field (in declaration order) is named in the error.
+    /// and negative added masses, `g`, `buoyancy`, density, drag coefficients, areas, yaw
+    /// damping and `servo_tau`; `mu_rate_max` must be > 0 and may be infinite. The first bad field (in declaration order) is named in the error.
     pub fn validate(&self) -> Result<(), PlantError> {
         let fields: [(&'static str, f64, bool); 18] = [
             ("m", self.m, true),
@@ -209,7 +219,24 @@ impl Params {
         ];
         fields
             .iter()
-            .try_for_each(|&(field, value, positive)| check(field, value, positive))
+            .try_for_each(|&(field, value, positive)| check(field, value, positive))?;
+        // Infinity is the unlimited servo; NaN and non-positive rates are refused.
+        if !(self.mu_rate_max > 0.0) {
+            return Err(PlantError::InvalidParameter {
+                field: "mu_rate_max",
+                value: self.mu_rate_max,
+                requirement: "> 0 (infinity for an instantaneous servo)",
+            });
+        }
+        check("servo_tau", self.servo_tau, false)
+    }
+
+    /// The vectoring servos these parameters describe.
+    pub fn servo(&self) -> Servo {
+        Servo {
+            rate_max: self.mu_rate_max,
+            tau: self.servo_tau,
+        }
     }
 
     /// Diagonal of the mass matrix `M` of eq (2):
@@ -226,5 +253,22 @@ impl Params {
     /// The allocation matrix `T` of eq (4) with this `rp`; see [`allocation_matrix`].
     pub fn allocation_matrix(&self) -> [[f64; 8]; 4] {
         allocation_matrix(self.rp)
+    }
+}
+
+/// Serde for a rate whose infinity means "no limit": `null` in formats without infinity.
+mod unlimited {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(rate: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if *rate == f64::INFINITY {
+            s.serialize_none()
+        } else {
+            s.serialize_some(rate)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
     }
 }
