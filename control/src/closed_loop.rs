@@ -43,6 +43,10 @@ pub struct ClosedLoopMemory {
     pub wind: [f64; 3],
     /// The accelerometer noise generator and its current sample.
     pub noise: NoiseState,
+    /// The servos' angles ([`Aerostat::servo_angles`]); `None` (memories saved before the
+    /// servos existed) is the held command's angles, where an instantaneous servo is.
+    #[serde(default)]
+    pub servo: Option<[f64; 4]>,
 }
 
 /// Plant and controller; the controller samples at multiples of `Ts` and its command is held
@@ -119,6 +123,7 @@ impl ClosedLoop {
             actuation: self.actuation,
             wind: self.wind,
             noise: *self.plant.noise_state(),
+            servo: Some(self.plant.servo_angles()),
         }
     }
 
@@ -133,6 +138,15 @@ impl ClosedLoop {
             });
         }
         memory.noise.validate()?;
+        if memory
+            .servo
+            .is_some_and(|s| s.iter().any(|x| !x.is_finite()))
+        {
+            return Err(ControlError::Memory {
+                field: "servo",
+                reason: "angles must be finite",
+            });
+        }
         // The controller checks its part before changing anything.
         self.controller.restore_memory(&memory.controller)?;
         self.restore_loop(memory);
@@ -145,6 +159,9 @@ impl ClosedLoop {
         self.plant.set_state(memory.state);
         // Checked by `restore_memory`, or taken from this loop.
         let _ = self.plant.set_noise_state(memory.noise);
+        let _ = self
+            .plant
+            .set_servo_angles(memory.servo.unwrap_or(memory.command.mu));
         self.time = memory.time;
         self.samples = memory.samples;
         self.command = memory.command;
@@ -262,6 +279,7 @@ impl ClosedLoop {
         m.actuation = self.actuation;
         m.wind = self.wind;
         m.noise = *self.plant.noise_state();
+        m.servo = Some(self.plant.servo_angles());
         m
     }
 

@@ -222,6 +222,11 @@ pub struct ControllerMemory {
     /// The decisions of [`YawMode::Reconfigure`] (default for other modes).
     #[serde(default)]
     pub reconfigure: ReconfigureState,
+    /// Where the controller's servo model puts each vectoring servo at the last sample
+    /// ([`Controller::step`]); `None` before the first sample (and in memories saved before
+    /// the servo model existed).
+    #[serde(default)]
+    pub servo_hat: Option<[f64; 4]>,
 }
 
 /// The result of one controller step.
@@ -231,7 +236,8 @@ pub struct ControlOutput {
     pub command: Command,
     /// Thrust-offset estimate `d_hat` after this sample's update (eq 20), N.
     pub d_hat: [f64; 4],
-    /// Measured angle offsets: measured angle minus the angle command that acted, wrapped, rad.
+    /// Measured angle offsets: measured angle minus where the servo model puts the servo after
+    /// the command that acted (the command itself with instantaneous servos), wrapped, rad.
     pub dmu: [f64; 4],
     /// Estimated fault force `D` (eq 21) of the last command, N and N m.
     pub D: [f64; 4],
@@ -287,6 +293,8 @@ pub struct Controller {
     /// The attainable-set machinery ([`YawMode::Reconfigure`] only).
     reconfiguration: Option<Reconfiguration>,
     reconfigure: ReconfigureState,
+    /// The servo model's angles at the last sample (`None` before the first).
+    servo_hat: Option<[f64; 4]>,
 }
 
 impl Controller {
@@ -317,6 +325,7 @@ impl Controller {
             identifier,
             excitation: Excitation::default(),
             samples: 0,
+            servo_hat: None,
         })
     }
 
@@ -380,6 +389,7 @@ impl Controller {
             excitation: self.excitation,
             samples: self.samples,
             reconfigure: self.reconfigure,
+            servo_hat: self.servo_hat,
         }
     }
 
@@ -396,6 +406,7 @@ impl Controller {
         out.excitation = self.excitation;
         out.samples = self.samples;
         out.reconfigure = self.reconfigure;
+        out.servo_hat = self.servo_hat;
     }
 
     /// Restores a memory taken from a controller with the same settings; refuses (and changes
@@ -410,6 +421,7 @@ impl Controller {
         numbers.extend(r.demand);
         numbers.extend(r.target);
         numbers.extend([r.closing, r.distance, r.stalled_for]);
+        numbers.extend(memory.servo_hat.iter().flatten());
         for c in memory.last_command.iter().chain(&memory.pending) {
             numbers.extend(c.f);
             numbers.extend(c.mu);
@@ -450,6 +462,7 @@ impl Controller {
         self.excitation = memory.excitation;
         self.samples = memory.samples;
         self.reconfigure = memory.reconfigure;
+        self.servo_hat = memory.servo_hat;
         Ok(())
     }
 
@@ -467,6 +480,7 @@ impl Controller {
         self.excitation = Excitation::default();
         self.samples = 0;
         self.reconfigure = ReconfigureState::default();
+        self.servo_hat = None;
         if let Some(r) = &mut self.reconfiguration {
             r.reset();
         }
@@ -488,14 +502,16 @@ impl Controller {
         let mut observer = self.observer;
         let mut pid = self.pid;
         let mut identifier = self.identifier.clone();
+        let (servo_hat, applied) = self.applied_command(measurement);
+        let applied = applied.as_ref();
         let (seen, believed, estimate) = match &mut identifier {
             None => {
                 let e = check_known(known)?;
-                let seen = self.observe(&mut observer, measurement, &e);
+                let seen = self.observe(&mut observer, measurement, applied, &e);
                 let believed = Believed::told(known, &observer.d_hat);
                 (seen, believed, None)
             }
-            Some(id) => self.identify(id, measurement)?,
+            Some(id) => self.identify(id, measurement, applied)?,
         };
         let mut reconfigure = self.reconfigure;
         let (yaw, decision) =
@@ -539,6 +555,7 @@ impl Controller {
         self.identifier = identifier;
         self.excitation = excitation;
         self.reconfigure = reconfigure;
+        self.servo_hat = Some(servo_hat);
         self.samples += 1;
         self.issue(command);
         self.last_shortfall = shortfall(&F_des, &allocation.achieved, measurement.state.eta[3]);
@@ -610,6 +627,26 @@ impl Controller {
         );
     }
 
+    /// The servo model's angles now, and the command that acted during the last sample period
+    /// as the servos applied it: its thrusts, at the angles the servo model
+    /// ([`plant::Servo`] of the nominal model's `mu_rate_max` and `servo_tau`) puts the
+    /// servos at after following it for `Ts` from where they were. With instantaneous servos
+    /// that is the command itself. Before the first sample the model starts at the measured
+    /// angles; `None` before the first command.
+    fn applied_command(&self, m: &Measurement) -> ([f64; 4], Option<Command>) {
+        let servo = self.settings.nominal.servo();
+        let Some(last) = self.last_command else {
+            return (m.mu, None);
+        };
+        if servo.is_instantaneous() {
+            return (last.mu.map(plant::wrap_angle), Some(last));
+        }
+        let from = self.servo_hat.unwrap_or(m.mu);
+        let ts = self.settings.ts;
+        let mu = std::array::from_fn(|i| servo.angle(from[i], plant::wrap_angle(last.mu[i]), ts));
+        (mu, Some(Command { f: last.f, mu }))
+    }
+
     /// Hands `command` to the plant: it acts from the next sample on, or after
     /// `command_delay` further samples (until then it waits in `pending`).
     fn issue(&mut self, command: Command) {
@@ -655,8 +692,9 @@ impl Controller {
         &self,
         id: &mut Identifier,
         m: &Measurement,
+        last: Option<&Command>,
     ) -> Result<(Observation, Believed, Option<Estimate>), ControlError> {
-        let Some(last) = &self.last_command else {
+        let Some(last) = last else {
             return Ok((Observation::default(), Believed::default(), None));
         };
         let est = id.update(m, last)?;
@@ -675,9 +713,15 @@ impl Controller {
 
     /// Eq (18)-(21): the observer update with the effect of the last command, the measured
     /// angle offsets and the estimated fault force (nothing before the first command).
-    fn observe(&self, observer: &mut Observer, m: &Measurement, e: &[f64; 4]) -> Observation {
+    fn observe(
+        &self,
+        observer: &mut Observer,
+        m: &Measurement,
+        last: Option<&Command>,
+        e: &[f64; 4],
+    ) -> Observation {
         let s = &self.settings;
-        let Some(last) = &self.last_command else {
+        let Some(last) = last else {
             return Observation::default();
         };
         // One sine and cosine of each measured angle serve the update and the fault force.

@@ -111,6 +111,12 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// Whether `x` is a value this Real variable can hold: a finite number, or `+INF` when the
+    /// variable declares `max = INF` (a limit that may be switched off, such as a servo rate).
+    pub fn admits(&self, x: f64) -> bool {
+        x.is_finite() || (x == f64::INFINITY && self.max == Some(f64::INFINITY))
+    }
+
     /// The `initial` attribute this variable has (FMI 2.0 table of defaults: constants,
     /// parameters and inputs exact, other outputs calculated, or approx with a start value).
     pub fn initial(&self) -> Initial {
@@ -293,7 +299,7 @@ impl ModelDescription {
             }
             let typed = match (v.kind, v.start) {
                 (_, None) => v.initial() == Initial::Calculated,
-                (VarType::Real, Some(Value::Real(x))) => x.is_finite(),
+                (VarType::Real, Some(Value::Real(x))) => v.admits(x),
                 (VarType::Integer | VarType::Enumeration(_), Some(Value::Integer(_))) => true,
                 (VarType::Boolean, Some(Value::Boolean(_))) => true,
                 _ => false,
@@ -601,7 +607,12 @@ fn write_variable(x: &mut String, vr: usize, v: &Variable) {
 
 /// A Real as XML: Rust's shortest representation that reads back to the same f64.
 pub(crate) fn num(v: f64) -> String {
-    format!("{v:?}")
+    // xs:double spells the infinities INF and -INF (Rust's Debug writes inf).
+    if v.is_infinite() {
+        (if v > 0.0 { "INF" } else { "-INF" }).to_string()
+    } else {
+        format!("{v:?}")
+    }
 }
 
 /// A `min`/`max` bound: an integer for an Integer variable (`xs:int` in the schema), a Real

@@ -553,7 +553,7 @@ impl Instance {
     /// finite and inside `[min, max]`, an enumeration value is one of its items.
     fn check_value(&self, v: &Variable, value: &Value) -> FmiResult<()> {
         if let Value::Real(x) = value {
-            if !x.is_finite() {
+            if !v.admits(*x) {
                 return Err(Refusal::error(format!(
                     "Value {x} for `{}` is not finite; the previous value is kept.",
                     v.name

@@ -321,6 +321,9 @@ pub struct Field<S: 'static> {
     pub unit: Option<&'static str>,
     /// Smallest admissible value, if any.
     pub min: Option<f64>,
+    /// Largest admissible value, if any; `Some(f64::INFINITY)` also admits `+INF` itself
+    /// ([`crate::description::Variable::admits`]).
+    pub max: Option<f64>,
     /// One sentence.
     pub doc: &'static str,
     /// Reads the field.
@@ -916,6 +919,9 @@ impl<S: Default + 'static> Declare for Fields<S> {
             }
             if let Some(m) = f.min {
                 s = s.min(m);
+            }
+            if let Some(m) = f.max {
+                s = s.max(m);
             }
             if let Some(n) = &spec.note {
                 s = s.note(n.clone());

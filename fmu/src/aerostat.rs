@@ -17,7 +17,7 @@
 use std::sync::LazyLock;
 
 use fmi2_export::prelude::*;
-use plant::{actuate, Aerostat, Params};
+use plant::{Aerostat, Params};
 
 use crate::plant_io::{self, Commands, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
@@ -98,11 +98,7 @@ impl AerostatModel {
     ) -> Result<(), ModelError> {
         let v = vars();
         let plant = self.plant.as_ref().ok_or_else(not_initialised)?;
-        let act = actuate(
-            &v.commands.read(values)?,
-            &v.faults.read(values)?,
-            plant.params(),
-        );
+        let act = plant.actuation(&v.commands.read(values)?, &v.faults.read(values)?);
         let accel = plant.measured_acceleration(&act, &values.get(&v.wind.wind)?);
         let state = plant.state();
         if let Some((vr, x)) = v.outputs.first_non_finite(state, &accel, &act) {
@@ -125,7 +121,12 @@ impl AerostatModel {
 
 impl Model for AerostatModel {
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.plant = Some(Self::build(values, &vars().initial.state0)?);
+        let mut plant = Self::build(values, &vars().initial.state0)?;
+        // The servos start settled at the angles commanded at initialisation.
+        plant
+            .set_servo_angles(values.get(&vars().commands.mu_cmd)?)
+            .map_err(|e| ModelError::InvalidParameters(e.to_string()))?;
+        self.plant = Some(plant);
         self.write_outputs(values, ModelError::InvalidParameters)
     }
 
@@ -147,12 +148,12 @@ impl Model for AerostatModel {
 
     fn save_internal(&self) -> Vec<u8> {
         // The plant's state is in the outputs x..r and its parameters in the parameter
-        // variables; internal are whether it exists and the accelerometer noise's generator
-        // and sample (so a restored state replays the same noise).
+        // variables; internal are whether it exists, the accelerometer noise's generator
+        // and sample (so a restored state replays the same noise), and the servos' angles.
         save_optional(self.plant.as_ref(), |plant, bytes| {
             let noise = plant.noise_state();
             bytes.extend(noise.rng.to_le_bytes());
-            for x in noise.sample {
+            for x in noise.sample.into_iter().chain(plant.servo_angles()) {
                 bytes.extend(x.to_le_bytes());
             }
         })
@@ -160,15 +161,23 @@ impl Model for AerostatModel {
 
     fn restore_internal(&mut self, values: &Values, bytes: &[u8]) -> Result<(), ModelError> {
         self.plant = restore_optional("the Aerostat part", bytes, |rest| {
-            if rest.len() != 40 {
-                return Err("is not a flag byte and the noise state".into());
+            // 40 bytes: a state saved before the servos existed (they were the command).
+            if rest.len() != 72 && rest.len() != 40 {
+                return Err("is not a flag byte, the noise state and the servo angles".into());
             }
+            let real = |j: usize| f64::from_le_bytes(word(rest, j));
             let noise = plant::NoiseState {
                 rng: u64::from_le_bytes(word(rest, 0)),
-                sample: std::array::from_fn(|j| f64::from_le_bytes(word(rest, j + 1))),
+                sample: std::array::from_fn(|j| real(j + 1)),
             };
             let mut plant = Self::build(values, &vars().outputs.state)?;
             plant.set_noise_state(noise)?;
+            let servo = if rest.len() == 72 {
+                std::array::from_fn(|i| real(i + 5))
+            } else {
+                values.get(&vars().commands.mu_cmd)?
+            };
+            plant.set_servo_angles(servo)?;
             Ok(plant)
         })?;
         Ok(())

@@ -16,7 +16,7 @@ use plant::{Actuation, Command, Params, PropellerFault, State};
 /// unit, lower bound, description, and the field of [`Params`] it reads and writes. Bounds are
 /// inclusive FMI `min`s; the plant's stricter checks (e.g. `m > 0`) refuse the rest at
 /// initialisation, naming the field.
-pub static PLANT_PARAMETERS: [Field<Params>; 18] = [
+pub static PLANT_PARAMETERS: [Field<Params>; 20] = [
     param("m", Some("kg"), "Mass m (Table 1)", |p| p.m, |p, x| p.m = x),
     param(
         "m11",
@@ -137,6 +137,23 @@ pub static PLANT_PARAMETERS: [Field<Params>; 18] = [
         |p| p.h_int,
         |p, x| p.h_int = x,
     ),
+    Field {
+        max: Some(f64::INFINITY),
+        ..param(
+            "mu_rate_max",
+            Some("rad/s"),
+            "Largest angular rate of each vectoring servo, > 0; INF (the default) is the paper's instantaneous actuator",
+            |p| p.mu_rate_max,
+            |p, x| p.mu_rate_max = x,
+        )
+    },
+    param(
+        "servo_tau",
+        Some("s"),
+        "Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag",
+        |p| p.servo_tau,
+        |p, x| p.servo_tau = x,
+    ),
 ];
 
 const fn param(
@@ -150,6 +167,7 @@ const fn param(
         name,
         unit,
         min: Some(0.0),
+        max: None,
         doc,
         get,
         set,
@@ -248,7 +266,7 @@ block! {
     }
 }
 
-/// The plant parameters (all 18: the `Aerostat` table).
+/// The plant parameters (all 20: the `Aerostat` table).
 pub fn plant_parameters() -> FieldsSpec<Params> {
     fields(&PLANT_PARAMETERS)
 }

@@ -221,6 +221,13 @@ fn non_finite_inputs_and_parameters_are_refused_by_name_and_keep_the_value() {
         for (vr, name, _) in &vars {
             let before = f.get_real(*vr);
             for x in NON_FINITE {
+                if f.inst.description().variables[*vr as usize].admits(x) {
+                    // A limit that `max = INF` lets the user switch off (`mu_rate_max`).
+                    let (status, msg) = f.set_vr(*vr, Value::Real(x));
+                    assert_eq!(status, Fmi2Status::Ok, "{model}: `{name}` = {x}: {msg}");
+                    assert_eq!(f.set_vr(*vr, Value::Real(before)).0, Fmi2Status::Ok);
+                    continue;
+                }
                 let outcome = f.set_vr(*vr, Value::Real(x));
                 assert_refused(model, &outcome, name, "is not finite");
                 assert_eq!(
@@ -241,6 +248,9 @@ fn non_finite_inputs_and_parameters_are_refused_by_name_and_keep_the_value() {
                 continue;
             }
             for x in NON_FINITE {
+                if f.inst.description().variables[*vr as usize].admits(x) {
+                    continue;
+                }
                 let outcome = f.set_vr(*vr, Value::Real(x));
                 assert_refused(model, &outcome, name, "is not finite");
             }

@@ -9,7 +9,8 @@
 //! - every status is one the standard allows for the call (`fmi2Discard` only from the status
 //!   queries, never `fmi2Pending`: steps are synchronous), and a call that the FMI 2.0
 //!   co-simulation state table forbids in the state the instance is in returns `fmi2Error`;
-//! - no `fmi2GetReal` that returns `fmi2OK` yields NaN or an infinity;
+//! - no `fmi2GetReal` that returns `fmi2OK` yields NaN or an infinity (but `+INF` from a
+//!   variable whose `max` is INF, the unlimited `mu_rate_max`);
 //! - afterwards `fmi2Reset` returns `fmi2OK` and the instance runs the standard scenario bit
 //!   for bit like a fresh one.
 //!
@@ -396,9 +397,12 @@ impl Session {
         if legal(op, self.shadow) == Some(false) {
             prop_assert_eq!(status, ERROR, "{}: an illegal call was not refused", what);
         }
-        if status == OK {
-            for x in reals {
-                prop_assert!(x.is_finite(), "{}: read {}", what, x);
+        if let (OK, Op::GetReal(vrs)) = (status, op) {
+            // Finite, or +INF where the variable declares `max = INF` (`mu_rate_max`).
+            let variables = &self.f.desc.variables;
+            for (x, vr) in reals.iter().zip(vrs) {
+                let admits = variables.get(*vr as usize).is_some_and(|v| v.admits(*x));
+                prop_assert!(x.is_finite() || admits, "{}: read {}", what, x);
             }
         }
         Ok(())

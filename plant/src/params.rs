@@ -221,7 +221,7 @@ impl Params {
             .iter()
             .try_for_each(|&(field, value, positive)| check(field, value, positive))?;
         // Infinity is the unlimited servo; NaN and non-positive rates are refused.
-        if !(self.mu_rate_max > 0.0) {
+        if self.mu_rate_max.is_nan() || self.mu_rate_max <= 0.0 {
             return Err(PlantError::InvalidParameter {
                 field: "mu_rate_max",
                 value: self.mu_rate_max,
