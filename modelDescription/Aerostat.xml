@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aerostat" guid="{22f95b04-e954-a9b5-8a09-bd5606f1b91e}" description="Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four vectored propellers and their actuator faults, RK4 inside each step" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aerostat" guid="{9a0548b4-a214-5990-b189-7cbf87554674}" description="Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four vectored propellers and their actuator faults, RK4 inside each step" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aerostat" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -205,223 +205,225 @@
     <ScalarVariable name="h_int" valueReference="48" description="Internal RK4 step inside each communication step" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_rate_max" valueReference="49" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
-    </ScalarVariable>
-    <ScalarVariable name="servo_tau" valueReference="50" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="x0" valueReference="51" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed">
+    <ScalarVariable name="x0" valueReference="49" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="y0" valueReference="52" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed">
+    <ScalarVariable name="y0" valueReference="50" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="z0" valueReference="53" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed">
+    <ScalarVariable name="z0" valueReference="51" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="psi0" valueReference="54" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed">
+    <ScalarVariable name="psi0" valueReference="52" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="u0" valueReference="55" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed">
+    <ScalarVariable name="u0" valueReference="53" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="v0" valueReference="56" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed">
+    <ScalarVariable name="v0" valueReference="54" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="w0" valueReference="57" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed">
+    <ScalarVariable name="w0" valueReference="55" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="r0" valueReference="58" description="Initial value of Yaw rate r" causality="parameter" variability="fixed">
+    <ScalarVariable name="r0" valueReference="56" description="Initial value of Yaw rate r" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel_noise" valueReference="59" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel_noise" valueReference="57" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_seed" valueReference="60" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed">
+    <ScalarVariable name="noise_seed" valueReference="58" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="x" valueReference="61" description="North position x (inertial, z down)" causality="output" variability="continuous">
+    <ScalarVariable name="x" valueReference="59" description="North position x (inertial, z down)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="y" valueReference="62" description="East position y (inertial)" causality="output" variability="continuous">
+    <ScalarVariable name="y" valueReference="60" description="East position y (inertial)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="z" valueReference="63" description="Down position z (inertial; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="z" valueReference="61" description="Down position z (inertial; negative is up)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="psi" valueReference="64" description="Yaw angle psi" causality="output" variability="continuous">
+    <ScalarVariable name="psi" valueReference="62" description="Yaw angle psi" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="u" valueReference="65" description="Surge velocity u (body)" causality="output" variability="continuous">
+    <ScalarVariable name="u" valueReference="63" description="Surge velocity u (body)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="v" valueReference="66" description="Sway velocity v (body)" causality="output" variability="continuous">
+    <ScalarVariable name="v" valueReference="64" description="Sway velocity v (body)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="w" valueReference="67" description="Heave velocity w (body, down)" causality="output" variability="continuous">
+    <ScalarVariable name="w" valueReference="65" description="Heave velocity w (body, down)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="r" valueReference="68" description="Yaw rate r" causality="output" variability="continuous">
+    <ScalarVariable name="r" valueReference="66" description="Yaw rate r" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="udot" valueReference="69" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="udot" valueReference="67" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="vdot" valueReference="70" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="vdot" valueReference="68" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="wdot" valueReference="71" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="wdot" valueReference="69" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rdot" valueReference="72" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="rdot" valueReference="70" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="f[1]" valueReference="73" description="Actual thrust of propeller 1: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[1]" valueReference="71" description="Actual thrust of propeller 1: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[2]" valueReference="74" description="Actual thrust of propeller 2: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[2]" valueReference="72" description="Actual thrust of propeller 2: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[3]" valueReference="75" description="Actual thrust of propeller 3: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[3]" valueReference="73" description="Actual thrust of propeller 3: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[4]" valueReference="76" description="Actual thrust of propeller 4: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[4]" valueReference="74" description="Actual thrust of propeller 4: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[1]" valueReference="77" description="Actual (measured) vectoring angle of propeller 1, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[1]" valueReference="75" description="Actual (measured) vectoring angle of propeller 1, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[2]" valueReference="78" description="Actual (measured) vectoring angle of propeller 2, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[2]" valueReference="76" description="Actual (measured) vectoring angle of propeller 2, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[3]" valueReference="79" description="Actual (measured) vectoring angle of propeller 3, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[3]" valueReference="77" description="Actual (measured) vectoring angle of propeller 3, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[4]" valueReference="80" description="Actual (measured) vectoring angle of propeller 4, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[4]" valueReference="78" description="Actual (measured) vectoring angle of propeller 4, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[1]" valueReference="81" description="Actual horizontal indirect force of propeller 1 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[1]" valueReference="79" description="Actual horizontal indirect force of propeller 1 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[2]" valueReference="82" description="Actual horizontal indirect force of propeller 2 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[2]" valueReference="80" description="Actual horizontal indirect force of propeller 2 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[3]" valueReference="83" description="Actual horizontal indirect force of propeller 3 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[3]" valueReference="81" description="Actual horizontal indirect force of propeller 3 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[4]" valueReference="84" description="Actual horizontal indirect force of propeller 4 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[4]" valueReference="82" description="Actual horizontal indirect force of propeller 4 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[1]" valueReference="85" description="Actual vertical indirect force of propeller 1 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[1]" valueReference="83" description="Actual vertical indirect force of propeller 1 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[2]" valueReference="86" description="Actual vertical indirect force of propeller 2 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[2]" valueReference="84" description="Actual vertical indirect force of propeller 2 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[3]" valueReference="87" description="Actual vertical indirect force of propeller 3 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[3]" valueReference="85" description="Actual vertical indirect force of propeller 3 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[4]" valueReference="88" description="Actual vertical indirect force of propeller 4 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[4]" valueReference="86" description="Actual vertical indirect force of propeller 4 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fx" valueReference="89" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fx" valueReference="87" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fy" valueReference="90" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fy" valueReference="88" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fz" valueReference="91" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fz" valueReference="89" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Mpsi" valueReference="92" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Mpsi" valueReference="90" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[1]" valueReference="93" description="Horizontal fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[1]" valueReference="91" description="Horizontal fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[2]" valueReference="94" description="Horizontal fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[2]" valueReference="92" description="Horizontal fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[3]" valueReference="95" description="Horizontal fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[3]" valueReference="93" description="Horizontal fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[4]" valueReference="96" description="Horizontal fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[4]" valueReference="94" description="Horizontal fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[1]" valueReference="97" description="Vertical fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[1]" valueReference="95" description="Vertical fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[2]" valueReference="98" description="Vertical fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[2]" valueReference="96" description="Vertical fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[3]" valueReference="99" description="Vertical fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[3]" valueReference="97" description="Vertical fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[4]" valueReference="100" description="Vertical fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[4]" valueReference="98" description="Vertical fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFx" valueReference="101" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFx" valueReference="99" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFy" valueReference="102" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFy" valueReference="100" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFz" valueReference="103" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFz" valueReference="101" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dMpsi" valueReference="104" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dMpsi" valueReference="102" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_rate_max" valueReference="103" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
+    </ScalarVariable>
+    <ScalarVariable name="servo_tau" valueReference="104" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
       <Unknown index="64" dependencies=""/>
       <Unknown index="65" dependencies=""/>
       <Unknown index="66" dependencies=""/>
       <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
       <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
       <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31"/>
-      <Unknown index="74" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="75" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="76" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="77" dependencies="4 8 12 16 20 24 28"/>
-      <Unknown index="78" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="79" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="80" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="81" dependencies="4 8 12 16 20 24 28"/>
-      <Unknown index="82" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="83" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="84" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="85" dependencies="4 8 12 16 20 24 28"/>
-      <Unknown index="86" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="87" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="88" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="89" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="72" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="73" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="74" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="75" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="76" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="77" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="78" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="79" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="80" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="81" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="82" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="83" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="84" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="85" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="86" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="87" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
       <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
       <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="94" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="95" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="96" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="97" dependencies="4 8 12 16 20 24 28"/>
-      <Unknown index="98" dependencies="1 5 9 13 17 21 25"/>
-      <Unknown index="99" dependencies="2 6 10 14 18 22 26"/>
-      <Unknown index="100" dependencies="3 7 11 15 19 23 27"/>
-      <Unknown index="101" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="92" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="93" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="94" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="95" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="96" dependencies="1 5 9 13 17 21 25"/>
+      <Unknown index="97" dependencies="2 6 10 14 18 22 26"/>
+      <Unknown index="98" dependencies="3 7 11 15 19 23 27"/>
+      <Unknown index="99" dependencies="4 8 12 16 20 24 28"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
       <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
       <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28"/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
@@ -464,8 +466,6 @@
       <Unknown index="101"/>
       <Unknown index="102"/>
       <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

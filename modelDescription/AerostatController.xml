@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{8a5005f9-3c7e-46e7-ab36-d07e4d566b4e}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{6e27b81f-e8a2-89be-a6a4-4437e7dd8766}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -326,239 +326,239 @@
     <ScalarVariable name="c_r2" valueReference="76" description="Quadratic yaw damping (the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2" min="0.0" start="5.393957843651835"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_rate_max" valueReference="77" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (the controller's nominal model)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
-    </ScalarVariable>
-    <ScalarVariable name="servo_tau" valueReference="78" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (the controller's nominal model)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="f_cmd[1]" valueReference="79" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[1]" valueReference="77" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[2]" valueReference="80" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[2]" valueReference="78" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[3]" valueReference="81" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[3]" valueReference="79" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[4]" valueReference="82" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[4]" valueReference="80" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[1]" valueReference="83" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[1]" valueReference="81" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[2]" valueReference="84" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[2]" valueReference="82" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[3]" valueReference="85" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[3]" valueReference="83" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[4]" valueReference="86" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[4]" valueReference="84" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[1]" valueReference="87" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[1]" valueReference="85" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[2]" valueReference="88" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[2]" valueReference="86" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[3]" valueReference="89" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[3]" valueReference="87" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[4]" valueReference="90" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[4]" valueReference="88" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[1]" valueReference="91" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[1]" valueReference="89" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[2]" valueReference="92" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[2]" valueReference="90" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[3]" valueReference="93" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[3]" valueReference="91" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[4]" valueReference="94" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[4]" valueReference="92" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="U[1]" valueReference="95" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[1]" valueReference="93" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[2]" valueReference="96" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[2]" valueReference="94" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[3]" valueReference="97" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[3]" valueReference="95" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[4]" valueReference="98" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[4]" valueReference="96" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[1]" valueReference="99" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[1]" valueReference="97" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[2]" valueReference="100" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[2]" valueReference="98" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[3]" valueReference="101" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[3]" valueReference="99" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[4]" valueReference="102" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[4]" valueReference="100" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_error" valueReference="103" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
+    <ScalarVariable name="alloc_error" valueReference="101" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_status" valueReference="104" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_status" valueReference="102" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_iterations" valueReference="105" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_iterations" valueReference="103" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="saturated" valueReference="106" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
+    <ScalarVariable name="saturated" valueReference="104" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[1]" valueReference="107" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[1]" valueReference="105" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[2]" valueReference="108" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[2]" valueReference="106" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[3]" valueReference="109" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[3]" valueReference="107" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[4]" valueReference="110" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[4]" valueReference="108" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="observer_sigma_min" valueReference="111" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
+    <ScalarVariable name="observer_sigma_min" valueReference="109" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[1]" valueReference="112" description="Efficiency-loss estimate of propeller 1 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[1]" valueReference="110" description="Efficiency-loss estimate of propeller 1 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[2]" valueReference="113" description="Efficiency-loss estimate of propeller 2 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[2]" valueReference="111" description="Efficiency-loss estimate of propeller 2 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[3]" valueReference="114" description="Efficiency-loss estimate of propeller 3 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[3]" valueReference="112" description="Efficiency-loss estimate of propeller 3 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[4]" valueReference="115" description="Efficiency-loss estimate of propeller 4 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[4]" valueReference="113" description="Efficiency-loss estimate of propeller 4 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[1]" valueReference="116" description="Propeller 1 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[1]" valueReference="114" description="Propeller 1 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[2]" valueReference="117" description="Propeller 2 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[2]" valueReference="115" description="Propeller 2 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[3]" valueReference="118" description="Propeller 3 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[3]" valueReference="116" description="Propeller 3 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[4]" valueReference="119" description="Propeller 4 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[4]" valueReference="117" description="Propeller 4 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[1]" valueReference="120" description="Stuck angle of propeller 1 while stuck_hat[1], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[1]" valueReference="118" description="Stuck angle of propeller 1 while stuck_hat[1], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[2]" valueReference="121" description="Stuck angle of propeller 2 while stuck_hat[2], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[2]" valueReference="119" description="Stuck angle of propeller 2 while stuck_hat[2], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[3]" valueReference="122" description="Stuck angle of propeller 3 while stuck_hat[3], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[3]" valueReference="120" description="Stuck angle of propeller 3 while stuck_hat[3], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[4]" valueReference="123" description="Stuck angle of propeller 4 while stuck_hat[4], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[4]" valueReference="121" description="Stuck angle of propeller 4 while stuck_hat[4], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_x" valueReference="124" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_x" valueReference="122" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_y" valueReference="125" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_y" valueReference="123" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_z" valueReference="126" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_z" valueReference="124" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[1]" valueReference="127" description="Standard deviation of d_hat[1], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[1]" valueReference="125" description="Standard deviation of d_hat[1], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[2]" valueReference="128" description="Standard deviation of d_hat[2], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[2]" valueReference="126" description="Standard deviation of d_hat[2], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[3]" valueReference="129" description="Standard deviation of d_hat[3], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[3]" valueReference="127" description="Standard deviation of d_hat[3], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[4]" valueReference="130" description="Standard deviation of d_hat[4], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[4]" valueReference="128" description="Standard deviation of d_hat[4], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[1]" valueReference="131" description="Standard deviation of e_hat[1], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[1]" valueReference="129" description="Standard deviation of e_hat[1], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[2]" valueReference="132" description="Standard deviation of e_hat[2], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[2]" valueReference="130" description="Standard deviation of e_hat[2], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[3]" valueReference="133" description="Standard deviation of e_hat[3], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[3]" valueReference="131" description="Standard deviation of e_hat[3], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[4]" valueReference="134" description="Standard deviation of e_hat[4], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[4]" valueReference="132" description="Standard deviation of e_hat[4], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_x" valueReference="135" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_x" valueReference="133" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_y" valueReference="136" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_y" valueReference="134" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_z" valueReference="137" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_z" valueReference="135" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[1]" valueReference="138" description="Commanded angle travel that propeller 1's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[1]" valueReference="136" description="Commanded angle travel that propeller 1's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[2]" valueReference="139" description="Commanded angle travel that propeller 2's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[2]" valueReference="137" description="Commanded angle travel that propeller 2's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[3]" valueReference="140" description="Commanded angle travel that propeller 3's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[3]" valueReference="138" description="Commanded angle travel that propeller 3's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[4]" valueReference="141" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[4]" valueReference="139" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_solver_builds" valueReference="142" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_solver_builds" valueReference="140" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_enter_margin" valueReference="143" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_enter_margin" valueReference="141" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
       <Real min="1.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_exit_margin" valueReference="144" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_exit_margin" valueReference="142" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
       <Real min="1.0" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="heading_rate_max" valueReference="145" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
+    <ScalarVariable name="heading_rate_max" valueReference="143" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
       <Real unit="rad/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_demand_tau" valueReference="146" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_demand_tau" valueReference="144" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate_time" valueReference="147" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
+    <ScalarVariable name="stalemate_time" valueReference="145" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate_closing_speed" valueReference="148" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
+    <ScalarVariable name="stalemate_closing_speed" valueReference="146" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
       <Real unit="m/s" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="arrival_radius" valueReference="149" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
+    <ScalarVariable name="arrival_radius" valueReference="147" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
       <Real unit="m" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="attainable_margin" valueReference="150" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
+    <ScalarVariable name="attainable_margin" valueReference="148" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigured" valueReference="151" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
+    <ScalarVariable name="reconfigured" valueReference="149" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate" valueReference="152" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
+    <ScalarVariable name="stalemate" valueReference="150" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="psi_cmd" valueReference="153" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="psi_cmd" valueReference="151" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="command_delay" valueReference="154" description="Samples between issuing a command and the first measurement that shows it, beyond the period it is held: 0 when the plant applies each command from the communication point where it is read (a Gauss-Seidel master at h = Ts), 1 under a Jacobi master such as Ecos or fmpy.ssp (the plant applies the command of the previous macro step). The observer, the identifier and the measured angle offsets pair each measurement with the command that acted; 0 to 8" causality="parameter" variability="fixed">
+    <ScalarVariable name="command_delay" valueReference="152" description="Samples between issuing a command and the first measurement that shows it, beyond the period it is held: 0 when the plant applies each command from the communication point where it is read (a Gauss-Seidel master at h = Ts), 1 under a Jacobi master such as Ecos or fmpy.ssp (the plant applies the command of the previous macro step). The observer, the identifier and the measured angle offsets pair each measurement with the command that acted; 0 to 8" causality="parameter" variability="fixed">
       <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_rate_max" valueReference="153" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
+    </ScalarVariable>
+    <ScalarVariable name="servo_tau" valueReference="154" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="allocator_code" valueReference="155" description="`allocator` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `allocator` in force; 1 = pinv, 2 = qp select that item and take precedence over `allocator`" causality="parameter" variability="tunable">
       <Integer min="0" max="2" start="0"/>
@@ -575,39 +575,41 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="86" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="87" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="88" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="89" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="90" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="91" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="92" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="93" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="94" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="95" dependencies="5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
       <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
       <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="108" dependencies="17"/>
-      <Unknown index="109" dependencies="18"/>
-      <Unknown index="110" dependencies="19"/>
-      <Unknown index="111" dependencies="20"/>
-      <Unknown index="112" dependencies="17 18 19 20 21 22 23 24"/>
+      <Unknown index="106" dependencies="17"/>
+      <Unknown index="107" dependencies="18"/>
+      <Unknown index="108" dependencies="19"/>
+      <Unknown index="109" dependencies="20"/>
+      <Unknown index="110" dependencies="17 18 19 20 21 22 23 24"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
       <Unknown index="113"/>
       <Unknown index="114"/>
       <Unknown index="115"/>
@@ -637,14 +639,14 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
-      <Unknown index="142"/>
-      <Unknown index="143"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="152" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="153" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="154" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
       <Unknown index="80"/>
       <Unknown index="81"/>
       <Unknown index="82"/>
@@ -707,12 +709,10 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
-      <Unknown index="142"/>
-      <Unknown index="143"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
       <Unknown index="151"/>
       <Unknown index="152"/>
-      <Unknown index="153"/>
-      <Unknown index="154"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

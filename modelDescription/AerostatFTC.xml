@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{c5c6f4b7-abb5-a545-99b0-2d0b2360b69b}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{f2571e92-4fbd-8431-4049-6807ae76d473}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -230,482 +230,482 @@
     <ScalarVariable name="h_int" valueReference="44" description="Internal RK4 step inside each communication step (plant and the controller's nominal model)" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_rate_max" valueReference="45" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (plant and the controller's nominal model)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
-    </ScalarVariable>
-    <ScalarVariable name="servo_tau" valueReference="46" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (plant and the controller's nominal model)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="x0" valueReference="47" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed">
+    <ScalarVariable name="x0" valueReference="45" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="y0" valueReference="48" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed">
+    <ScalarVariable name="y0" valueReference="46" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="z0" valueReference="49" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed">
+    <ScalarVariable name="z0" valueReference="47" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="psi0" valueReference="50" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed">
+    <ScalarVariable name="psi0" valueReference="48" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="u0" valueReference="51" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed">
+    <ScalarVariable name="u0" valueReference="49" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="v0" valueReference="52" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed">
+    <ScalarVariable name="v0" valueReference="50" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="w0" valueReference="53" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed">
+    <ScalarVariable name="w0" valueReference="51" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="r0" valueReference="54" description="Initial value of Yaw rate r" causality="parameter" variability="fixed">
+    <ScalarVariable name="r0" valueReference="52" description="Initial value of Yaw rate r" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel_noise" valueReference="55" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel_noise" valueReference="53" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_seed" valueReference="56" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed">
+    <ScalarVariable name="noise_seed" valueReference="54" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="allocator" valueReference="57" description="Allocation method; may be switched between steps" causality="parameter" variability="tunable">
+    <ScalarVariable name="allocator" valueReference="55" description="Allocation method; may be switched between steps" causality="parameter" variability="tunable">
       <Enumeration declaredType="AllocatorMode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="compensation" valueReference="58" description="Fault compensation; may be switched between steps" causality="parameter" variability="tunable">
+    <ScalarVariable name="compensation" valueReference="56" description="Fault compensation; may be switched between steps" causality="parameter" variability="tunable">
       <Enumeration declaredType="Compensation" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="yaw_mode" valueReference="59" description="Yaw command mode" causality="parameter" variability="fixed">
+    <ScalarVariable name="yaw_mode" valueReference="57" description="Yaw command mode" causality="parameter" variability="fixed">
       <Enumeration declaredType="YawMode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="kp[1]" valueReference="60" description="Proportional gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kp[1]" valueReference="58" description="Proportional gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s2" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="kp[2]" valueReference="61" description="Proportional gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kp[2]" valueReference="59" description="Proportional gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s2" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="kp[3]" valueReference="62" description="Proportional gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kp[3]" valueReference="60" description="Proportional gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s2" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="kp[4]" valueReference="63" description="Proportional gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kp[4]" valueReference="61" description="Proportional gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s2" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ki[1]" valueReference="64" description="Integral gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="ki[1]" valueReference="62" description="Integral gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s3" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ki[2]" valueReference="65" description="Integral gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="ki[2]" valueReference="63" description="Integral gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s3" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ki[3]" valueReference="66" description="Integral gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="ki[3]" valueReference="64" description="Integral gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s3" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ki[4]" valueReference="67" description="Integral gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="ki[4]" valueReference="65" description="Integral gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s3" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="kd[1]" valueReference="68" description="Derivative gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kd[1]" valueReference="66" description="Derivative gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="kd[2]" valueReference="69" description="Derivative gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kd[2]" valueReference="67" description="Derivative gain of eq (22) for y/v (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="kd[3]" valueReference="70" description="Derivative gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kd[3]" valueReference="68" description="Derivative gain of eq (22) for z/w (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="kd[4]" valueReference="71" description="Derivative gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
+    <ScalarVariable name="kd[4]" valueReference="69" description="Derivative gain of eq (22) for psi/r (paper, section 4.2.3); tunable" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="P[1]" valueReference="72" description="Observer gain P of eq (18) for the thrust offset of propeller 1 (paper: 0.1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="P[1]" valueReference="70" description="Observer gain P of eq (18) for the thrust offset of propeller 1 (paper: 0.1)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="P[2]" valueReference="73" description="Observer gain P of eq (18) for the thrust offset of propeller 2 (paper: 0.1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="P[2]" valueReference="71" description="Observer gain P of eq (18) for the thrust offset of propeller 2 (paper: 0.1)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="P[3]" valueReference="74" description="Observer gain P of eq (18) for the thrust offset of propeller 3 (paper: 0.1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="P[3]" valueReference="72" description="Observer gain P of eq (18) for the thrust offset of propeller 3 (paper: 0.1)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="P[4]" valueReference="75" description="Observer gain P of eq (18) for the thrust offset of propeller 4 (paper: 0.1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="P[4]" valueReference="73" description="Observer gain P of eq (18) for the thrust offset of propeller 4 (paper: 0.1)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="observer_threshold" valueReference="76" description="Singular-value threshold of the observer's solve: directions of T S_f below it are frozen" causality="parameter" variability="fixed">
+    <ScalarVariable name="observer_threshold" valueReference="74" description="Singular-value threshold of the observer's solve: directions of T S_f below it are frozen" causality="parameter" variability="fixed">
       <Real min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="w_alloc[1]" valueReference="77" description="Allocation weight W of axis Fx; tunable, not all zero" causality="parameter" variability="tunable">
+    <ScalarVariable name="w_alloc[1]" valueReference="75" description="Allocation weight W of axis Fx; tunable, not all zero" causality="parameter" variability="tunable">
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="w_alloc[2]" valueReference="78" description="Allocation weight W of axis Fy; tunable, not all zero" causality="parameter" variability="tunable">
+    <ScalarVariable name="w_alloc[2]" valueReference="76" description="Allocation weight W of axis Fy; tunable, not all zero" causality="parameter" variability="tunable">
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="w_alloc[3]" valueReference="79" description="Allocation weight W of axis Fz; tunable, not all zero" causality="parameter" variability="tunable">
+    <ScalarVariable name="w_alloc[3]" valueReference="77" description="Allocation weight W of axis Fz; tunable, not all zero" causality="parameter" variability="tunable">
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="w_alloc[4]" valueReference="80" description="Allocation weight W of axis Mpsi; tunable, not all zero" causality="parameter" variability="tunable">
+    <ScalarVariable name="w_alloc[4]" valueReference="78" description="Allocation weight W of axis Mpsi; tunable, not all zero" causality="parameter" variability="tunable">
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Ts" valueReference="81" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed">
+    <ScalarVariable name="Ts" valueReference="79" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_knowledge" valueReference="82" description="Where the fault knowledge comes from: told (the fault.* inputs and the paper's observer) or estimated (the fault identifier; no fault.* input is read)" causality="parameter" variability="fixed">
+    <ScalarVariable name="fault_knowledge" valueReference="80" description="Where the fault knowledge comes from: told (the fault.* inputs and the paper's observer) or estimated (the fault identifier; no fault.* input is read)" causality="parameter" variability="fixed">
       <Enumeration declaredType="FaultKnowledge" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="accel_noise_assumed" valueReference="83" description="Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel_noise_assumed" valueReference="81" description="Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="1e-6" start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="excitation_budget" valueReference="84" description="Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)" causality="parameter" variability="fixed">
+    <ScalarVariable name="excitation_budget" valueReference="82" description="Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)" causality="parameter" variability="fixed">
       <Real unit="N" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="x" valueReference="85" description="North position x (inertial, z down)" causality="output" variability="continuous">
+    <ScalarVariable name="x" valueReference="83" description="North position x (inertial, z down)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="y" valueReference="86" description="East position y (inertial)" causality="output" variability="continuous">
+    <ScalarVariable name="y" valueReference="84" description="East position y (inertial)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="z" valueReference="87" description="Down position z (inertial; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="z" valueReference="85" description="Down position z (inertial; negative is up)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="psi" valueReference="88" description="Yaw angle psi" causality="output" variability="continuous">
+    <ScalarVariable name="psi" valueReference="86" description="Yaw angle psi" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="u" valueReference="89" description="Surge velocity u (body)" causality="output" variability="continuous">
+    <ScalarVariable name="u" valueReference="87" description="Surge velocity u (body)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="v" valueReference="90" description="Sway velocity v (body)" causality="output" variability="continuous">
+    <ScalarVariable name="v" valueReference="88" description="Sway velocity v (body)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="w" valueReference="91" description="Heave velocity w (body, down)" causality="output" variability="continuous">
+    <ScalarVariable name="w" valueReference="89" description="Heave velocity w (body, down)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="r" valueReference="92" description="Yaw rate r" causality="output" variability="continuous">
+    <ScalarVariable name="r" valueReference="90" description="Yaw rate r" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="udot" valueReference="93" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="udot" valueReference="91" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="vdot" valueReference="94" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="vdot" valueReference="92" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="wdot" valueReference="95" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="wdot" valueReference="93" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rdot" valueReference="96" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
+    <ScalarVariable name="rdot" valueReference="94" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="f[1]" valueReference="97" description="Actual thrust of propeller 1: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[1]" valueReference="95" description="Actual thrust of propeller 1: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[2]" valueReference="98" description="Actual thrust of propeller 2: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[2]" valueReference="96" description="Actual thrust of propeller 2: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[3]" valueReference="99" description="Actual thrust of propeller 3: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[3]" valueReference="97" description="Actual thrust of propeller 3: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="f[4]" valueReference="100" description="Actual thrust of propeller 4: (1 - e)(f + df)" causality="output" variability="continuous">
+    <ScalarVariable name="f[4]" valueReference="98" description="Actual thrust of propeller 4: (1 - e)(f + df)" causality="output" variability="continuous">
       <Real unit="N" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[1]" valueReference="101" description="Actual (measured) vectoring angle of propeller 1, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[1]" valueReference="99" description="Actual (measured) vectoring angle of propeller 1, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[2]" valueReference="102" description="Actual (measured) vectoring angle of propeller 2, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[2]" valueReference="100" description="Actual (measured) vectoring angle of propeller 2, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[3]" valueReference="103" description="Actual (measured) vectoring angle of propeller 3, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[3]" valueReference="101" description="Actual (measured) vectoring angle of propeller 3, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="mu[4]" valueReference="104" description="Actual (measured) vectoring angle of propeller 4, in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu[4]" valueReference="102" description="Actual (measured) vectoring angle of propeller 4, in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[1]" valueReference="105" description="Actual horizontal indirect force of propeller 1 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[1]" valueReference="103" description="Actual horizontal indirect force of propeller 1 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[2]" valueReference="106" description="Actual horizontal indirect force of propeller 2 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[2]" valueReference="104" description="Actual horizontal indirect force of propeller 2 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[3]" valueReference="107" description="Actual horizontal indirect force of propeller 3 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[3]" valueReference="105" description="Actual horizontal indirect force of propeller 3 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fH[4]" valueReference="108" description="Actual horizontal indirect force of propeller 4 (eq 3)" causality="output" variability="continuous">
+    <ScalarVariable name="fH[4]" valueReference="106" description="Actual horizontal indirect force of propeller 4 (eq 3)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[1]" valueReference="109" description="Actual vertical indirect force of propeller 1 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[1]" valueReference="107" description="Actual vertical indirect force of propeller 1 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[2]" valueReference="110" description="Actual vertical indirect force of propeller 2 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[2]" valueReference="108" description="Actual vertical indirect force of propeller 2 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[3]" valueReference="111" description="Actual vertical indirect force of propeller 3 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[3]" valueReference="109" description="Actual vertical indirect force of propeller 3 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="fV[4]" valueReference="112" description="Actual vertical indirect force of propeller 4 (eq 3; negative is up)" causality="output" variability="continuous">
+    <ScalarVariable name="fV[4]" valueReference="110" description="Actual vertical indirect force of propeller 4 (eq 3; negative is up)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fx" valueReference="113" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fx" valueReference="111" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fy" valueReference="114" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fy" valueReference="112" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Fz" valueReference="115" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Fz" valueReference="113" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="Mpsi" valueReference="116" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous">
+    <ScalarVariable name="Mpsi" valueReference="114" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[1]" valueReference="117" description="Horizontal fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[1]" valueReference="115" description="Horizontal fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[2]" valueReference="118" description="Horizontal fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[2]" valueReference="116" description="Horizontal fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[3]" valueReference="119" description="Horizontal fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[3]" valueReference="117" description="Horizontal fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfH[4]" valueReference="120" description="Horizontal fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfH[4]" valueReference="118" description="Horizontal fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[1]" valueReference="121" description="Vertical fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[1]" valueReference="119" description="Vertical fault force of propeller 1: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[2]" valueReference="122" description="Vertical fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[2]" valueReference="120" description="Vertical fault force of propeller 2: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[3]" valueReference="123" description="Vertical fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[3]" valueReference="121" description="Vertical fault force of propeller 3: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dfV[4]" valueReference="124" description="Vertical fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
+    <ScalarVariable name="dfV[4]" valueReference="122" description="Vertical fault force of propeller 4: actual minus nominal (eq 9)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFx" valueReference="125" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFx" valueReference="123" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFy" valueReference="126" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFy" valueReference="124" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dFz" valueReference="127" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dFz" valueReference="125" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dMpsi" valueReference="128" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
+    <ScalarVariable name="dMpsi" valueReference="126" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[1]" valueReference="129" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[1]" valueReference="127" description="Thrust command of propeller 1 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[2]" valueReference="130" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[2]" valueReference="128" description="Thrust command of propeller 2 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[3]" valueReference="131" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[3]" valueReference="129" description="Thrust command of propeller 3 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_cmd[4]" valueReference="132" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
+    <ScalarVariable name="f_cmd[4]" valueReference="130" description="Thrust command of propeller 4 (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[1]" valueReference="133" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[1]" valueReference="131" description="Vectoring-angle command of propeller 1 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[2]" valueReference="134" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[2]" valueReference="132" description="Vectoring-angle command of propeller 2 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[3]" valueReference="135" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[3]" valueReference="133" description="Vectoring-angle command of propeller 3 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_cmd[4]" valueReference="136" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
+    <ScalarVariable name="mu_cmd[4]" valueReference="134" description="Vectoring-angle command of propeller 4 (eq 26), in (-pi, pi]" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[1]" valueReference="137" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[1]" valueReference="135" description="Thrust-offset estimate of propeller 1 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[2]" valueReference="138" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[2]" valueReference="136" description="Thrust-offset estimate of propeller 2 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[3]" valueReference="139" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[3]" valueReference="137" description="Thrust-offset estimate of propeller 3 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat[4]" valueReference="140" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat[4]" valueReference="138" description="Thrust-offset estimate of propeller 4 after this sample's observer update (eq 20)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[1]" valueReference="141" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[1]" valueReference="139" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[2]" valueReference="142" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[2]" valueReference="140" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[3]" valueReference="143" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[3]" valueReference="141" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="D[4]" valueReference="144" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
+    <ScalarVariable name="D[4]" valueReference="142" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="U[1]" valueReference="145" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[1]" valueReference="143" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[2]" valueReference="146" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[2]" valueReference="144" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[3]" valueReference="147" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[3]" valueReference="145" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="U[4]" valueReference="148" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
+    <ScalarVariable name="U[4]" valueReference="146" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[1]" valueReference="149" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[1]" valueReference="147" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[2]" valueReference="150" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[2]" valueReference="148" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[3]" valueReference="151" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[3]" valueReference="149" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="F_des[4]" valueReference="152" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
+    <ScalarVariable name="F_des[4]" valueReference="150" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_error" valueReference="153" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
+    <ScalarVariable name="alloc_error" valueReference="151" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_status" valueReference="154" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_status" valueReference="152" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_iterations" valueReference="155" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_iterations" valueReference="153" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="saturated" valueReference="156" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
+    <ScalarVariable name="saturated" valueReference="154" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[1]" valueReference="157" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[1]" valueReference="155" description="Measured angle offset of propeller 1: mu[1] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[2]" valueReference="158" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[2]" valueReference="156" description="Measured angle offset of propeller 2: mu[2] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[3]" valueReference="159" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[3]" valueReference="157" description="Measured angle offset of propeller 3: mu[3] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dmu_meas[4]" valueReference="160" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="dmu_meas[4]" valueReference="158" description="Measured angle offset of propeller 4: mu[4] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="observer_sigma_min" valueReference="161" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
+    <ScalarVariable name="observer_sigma_min" valueReference="159" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[1]" valueReference="162" description="Efficiency-loss estimate of propeller 1 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[1]" valueReference="160" description="Efficiency-loss estimate of propeller 1 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[2]" valueReference="163" description="Efficiency-loss estimate of propeller 2 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[2]" valueReference="161" description="Efficiency-loss estimate of propeller 2 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[3]" valueReference="164" description="Efficiency-loss estimate of propeller 3 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[3]" valueReference="162" description="Efficiency-loss estimate of propeller 3 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat[4]" valueReference="165" description="Efficiency-loss estimate of propeller 4 (told: the fault.e input)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat[4]" valueReference="163" description="Efficiency-loss estimate of propeller 4 (told: the fault.e input)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[1]" valueReference="166" description="Propeller 1 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[1]" valueReference="164" description="Propeller 1 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[2]" valueReference="167" description="Propeller 2 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[2]" valueReference="165" description="Propeller 2 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[3]" valueReference="168" description="Propeller 3 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[3]" valueReference="166" description="Propeller 3 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_hat[4]" valueReference="169" description="Propeller 4 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
+    <ScalarVariable name="stuck_hat[4]" valueReference="167" description="Propeller 4 is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[1]" valueReference="170" description="Stuck angle of propeller 1 while stuck_hat[1], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[1]" valueReference="168" description="Stuck angle of propeller 1 while stuck_hat[1], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[2]" valueReference="171" description="Stuck angle of propeller 2 while stuck_hat[2], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[2]" valueReference="169" description="Stuck angle of propeller 2 while stuck_hat[2], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[3]" valueReference="172" description="Stuck angle of propeller 3 while stuck_hat[3], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[3]" valueReference="170" description="Stuck angle of propeller 3 while stuck_hat[3], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="mu_stuck_hat[4]" valueReference="173" description="Stuck angle of propeller 4 while stuck_hat[4], else its measured angle" causality="output" variability="continuous">
+    <ScalarVariable name="mu_stuck_hat[4]" valueReference="171" description="Stuck angle of propeller 4 while stuck_hat[4], else its measured angle" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_x" valueReference="174" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_x" valueReference="172" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_y" valueReference="175" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_y" valueReference="173" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_z" valueReference="176" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_z" valueReference="174" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[1]" valueReference="177" description="Standard deviation of d_hat[1], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[1]" valueReference="175" description="Standard deviation of d_hat[1], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[2]" valueReference="178" description="Standard deviation of d_hat[2], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[2]" valueReference="176" description="Standard deviation of d_hat[2], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[3]" valueReference="179" description="Standard deviation of d_hat[3], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[3]" valueReference="177" description="Standard deviation of d_hat[3], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="d_hat_std[4]" valueReference="180" description="Standard deviation of d_hat[4], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
+    <ScalarVariable name="d_hat_std[4]" valueReference="178" description="Standard deviation of d_hat[4], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[1]" valueReference="181" description="Standard deviation of e_hat[1], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[1]" valueReference="179" description="Standard deviation of e_hat[1], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[2]" valueReference="182" description="Standard deviation of e_hat[2], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[2]" valueReference="180" description="Standard deviation of e_hat[2], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[3]" valueReference="183" description="Standard deviation of e_hat[3], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[3]" valueReference="181" description="Standard deviation of e_hat[3], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="e_hat_std[4]" valueReference="184" description="Standard deviation of e_hat[4], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="e_hat_std[4]" valueReference="182" description="Standard deviation of e_hat[4], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_x" valueReference="185" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_x" valueReference="183" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_y" valueReference="186" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_y" valueReference="184" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_hat_std_z" valueReference="187" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
+    <ScalarVariable name="wind_hat_std_z" valueReference="185" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[1]" valueReference="188" description="Commanded angle travel that propeller 1's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[1]" valueReference="186" description="Commanded angle travel that propeller 1's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[2]" valueReference="189" description="Commanded angle travel that propeller 2's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[2]" valueReference="187" description="Commanded angle travel that propeller 2's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[3]" valueReference="190" description="Commanded angle travel that propeller 3's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[3]" valueReference="188" description="Commanded angle travel that propeller 3's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="stuck_evidence[4]" valueReference="191" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="stuck_evidence[4]" valueReference="189" description="Commanded angle travel that propeller 4's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="alloc_solver_builds" valueReference="192" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
+    <ScalarVariable name="alloc_solver_builds" valueReference="190" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_enter_margin" valueReference="193" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_enter_margin" valueReference="191" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed">
       <Real min="1.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_exit_margin" valueReference="194" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_exit_margin" valueReference="192" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed">
       <Real min="1.0" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="heading_rate_max" valueReference="195" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
+    <ScalarVariable name="heading_rate_max" valueReference="193" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
       <Real unit="rad/s" min="0.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigure_demand_tau" valueReference="196" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
+    <ScalarVariable name="reconfigure_demand_tau" valueReference="194" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate_time" valueReference="197" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
+    <ScalarVariable name="stalemate_time" valueReference="195" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate_closing_speed" valueReference="198" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
+    <ScalarVariable name="stalemate_closing_speed" valueReference="196" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
       <Real unit="m/s" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="arrival_radius" valueReference="199" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
+    <ScalarVariable name="arrival_radius" valueReference="197" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
       <Real unit="m" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="attainable_margin" valueReference="200" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
+    <ScalarVariable name="attainable_margin" valueReference="198" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="reconfigured" valueReference="201" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
+    <ScalarVariable name="reconfigured" valueReference="199" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate" valueReference="202" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
+    <ScalarVariable name="stalemate" valueReference="200" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="psi_cmd" valueReference="203" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
+    <ScalarVariable name="psi_cmd" valueReference="201" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">
       <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu_rate_max" valueReference="202" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (plant and the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="INF" start="INF"/>
+    </ScalarVariable>
+    <ScalarVariable name="servo_tau" valueReference="203" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (plant and the controller's nominal model)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="allocator_code" valueReference="204" description="`allocator` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `allocator` in force; 1 = pinv, 2 = qp select that item and take precedence over `allocator`" causality="parameter" variability="tunable">
       <Integer min="0" max="2" start="0"/>
@@ -722,6 +722,8 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
       <Unknown index="86" dependencies=""/>
       <Unknown index="87" dependencies=""/>
       <Unknown index="88" dependencies=""/>
@@ -828,14 +830,14 @@
       <Unknown index="189" dependencies=""/>
       <Unknown index="190" dependencies=""/>
       <Unknown index="191" dependencies=""/>
-      <Unknown index="192" dependencies=""/>
-      <Unknown index="193" dependencies=""/>
+      <Unknown index="199" dependencies=""/>
+      <Unknown index="200" dependencies=""/>
       <Unknown index="201" dependencies=""/>
       <Unknown index="202" dependencies=""/>
-      <Unknown index="203" dependencies=""/>
-      <Unknown index="204" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
       <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="88"/>
@@ -942,12 +944,10 @@
       <Unknown index="189"/>
       <Unknown index="190"/>
       <Unknown index="191"/>
-      <Unknown index="192"/>
-      <Unknown index="193"/>
+      <Unknown index="199"/>
+      <Unknown index="200"/>
       <Unknown index="201"/>
       <Unknown index="202"/>
-      <Unknown index="203"/>
-      <Unknown index="204"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -38,6 +38,8 @@ blocks! {
         pub sensors: Sensors,
         /// Everything the plant reports.
         pub outputs: PlantOutputs,
+        /// The servos' `mu_rate_max` and `servo_tau`.
+        pub servo: Fields<Params> = plant_io::servo_parameters(),
     }
 }
 
@@ -112,7 +114,7 @@ impl AerostatModel {
 
     fn build(values: &Values, state: &Reals<8>) -> Result<Aerostat, ModelError> {
         let v = vars();
-        let params = values.get(&v.params)?;
+        let params = plant_io::with_servo(values.get(&v.params)?, &values.get(&v.servo)?);
         let state = plant_io::state_of(values.get(state)?);
         Aerostat::with_noise(params, state, v.sensors.read(values)?)
             .map_err(|e| ModelError::InvalidParameters(e.to_string()))

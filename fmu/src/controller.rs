@@ -38,6 +38,7 @@ use crate::control_io::{
     self, ControlOutputs, ControlParams, Coupling, KnownFaults, Measurements, Reconfig, Setpoint,
     Tunables,
 };
+use crate::plant_io;
 
 blocks! {
     /// The variables of `AerostatController`.
@@ -58,6 +59,9 @@ blocks! {
         pub reconfig: Reconfig,
         /// How the controller is coupled to the plant.
         pub coupling: Coupling,
+        /// The servos' `mu_rate_max` and `servo_tau` in the nominal model.
+        pub servo: Fields<Params> =
+            plant_io::servo_parameters().note("the controller's nominal model"),
     }
 }
 
@@ -253,8 +257,17 @@ fn build(values: &Values) -> Result<Controller, ModelError> {
     let delay = v.coupling.command_delay(values)?;
     let settings = v
         .params
-        .settings(values, values.get(&v.nominal)?, &v.reconfig, delay)?;
+        .settings(values, nominal(values)?, &v.reconfig, delay)?;
     Controller::new(settings).map_err(|e| ModelError::InvalidParameters(e.to_string()))
+}
+
+/// The nominal model: its plant parameters and its servos.
+fn nominal(values: &Values) -> Result<Params, ModelError> {
+    let v = vars();
+    Ok(plant_io::with_servo(
+        values.get(&v.nominal)?,
+        &values.get(&v.servo)?,
+    ))
 }
 
 fn not_initialised() -> ModelError {

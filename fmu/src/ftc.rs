@@ -48,6 +48,9 @@ blocks! {
         pub outputs: ControlOutputs,
         /// The reconfiguration's parameters and outputs.
         pub reconfig: Reconfig,
+        /// The servos' `mu_rate_max` and `servo_tau` (plant and nominal model).
+        pub servo: Fields<Params> =
+            plant_io::servo_parameters().note("plant and the controller's nominal model"),
     }
 }
 
@@ -86,7 +89,7 @@ fn write_outputs(cl: &ClosedLoop, values: &mut Values) -> Result<(), ModelError>
 
 fn build(values: &Values) -> Result<ClosedLoop, ModelError> {
     let v = vars();
-    let params = values.get(&v.params)?;
+    let params = plant_io::with_servo(values.get(&v.params)?, &values.get(&v.servo)?);
     let mut settings = v.control.settings(values, params.clone(), &v.reconfig, 0)?;
     let initial = plant_io::state_of(values.get(&v.initial.state0)?);
     let noise = v.sensors.read(values)?;

@@ -16,7 +16,7 @@ use plant::{Actuation, Command, Params, PropellerFault, State};
 /// unit, lower bound, description, and the field of [`Params`] it reads and writes. Bounds are
 /// inclusive FMI `min`s; the plant's stricter checks (e.g. `m > 0`) refuse the rest at
 /// initialisation, naming the field.
-pub static PLANT_PARAMETERS: [Field<Params>; 20] = [
+pub static PLANT_PARAMETERS: [Field<Params>; 18] = [
     param("m", Some("kg"), "Mass m (Table 1)", |p| p.m, |p, x| p.m = x),
     param(
         "m11",
@@ -137,6 +137,12 @@ pub static PLANT_PARAMETERS: [Field<Params>; 20] = [
         |p| p.h_int,
         |p, x| p.h_int = x,
     ),
+];
+
+/// The vectoring servos' parameters (issue 13), a group of their own declared after every
+/// older variable of each model, so that no value reference moved. `mu_rate_max` declares
+/// `max = INF`: the unlimited default is the one infinite Real the layer admits.
+pub static SERVO_PARAMETERS: [Field<Params>; 2] = [
     Field {
         max: Some(f64::INFINITY),
         ..param(
@@ -155,6 +161,20 @@ pub static PLANT_PARAMETERS: [Field<Params>; 20] = [
         |p, x| p.servo_tau = x,
     ),
 ];
+
+/// The servo parameters ([`SERVO_PARAMETERS`]).
+pub fn servo_parameters() -> FieldsSpec<Params> {
+    fields(&SERVO_PARAMETERS)
+}
+
+/// `params` with the servo fields of `servo` (the two groups of one [`Params`]).
+pub fn with_servo(params: Params, servo: &Params) -> Params {
+    Params {
+        mu_rate_max: servo.mu_rate_max,
+        servo_tau: servo.servo_tau,
+        ..params
+    }
+}
 
 const fn param(
     name: &'static str,
@@ -266,7 +286,7 @@ block! {
     }
 }
 
-/// The plant parameters (all 20: the `Aerostat` table).
+/// The plant parameters (all 18 but the servos': the `Aerostat` table).
 pub fn plant_parameters() -> FieldsSpec<Params> {
     fields(&PLANT_PARAMETERS)
 }
