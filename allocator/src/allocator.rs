@@ -1,11 +1,13 @@
 //! The allocator: one object, two modes chosen per call.
 
+use std::f64::consts::{FRAC_PI_2, PI};
+
 use clarabel::solver::{DefaultSettings, IPSolver, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
 
-use crate::command::{realise, Realised, DEAD_CAPACITY, SATURATION_TOL};
+use crate::command::{realise, Realised, DEAD_CAPACITY, DEGENERATE_TURN, SATURATION_TOL};
 use crate::input::{check_demand, check_health, effectiveness_matrix};
 use crate::kkt::Cut;
 use crate::kkt::{self, Kind};
@@ -15,7 +17,7 @@ use crate::qp::{
     OBJECTIVE_SCALE,
 };
 use crate::settings::check_weights;
-use crate::{AllocError, Health, Mode, Settings};
+use crate::{wrap_angle, AllocError, Health, Mode, Settings};
 
 /// How an allocation was obtained.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +57,10 @@ pub struct Allocation {
     pub saturated: bool,
     /// Clarabel iterations (0 for `Exact`, `Pinv`).
     pub iterations: u32,
+    /// Per propeller (`Qp` with a rate limit): its angle command moved by the full
+    /// [`crate::Settings::max_turn`] (within 1e-9 rad), or was held at the previous angle
+    /// because the rate is degenerate (below [`crate::DEGENERATE_TURN`]). All false in `Pinv`.
+    pub turn_limited: Vec<bool>,
 }
 
 /// Everything an [`Allocator`] remembers between calls, to save and restore it (FMU states).
@@ -73,13 +79,16 @@ pub struct AllocatorMemory {
 #[derive(Clone, Debug)]
 struct Cache {
     dead: Vec<bool>,
+    /// Per propeller the unit normal `n_i` of its turn penalty (None: no penalty).
+    turn: Vec<Option<[f64; 2]>>,
     /// `T_a' W`, T with dead columns zeroed (2n x m).
     taw: DMatrix<f64>,
     /// `P_u^-1 T_a' W`: the unconstrained minimiser is `gain_f F + gain_prev y_prev`.
     gain_f: DMatrix<f64>,
     /// `lambda P_u^-1`.
     gain_prev: DMatrix<f64>,
-    /// Unscaled Hessian `P_u = T_a' W T_a + (eps + lambda) I`.
+    /// Unscaled Hessian `P_u = T_a' W T_a + (eps + lambda) I + w sum_i n_i n_i'` (the last on
+    /// block i).
     p_u: DMatrix<f64>,
     /// Objective scale c.
     c: f64,
@@ -133,7 +142,7 @@ impl Allocator {
             .clone()
             .pseudo_inverse(1e-12)
             .map_err(|e| AllocError::Solver(format!("pseudo-inverse: {e}")))?;
-        let pattern = hessian_pattern(&t);
+        let pattern = hessian_pattern(&t, settings.turn_weight > 0.0);
         let scale = settings.f_max.iter().cloned().fold(0.0, f64::max);
         Ok(Self {
             settings,
@@ -258,7 +267,9 @@ impl Allocator {
             },
             Mode::Qp => self.qp_forces(demand, health)?,
         };
-        let r = realise(&out.y, health, &self.settings.f_max, &self.mu_prev);
+        let max_turn = self.settings.max_turn;
+        let limit = (mode == Mode::Qp && max_turn < PI).then_some(max_turn);
+        let r = realise(&out.y, health, &self.settings.f_max, &self.mu_prev, limit);
         self.finish(r, demand, out)
     }
 
@@ -271,31 +282,102 @@ impl Allocator {
         health: &[Health],
     ) -> Result<QpProblem, AllocError> {
         self.check_input(demand, health)?;
-        let dead = self.dead_mask(health);
-        self.ensure_cache(&dead)?;
-        self.cuts = self.floor_cuts(health, &dead);
-        self.fill_qp_data(demand, health);
-        Ok(self.problem(health))
+        let call = self.qp_call(demand, health)?;
+        self.cuts = call.cuts;
+        self.fill_qp_data(demand, &call.health);
+        Ok(self.problem(&call.health))
     }
 
-    /// The floor cuts of a `Qp` call: a live, free propeller whose thrust cannot go below
-    /// `floor = (1 - e) df > 0` (a known positive offset) must keep its force on the side of
-    /// the direction it pointed at the previous call, `d . y >= floor` with d at angle
-    /// `mu_prev + dmu`. Floors below `CUT_MIN_FLOOR f_max` are ignored.
-    fn floor_cuts(&self, health: &[Health], dead: &[bool]) -> Vec<Cut> {
+    /// The cuts of a `Qp` call (see [`Allocator::allocate`]), propeller by propeller, on the
+    /// live, free propellers of `health` (the call's health, degenerate rates already held):
+    /// - the floor cut: a propeller whose thrust cannot go below `floor = (1 - e) df > 0` (a
+    ///   known positive offset) must keep its force on the side of the direction it pointed at
+    ///   the previous call, `d . y >= floor` with d at angle `b = mu_prev + dmu`. Floors below
+    ///   `CUT_MIN_FLOOR f_max` are ignored;
+    /// - the sector edges (rate limit `max_turn < pi`): half-angle `delta = min(max_turn,
+    ///   pi/2)` around b, `n1 . y >= 0` and `n2 . y >= 0` with n1, n2 the inward normals of the
+    ///   edges at `b - delta` and `b + delta`; for delta = pi/2 they are the same half-plane
+    ///   `d . y >= 0`, one cut, implied by a floor cut. Edges that the floor cut and the disk
+    ///   already imply (`floor >= r cos delta`) are left out.
+    fn call_cuts(&self, health: &[Health], dead: &[bool], capacity: &[f64]) -> Vec<Cut> {
+        let max_turn = self.settings.max_turn;
+        let delta = max_turn.min(FRAC_PI_2);
+        let mut cuts = Vec::new();
+        for (i, h) in health.iter().enumerate() {
+            if dead[i] || h.stuck.is_some() {
+                continue;
+            }
+            let b = self.mu_prev[i] + h.dmu;
+            let (sin, cos) = b.sin_cos();
+            let floor = (1.0 - h.e) * h.df;
+            let floored = floor > CUT_MIN_FLOOR * self.settings.f_max[i];
+            if floored {
+                cuts.push(Cut {
+                    i,
+                    d: [sin, -cos],
+                    floor,
+                });
+            }
+            if max_turn >= PI {
+                continue;
+            }
+            if delta >= FRAC_PI_2 {
+                if !floored {
+                    cuts.push(Cut {
+                        i,
+                        d: [sin, -cos],
+                        floor: 0.0,
+                    });
+                }
+            } else if !(floored && floor >= capacity[i] * delta.cos()) {
+                // n1 = (cos, sin)(b - delta), n2 = -(cos, sin)(b + delta): both have dot
+                // product sin(delta) > 0 with d = (sin b, -cos b).
+                let (s1, c1) = (b - delta).sin_cos();
+                let (s2, c2) = (b + delta).sin_cos();
+                cuts.push(Cut {
+                    i,
+                    d: [c1, s1],
+                    floor: 0.0,
+                });
+                cuts.push(Cut {
+                    i,
+                    d: [-c2, -s2],
+                    floor: 0.0,
+                });
+            }
+        }
+        cuts
+    }
+
+    /// The call's health: a live, free propeller with a degenerate rate limit (`max_turn` below
+    /// [`DEGENERATE_TURN`]) is held at its previous actual angle `mu_prev + dmu`, like a stuck
+    /// one.
+    fn call_health(&self, health: &[Health], dead: &[bool]) -> Vec<Health> {
+        let held = self.settings.max_turn < DEGENERATE_TURN;
         health
             .iter()
             .enumerate()
-            .filter(|&(i, h)| !dead[i] && h.stuck.is_none())
-            .filter_map(|(i, h)| {
-                let floor = (1.0 - h.e) * h.df;
-                (floor > CUT_MIN_FLOOR * self.settings.f_max[i]).then(|| {
+            .map(|(i, h)| {
+                let mut h = *h;
+                if held && !dead[i] && h.stuck.is_none() {
+                    h.stuck = Some(self.mu_prev[i] + h.dmu);
+                }
+                h
+            })
+            .collect()
+    }
+
+    /// The unit normal `n_i = (cos b, sin b)`, b = `mu_prev + dmu`, of each live, free
+    /// propeller's turn penalty `w/2 (n_i . y_i)^2` (`None` everywhere when the weight is 0).
+    fn turn_normals(&self, health: &[Health], dead: &[bool]) -> Vec<Option<[f64; 2]>> {
+        let on = self.settings.turn_weight > 0.0;
+        health
+            .iter()
+            .enumerate()
+            .map(|(i, h)| {
+                (on && !dead[i] && h.stuck.is_none()).then(|| {
                     let (sin, cos) = (self.mu_prev[i] + h.dmu).sin_cos();
-                    Cut {
-                        i,
-                        d: [sin, -cos],
-                        floor,
-                    }
+                    [cos, sin]
                 })
             })
             .collect()
@@ -321,9 +403,14 @@ impl Allocator {
             .collect()
     }
 
-    /// Recompute the weight- and dead-set-dependent quantities when they changed.
-    fn ensure_cache(&mut self, dead: &[bool]) -> Result<(), AllocError> {
-        if self.cache.as_ref().is_some_and(|c| c.dead == dead) {
+    /// Recompute the weight-, dead-set- and turn-penalty-dependent quantities when they
+    /// changed.
+    fn ensure_cache(&mut self, dead: &[bool], turn: &[Option<[f64; 2]>]) -> Result<(), AllocError> {
+        if self
+            .cache
+            .as_ref()
+            .is_some_and(|c| c.dead == dead && c.turn == turn)
+        {
             return Ok(());
         }
         let n = self.settings.n_propellers;
@@ -342,6 +429,15 @@ impl Allocator {
         for j in 0..nv {
             p[(j, j)] += reg;
         }
+        let w_turn = self.settings.turn_weight;
+        for (i, nrm) in turn.iter().enumerate() {
+            if let Some([a, b]) = *nrm {
+                p[(i, i)] += w_turn * a * a;
+                p[(n + i, n + i)] += w_turn * b * b;
+                p[(i, n + i)] += w_turn * a * b;
+                p[(n + i, i)] += w_turn * a * b;
+            }
+        }
         let chol = p
             .clone()
             .cholesky()
@@ -354,6 +450,7 @@ impl Allocator {
         let p_vals: Vec<f64> = self.pattern.iter().map(|&(j, k)| cs2 * p[(j, k)]).collect();
         self.cache = Some(Cache {
             dead: dead.to_vec(),
+            turn: turn.to_vec(),
             taw,
             p_u: p,
             gain_f,
@@ -418,14 +515,16 @@ impl Allocator {
         if let Some(done) = self.shortcuts(&call, demand) {
             return Ok(done);
         }
-        self.clarabel_forces(&call, demand, health)
+        self.clarabel_forces(&call, demand)
     }
 
     /// What every stage of one `Qp` call needs.
     fn qp_call(&mut self, demand: &[f64], health: &[Health]) -> Result<QpCall, AllocError> {
         let n = self.settings.n_propellers;
         let dead = self.dead_mask(health);
-        self.ensure_cache(&dead)?;
+        let health = self.call_health(health, &dead);
+        let turn = self.turn_normals(&health, &dead);
+        self.ensure_cache(&dead, &turn)?;
         let Some(cache) = &self.cache else {
             return Err(AllocError::Solver("internal: cache missing".into()));
         };
@@ -453,7 +552,7 @@ impl Allocator {
                 .for_each(|(v, p)| *v += p * lambda);
         }
         q_u.iter_mut().for_each(|v| *v = -*v);
-        let cuts = self.floor_cuts(health, &dead);
+        let cuts = self.call_cuts(&health, &dead, &capacity);
         Ok(QpCall {
             alive_stuck: (0..n).any(|i| health[i].stuck.is_some() && !dead[i]),
             q_u,
@@ -461,6 +560,7 @@ impl Allocator {
             capacity,
             kinds,
             cuts,
+            health,
         })
     }
 
@@ -493,17 +593,13 @@ impl Allocator {
 
     /// The reused Clarabel solver (built when the constraint structure changes), in up to three
     /// stages, each polished to the exact KKT point; the fallback if none converges.
-    fn clarabel_forces(
-        &mut self,
-        call: &QpCall,
-        demand: &[f64],
-        health: &[Health],
-    ) -> Result<QpOutcome, AllocError> {
+    fn clarabel_forces(&mut self, call: &QpCall, demand: &[f64]) -> Result<QpOutcome, AllocError> {
+        let health = &call.health[..];
         self.cuts = call.cuts.clone();
         self.fill_qp_data(demand, health);
         let shape = structure(health, &call.cuts);
         if let Err(why) = self.load_solver(health, shape) {
-            return Ok(self.fallback(demand, health, call, &why));
+            return Ok(self.fallback(demand, call, &why));
         }
         let (mut result, mut iterations, mut status) = self.solve_tuned(call)?;
         if result.is_none() {
@@ -517,7 +613,7 @@ impl Allocator {
         }
         let Some(y) = result else {
             let why = format!("clarabel status {status:?} after {iterations} iterations");
-            let mut out = self.fallback(demand, health, call, &why);
+            let mut out = self.fallback(demand, call, &why);
             out.iterations = iterations;
             return Ok(out);
         };
@@ -653,12 +749,12 @@ impl Allocator {
         }
     }
 
-    /// Feasible, direction-preserving fallback: pinv forces, dead propellers zeroed, stuck ones
-    /// projected on their half-lines, then all scaled by the largest alpha in (0, 1] that puts
+    /// Feasible, direction-preserving fallback: pinv forces, dead propellers zeroed, stuck (or
+    /// held) ones projected on their half-lines, rate-limited ones on their sectors, then all scaled by the largest alpha in (0, 1] that puts
     /// every propeller within its capacity. Without dead or stuck propellers the achieved force
     /// is alpha F (for F in the range of T): the direction of the demand is kept.
-    fn fallback(&self, demand: &[f64], health: &[Health], call: &QpCall, why: &str) -> QpOutcome {
-        let (dead, capacity) = (&call.dead, &call.capacity);
+    fn fallback(&self, demand: &[f64], call: &QpCall, why: &str) -> QpOutcome {
+        let (dead, capacity, health) = (&call.dead, &call.capacity, &call.health);
         let n = self.settings.n_propellers;
         let mut y = self.pinv_forces(demand);
         zero_dead(&mut y, dead);
@@ -669,6 +765,8 @@ impl Allocator {
                 let t = (y[i] * sin - y[n + i] * cos).max(0.0);
                 y[i] = t * sin;
                 y[n + i] = -t * cos;
+            } else if !dead[i] {
+                self.project_on_sector(&mut y, i, &health[i]);
             }
             let norm = y[i].hypot(y[n + i]);
             if !dead[i] && norm > capacity[i] {
@@ -682,6 +780,28 @@ impl Allocator {
             iterations: 0,
             active: alpha < 1.0,
         }
+    }
+
+    /// Project propeller i's force (in `y`, column order of T) on its rate-limit sector: the
+    /// forces within `delta = min(max_turn, pi/2)` of the direction `mu_prev + dmu`. Outside,
+    /// the closest point is on the nearer edge ray (the origin if it points away from both).
+    /// The fallback's later uniform scaling keeps it in the sector, a cone.
+    fn project_on_sector(&self, y: &mut [f64], i: usize, h: &Health) {
+        let max_turn = self.settings.max_turn;
+        if max_turn >= PI {
+            return;
+        }
+        let n = self.settings.n_propellers;
+        let delta = max_turn.min(FRAC_PI_2);
+        let b = self.mu_prev[i] + h.dmu;
+        let off = wrap_angle(y[i].atan2(-y[n + i]) - b);
+        if off.abs() <= delta {
+            return;
+        }
+        let (sin, cos) = (b + delta.copysign(off)).sin_cos();
+        let t = (y[i] * sin - y[n + i] * cos).max(0.0);
+        y[i] = t * sin;
+        y[n + i] = -t * cos;
     }
 
     /// Achieved force, error, finiteness check, memory for the next call.
@@ -736,6 +856,7 @@ impl Allocator {
             achieved,
             error,
             iterations,
+            turn_limited: r.turn_limited,
         })
     }
 }
@@ -792,8 +913,11 @@ struct QpCall {
     cuts: Vec<Cut>,
     /// Unscaled linear term `-(T_a' W F + lambda y_prev)`.
     q_u: Vec<f64>,
-    /// Some live propeller is stuck (the unconstrained minimiser cannot be feasible).
+    /// Some live propeller is stuck or held (the unconstrained minimiser cannot be feasible).
     alive_stuck: bool,
+    /// The call's health: the caller's, with the propellers a degenerate rate limit holds
+    /// marked stuck at their previous actual angle.
+    health: Vec<Health>,
 }
 
 impl QpCall {
@@ -827,10 +951,12 @@ fn upper_active(kinds: &[Kind], y: &[f64], tol: f64) -> bool {
     kkt::guess(kinds, y, tol, 0.0).contains(&kkt::Act::Upper)
 }
 
-/// Whether some propeller sits on its floor cut (its lower thrust limit binds).
+/// Whether some propeller sits on its floor cut (its lower thrust limit binds; a sector edge,
+/// floor 0, is no thrust limit).
 fn floor_active(cuts: &[Cut], y: &[f64]) -> bool {
     let n = y.len() / 2;
     cuts.iter()
+        .filter(|c| c.floor > 0.0)
         .any(|c| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor * (1.0 + SATURATION_TOL))
 }
 

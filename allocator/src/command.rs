@@ -88,6 +88,31 @@ pub(crate) struct Realised {
     pub mu_cmd: Vec<f64>,
     /// Some thrust command was clipped to 0 or f_max.
     pub clipped: bool,
+    /// Per propeller: its angle command moved by the full `max_turn` or was held (degenerate
+    /// rate).
+    pub turn_limited: Vec<bool>,
+}
+
+/// A rate limit below this, rad, leaves the sector no usable interior: the propeller is held
+/// at its previous angle (its force on the half-line there, like a stuck one).
+pub const DEGENERATE_TURN: f64 = 1e-9;
+
+/// An angle command that moved by at least `max_turn - TURN_LIMITED_TOL` counts as turn-limited.
+const TURN_LIMITED_TOL: f64 = 1e-9;
+
+/// The rate limit on a free propeller's angle command: `mu` (eq 26) clamped to
+/// `prev +- max_turn`, the shorter way round; held at `prev` for a degenerate rate. Returns the
+/// command and whether the limit binds (the full turn taken, or held).
+fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
+    if max_turn < DEGENERATE_TURN {
+        return (prev, true);
+    }
+    let step = wrap_angle(mu - prev);
+    if step.abs() > max_turn {
+        (wrap_angle(prev + max_turn.copysign(step)), true)
+    } else {
+        (mu, step.abs() >= max_turn - TURN_LIMITED_TOL)
+    }
 }
 
 /// Eq (26) with the fault correction, then clipping, then the actual force.
@@ -101,6 +126,12 @@ pub(crate) struct Realised {
 /// - otherwise: `mu_cmd = wrap(atan2(f_H, -f_V) - dmu)` (eq 26 minus the known offset) and the
 ///   wanted actual thrust is `t = |y|`; for `|y| <= ZERO_FORCE f_max` the angle keeps `prev_mu`.
 ///
+/// With a rate limit `max_turn` (`Some` only in `Qp` with `max_turn < pi`) a free propeller's
+/// angle command is then clamped to `prev_mu +- max_turn` (see [`limit_turn`]); when that
+/// changes it, the wanted thrust is the target's projection on the clamped direction, `t =
+/// max(0, y . (sin a, -cos a))` at the actual angle a, so the bound holds exactly whatever the
+/// solver's tolerance or the direction of a tiny force.
+///
 /// Then `f_cmd = clamp(t / (1 - e) - df, 0, f_max)` and the actual force is
 /// `max(0, (1 - e)(f_cmd + df))` along the actual angle.
 pub(crate) fn realise(
@@ -108,6 +139,7 @@ pub(crate) fn realise(
     health: &[Health],
     f_max: &[f64],
     prev_mu: &[f64],
+    max_turn: Option<f64>,
 ) -> Realised {
     let n = health.len();
     let mut out = Realised {
@@ -115,6 +147,7 @@ pub(crate) fn realise(
         f_cmd: Vec::with_capacity(n),
         mu_cmd: Vec::with_capacity(n),
         clipped: false,
+        turn_limited: vec![false; n],
     };
     for i in 0..n {
         let h = &health[i];
@@ -138,7 +171,15 @@ pub(crate) fn realise(
                 } else {
                     prev_mu[i]
                 };
-                (t, mu, mu + h.dmu)
+                let (limited, hit) =
+                    max_turn.map_or((mu, false), |m| limit_turn(mu, prev_mu[i], m));
+                out.turn_limited[i] = hit;
+                if limited == mu {
+                    (t, mu, mu + h.dmu)
+                } else {
+                    let a = limited + h.dmu;
+                    ((yh * a.sin() - yv * a.cos()).max(0.0), limited, a)
+                }
             }
         };
         let g = 1.0 - h.e;

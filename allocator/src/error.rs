@@ -54,6 +54,12 @@ pub enum AllocError {
     /// The solver iteration limit is zero.
     #[error("max_iter = 0: the solver needs at least one iteration")]
     MaxIter,
+    /// The largest angle change per call is NaN or not > 0.
+    #[error("max_turn = {0} rad: the largest angle change per call must be > 0 rad (infinity turns the rate limit off)")]
+    MaxTurn(f64),
+    /// The turn penalty weight is not finite or negative.
+    #[error("turn_weight = {0}: the angle-change penalty weight must be finite and >= 0")]
+    TurnWeight(f64),
     /// A row of the effectiveness matrix has the wrong length.
     #[error("effectiveness row {row}: expected {expected} columns (2 per propeller), got {got}")]
     EffectivenessRow {

@@ -132,9 +132,12 @@ pub(crate) struct Verified {
     pub scale: f64,
 }
 
-/// A floor cut on propeller i: its force must satisfy `d . y_i >= floor` (d a unit vector, the
-/// direction the propeller pointed at the previous call; floor > 0). With the disk it bounds a
-/// cap, the convex part of the reachable annulus next to that direction.
+/// A linear cut on propeller i: its force must satisfy `d . y_i >= floor` (d a unit vector).
+/// Two families: a floor cut (floor > 0, d the direction the propeller pointed at the previous
+/// call), which with the disk bounds a cap, the convex part of the reachable annulus next to
+/// that direction; and a sector edge (floor = 0, d the inward normal of one edge of the
+/// rate-limit sector, see [`crate::Allocator::allocate`]). A propeller may have several cuts
+/// (its floor cut and its two edges), listed together, in propeller order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Cut {
     pub i: usize,
@@ -142,29 +145,71 @@ pub(crate) struct Cut {
     pub floor: f64,
 }
 
-impl Cut {
-    /// The propeller held on the cut line inside its disk of radius r: the chord
-    /// `floor d + t e`, e = d turned by +90 degrees, |t| <= sqrt(r^2 - floor^2).
-    fn chord(&self, r: f64) -> Kind {
-        let w = (r * r - self.floor * self.floor).max(0.0).sqrt();
-        Kind::Seg {
-            c: [self.floor * self.d[0], self.floor * self.d[1]],
-            d: [-self.d[1], self.d[0]],
-            lo: -w,
-            hi: w,
-        }
-    }
+/// What ends one side of a cut's segment: the propeller's circle, or another cut (by index).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum End {
+    Circle,
+    Cut(usize),
 }
 
-/// Solve exactly with floor cuts on some disk propellers (`kinds[cut.i]` is their `Disk`): an
-/// outer active-set loop over the cuts around [`solve`]. A cut taken as active holds its
-/// propeller on the chord (an equality, solved by [`solve`]); the loop then verifies the
-/// conditions [`solve`] cannot see: an inactive cut holds (`d . y_i >= floor`), and an active
-/// one has a nonnegative multiplier. From stationarity `g_i = -nu y_i + rho d` (g the gradient
-/// of the objective on block i, nu >= 0 the disk multiplier, rho >= 0 the cut's), so with
-/// `y_i = floor d + t e`: `rho = g_i . d + nu floor`, where `nu = -(g_i . e) / t` at an end of
-/// the chord (disk active too) and 0 inside it. `start` (2n) guesses the activities; the
-/// guesses for [`solve`] use `upper` and `lower` as in [`guess`]. Without cuts this is [`solve`].
+/// A cut held active: its segment (a [`Kind::Seg`] along the cut line `floor d + t e`, e = d
+/// turned by +90 degrees) within the disk of radius r and the propeller's other cuts, and what
+/// ends it on each side (lo, hi). `None` if the segment is empty.
+fn segment(cuts: &[Cut], h: usize, r: f64) -> Option<(Kind, [End; 2])> {
+    let c = &cuts[h];
+    let e = [-c.d[1], c.d[0]];
+    let w = (r * r - c.floor * c.floor).max(0.0).sqrt();
+    let (mut lo, mut hi) = (-w, w);
+    let mut ends = [End::Circle, End::Circle];
+    let base = [c.floor * c.d[0], c.floor * c.d[1]];
+    for (k, o) in cuts.iter().enumerate() {
+        if k == h || o.i != c.i {
+            continue;
+        }
+        // o: o.d . (base + t e) >= o.floor, i.e. t a >= b.
+        let a = o.d[0] * e[0] + o.d[1] * e[1];
+        let b = o.floor - (o.d[0] * base[0] + o.d[1] * base[1]);
+        if a > PARALLEL {
+            if b / a > lo {
+                (lo, ends[0]) = (b / a, End::Cut(k));
+            }
+        } else if a < -PARALLEL {
+            if b / a < hi {
+                (hi, ends[1]) = (b / a, End::Cut(k));
+            }
+        } else if b > 0.0 {
+            return None;
+        }
+    }
+    (lo <= hi).then_some((
+        Kind::Seg {
+            c: base,
+            d: e,
+            lo,
+            hi,
+        },
+        ends,
+    ))
+}
+
+/// Two cut lines of one propeller count as parallel when the cosine between one's direction
+/// and the other's normal is below this (the allocator never makes such pairs: a sector of
+/// half-angle pi/2 is one cut, and edges implied by the floor cut are left out).
+const PARALLEL: f64 = 1e-12;
+
+/// Solve exactly with linear cuts on some disk propellers (`kinds[cut.i]` is their `Disk`): an
+/// outer active-set loop over the cuts around [`solve`]. At most one cut per propeller is held
+/// active as an equality: its propeller is put on the cut's segment (see [`segment`]), solved by
+/// [`solve`], whose bound multipliers cover the end of the segment (the circle or a second cut
+/// of the propeller: a vertex). The loop then verifies the conditions [`solve`] cannot see: an
+/// inactive cut holds (`d . y_i >= floor`), and an active one has a nonnegative multiplier.
+/// From stationarity `g_i = rho d - nu y_i + rho_k d_k` (g the gradient of the objective on
+/// block i, nu >= 0 the disk multiplier, rho >= 0 the cut's, rho_k >= 0 that of a second cut k
+/// at a vertex), so with `y_i = floor d + t e`: at a circle end `nu = -(g_i . e) / t` and
+/// `rho = g_i . d + nu floor`; at a vertex with cut k `rho_k = (g_i . e) / (d_k . e)` and
+/// `rho = g_i . d - rho_k d_k . d`; inside the segment `rho = g_i . d`. `start` (2n) guesses the
+/// activities; the guesses for [`solve`] use `upper` and `lower` as in [`guess`]. Without cuts
+/// this is [`solve`].
 pub(crate) fn solve_cut(
     p: &DMatrix<f64>,
     q: &[f64],
@@ -179,21 +224,28 @@ pub(crate) fn solve_cut(
         Kind::Disk { r } => Some(r),
         _ => None,
     };
-    let near = |c: &Cut, y: &[f64]| {
-        let r = radius(c).unwrap_or(0.0);
-        c.d[0] * y[c.i] + c.d[1] * y[n + c.i] <= c.floor + upper * r
-    };
-    let mut on: PerProp<bool> = cuts.iter().map(|c| near(c, start)).collect();
+    let slack = |c: &Cut, y: &[f64]| c.d[0] * y[c.i] + c.d[1] * y[n + c.i] - c.floor;
+    // Per propeller, the index of its active cut: at the start the one with the least slack
+    // among those within the fraction `upper` of their radius.
+    let mut on: PerProp<Option<usize>> = SmallVec::from_elem(None, n);
+    for (j, c) in cuts.iter().enumerate() {
+        let s = slack(c, start);
+        if s <= upper * radius(c)? && on[c.i].is_none_or(|k| s < slack(&cuts[k], start)) {
+            on[c.i] = Some(j);
+        }
+    }
     let mut point: Small<f64> = start.iter().copied().collect();
     let mut k: PerProp<Kind> = kinds.iter().copied().collect();
+    let mut ends: PerProp<[End; 2]> = SmallVec::from_elem([End::Circle; 2], n);
     // Each cut can enter and leave; a few more rounds for the inner loop's own corrections.
     for _ in 0..(2 * cuts.len() + 2) {
-        for (c, &active) in cuts.iter().zip(&on) {
-            k[c.i] = if active {
-                c.chord(radius(c)?)
-            } else {
-                kinds[c.i]
-            };
+        for c in cuts {
+            k[c.i] = kinds[c.i];
+        }
+        for (i, j) in on.iter().enumerate() {
+            if let Some(j) = *j {
+                (k[i], ends[i]) = segment(cuts, j, radius(&cuts[j])?)?;
+            }
         }
         let Verified { y, grad, scale } = solve(p, q, &k, &guess(&k, &point, upper, lower), nu0)?;
         // The most violated inactive cut, else the most negative multiplier of an active one.
@@ -201,40 +253,72 @@ pub(crate) fn solve_cut(
         let mut release: Option<(f64, usize)> = None;
         for (j, c) in cuts.iter().enumerate() {
             let r = radius(c)?;
-            let (yh, yv) = (y[c.i], y[n + c.i]);
-            let along = c.d[0] * yh + c.d[1] * yv;
-            if !on[j] {
-                let short = (c.floor - along) / r;
-                if short > KKT_TOL && add.is_none_or(|(w, _)| short > w) {
-                    add = Some((short, j));
+            match on[c.i] {
+                Some(h) if h == j => {
+                    let rho = cut_multiplier(cuts, j, k[c.i], ends[c.i], &y, &grad, r);
+                    if rho < -KKT_TOL * scale && release.is_none_or(|(w, _)| rho < w) {
+                        release = Some((rho, j));
+                    }
                 }
-                continue;
-            }
-            let e = [-c.d[1], c.d[0]];
-            let t = e[0] * yh + e[1] * yv;
-            let (ge, gd) = (
-                grad[c.i] * e[0] + grad[n + c.i] * e[1],
-                grad[c.i] * c.d[0] + grad[n + c.i] * c.d[1],
-            );
-            let w = (r * r - c.floor * c.floor).max(0.0).sqrt();
-            let nu = if t.abs() >= w * (1.0 - KKT_TOL) && t != 0.0 {
-                -ge / t
-            } else {
-                0.0
-            };
-            let rho = gd + nu * c.floor;
-            if rho < -KKT_TOL * scale && release.is_none_or(|(w, _)| rho < w) {
-                release = Some((rho, j));
+                // Held by the segment of the propeller's active cut.
+                Some(_) => {}
+                None => {
+                    let short = -slack(c, &y) / r;
+                    if short > KKT_TOL && add.is_none_or(|(w, _)| short > w) {
+                        add = Some((short, j));
+                    }
+                }
             }
         }
         match (add, release) {
             (None, None) => return Some(y.to_vec()),
-            (Some((_, j)), _) => on[j] = true,
-            (None, Some((_, j))) => on[j] = false,
+            (Some((_, j)), _) => on[cuts[j].i] = Some(j),
+            (None, Some((_, j))) => on[cuts[j].i] = None,
         }
         point = y;
     }
     None
+}
+
+/// The multiplier rho of the active cut `j` (its propeller on `seg`, ended by `ends`) at y with
+/// gradient `grad`; see [`solve_cut`]. `r` is the propeller's radius (the scale of "at an end").
+fn cut_multiplier(
+    cuts: &[Cut],
+    j: usize,
+    seg: Kind,
+    ends: [End; 2],
+    y: &[f64],
+    grad: &[f64],
+    r: f64,
+) -> f64 {
+    let n = y.len() / 2;
+    let c = &cuts[j];
+    let Kind::Seg { lo, hi, d: e, .. } = seg else {
+        return f64::NAN;
+    };
+    let (yh, yv) = (y[c.i], y[n + c.i]);
+    let t = e[0] * yh + e[1] * yv;
+    let (ge, gd) = (
+        grad[c.i] * e[0] + grad[n + c.i] * e[1],
+        grad[c.i] * c.d[0] + grad[n + c.i] * c.d[1],
+    );
+    let end = if (t - hi).abs() <= KKT_TOL * r {
+        Some(ends[1])
+    } else if (t - lo).abs() <= KKT_TOL * r {
+        Some(ends[0])
+    } else {
+        None
+    };
+    match end {
+        None => gd,
+        Some(End::Circle) if t != 0.0 => gd - ge / t * c.floor,
+        Some(End::Circle) => gd,
+        Some(End::Cut(k)) => {
+            let o = &cuts[k];
+            let a = o.d[0] * e[0] + o.d[1] * e[1];
+            gd - ge / a * (o.d[0] * c.d[0] + o.d[1] * c.d[1])
+        }
+    }
 }
 
 /// Activity guess from a point y: an upper bound is taken as active when y is within the

@@ -53,7 +53,7 @@ pub use attainable::{
     BNB_MAX_SOLVES, LOCAL_MAX_AGE, LOCAL_MAX_TURN, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS,
     PEAK_BAND, SOLVER_CACHE,
 };
-pub use command::{wrap_angle, Health};
+pub use command::{wrap_angle, Health, DEGENERATE_TURN};
 pub use error::AllocError;
 pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};
 pub use settings::{

@@ -114,14 +114,16 @@ pub(crate) fn fallback_settings(max_iter: u32) -> DefaultSettings<f64> {
 
 /// Upper-triangular sparsity pattern of `T' W T + d I`: entry (j, k), j <= k, is structurally
 /// nonzero when j = k or columns j and k of T share a nonzero row. Fixed for the life of the
-/// allocator (T is fixed and W only rescales rows), listed in CSC order.
-pub(crate) fn hessian_pattern(t: &nalgebra::DMatrix<f64>) -> Vec<(usize, usize)> {
+/// allocator (T is fixed and W only rescales rows), listed in CSC order. With `couple` (a turn
+/// penalty, whose 2 x 2 block per propeller couples H_i and V_i) the entries (i, n + i) too.
+pub(crate) fn hessian_pattern(t: &nalgebra::DMatrix<f64>, couple: bool) -> Vec<(usize, usize)> {
     let nv = t.ncols();
+    let n = nv / 2;
     let mut pattern = Vec::new();
     for k in 0..nv {
         for j in 0..=k {
             let shared = (0..t.nrows()).any(|r| t[(r, j)] != 0.0 && t[(r, k)] != 0.0);
-            if j == k || shared {
+            if j == k || shared || (couple && k == j + n && j < n) {
                 pattern.push((j, k));
             }
         }
@@ -143,12 +145,12 @@ pub(crate) fn hessian_csc(nv: usize, pattern: &[(usize, usize)], vals: &[f64]) -
 }
 
 /// What shapes the constraint rows of each propeller: 0 none beyond its cone, 1 stuck (a zero
-/// and a nonnegative row), 2 a floor cut (a nonnegative row). The solver is rebuilt when it
-/// changes.
+/// and a nonnegative row), `1 + k` for k >= 1 cuts (k nonnegative rows: its floor cut and its
+/// sector edges). The solver is rebuilt when it changes.
 pub(crate) fn structure(health: &[Health], cuts: &[Cut]) -> Vec<u8> {
     let mut s: Vec<u8> = health.iter().map(|h| u8::from(h.stuck.is_some())).collect();
     for c in cuts {
-        s[c.i] = 2;
+        s[c.i] = s[c.i].max(1) + 1;
     }
     s
 }
@@ -156,13 +158,18 @@ pub(crate) fn structure(health: &[Health], cuts: &[Cut]) -> Vec<u8> {
 /// Row indices of the stuck, cut and cone blocks: (stuck count, cut count).
 fn counts(structure: &[u8]) -> (usize, usize) {
     let n_s = structure.iter().filter(|&&k| k == 1).count();
-    let n_c = structure.iter().filter(|&&k| k == 2).count();
+    let n_c = structure
+        .iter()
+        .filter(|&&k| k >= 2)
+        .map(|&k| usize::from(k - 1))
+        .sum();
     (n_s, n_c)
 }
 
 /// Constraint matrix values in CSC order for `structure`, with the current angles and cut
-/// directions. Column H_k: [zero row, nonneg row] if stuck or [cut row] if cut, then SOC row
-/// 3k+1 of its block; column V_k likewise, SOC row 3k+2.
+/// directions. Column H_k: [zero row, nonneg row] if stuck or its cut rows (in the order of
+/// `cuts`, which lists each propeller's cuts together), then SOC row 3k+1 of its block; column
+/// V_k likewise, SOC row 3k+2.
 pub(crate) fn constraint_values(health: &[Health], cuts: &[Cut], out: &mut Vec<f64>) {
     out.clear();
     for part in 0..2 {
@@ -174,8 +181,8 @@ pub(crate) fn constraint_values(health: &[Health], cuts: &[Cut], out: &mut Vec<f
                 } else {
                     out.extend_from_slice(&[sin, cos]);
                 }
-            } else if let Some(c) = cuts.iter().find(|c| c.i == i) {
-                out.push(-c.d[part]);
+            } else {
+                out.extend(cuts.iter().filter(|c| c.i == i).map(|c| -c.d[part]));
             }
             out.push(-1.0);
         }
@@ -199,9 +206,11 @@ pub(crate) fn constraint_matrix(
             if kind == 1 {
                 rowval.extend_from_slice(&[k, n_s + k]);
                 k += 1;
-            } else if kind == 2 {
-                rowval.push(2 * n_s + kc);
-                kc += 1;
+            } else if kind >= 2 {
+                for _ in 1..kind {
+                    rowval.push(2 * n_s + kc);
+                    kc += 1;
+                }
             }
             rowval.push(2 * n_s + n_c + 3 * i + 1 + part);
             colptr.push(rowval.len());
@@ -236,6 +245,7 @@ pub(crate) fn constraint_rhs(
     let n_s = health.iter().filter(|h| h.stuck.is_some()).count();
     out.clear();
     out.resize(2 * n_s, 0.0);
+    // Stable: a propeller's cuts keep their order, as in `constraint_values`.
     let mut sorted: Vec<&Cut> = cuts.iter().collect();
     sorted.sort_by_key(|c| c.i);
     out.extend(sorted.iter().map(|c| -c.floor / scale));

@@ -39,6 +39,8 @@ pub struct Settings {
     pub(crate) shortcut: bool,
     pub(crate) tolerance: f64,
     pub(crate) max_iter: u32,
+    pub(crate) max_turn: f64,
+    pub(crate) turn_weight: f64,
 }
 
 impl Settings {
@@ -55,6 +57,8 @@ impl Settings {
             shortcut: true,
             tolerance: DEFAULT_TOLERANCE,
             max_iter: DEFAULT_MAX_ITER,
+            max_turn: f64::INFINITY,
+            turn_weight: 0.0,
         }
     }
     /// Number of axes (rows of T).
@@ -93,6 +97,14 @@ impl Settings {
     pub fn max_iter(&self) -> u32 {
         self.max_iter
     }
+    /// Largest change of each angle command per call, rad (`INFINITY` = no rate limit).
+    pub fn max_turn(&self) -> f64 {
+        self.max_turn
+    }
+    /// Weight of the angle-change penalty (0 = off).
+    pub fn turn_weight(&self) -> f64 {
+        self.turn_weight
+    }
 }
 
 /// Builder of [`Settings`]; every value is checked in [`SettingsBuilder::build`].
@@ -107,6 +119,8 @@ pub struct SettingsBuilder {
     shortcut: bool,
     tolerance: f64,
     max_iter: u32,
+    max_turn: f64,
+    turn_weight: f64,
 }
 
 impl SettingsBuilder {
@@ -149,6 +163,23 @@ impl SettingsBuilder {
         self.max_iter = n;
         self
     }
+    /// Largest change of each propeller's angle command per call, rad: a tilt servo of rate
+    /// `mu_rate_max` sampled every `Ts` turns at most `mu_rate_max Ts`. In `Qp` each free
+    /// propeller's force is kept in the sector of half-angle `min(max_turn, pi/2)` around its
+    /// previous direction, and the angle command is clamped to `mu_prev +- max_turn`; `Pinv`
+    /// ignores it. Must be > 0 (`INFINITY`, the default, turns it off; values >= pi change
+    /// nothing).
+    pub fn max_turn(mut self, rad: f64) -> Self {
+        self.max_turn = rad;
+        self
+    }
+    /// Weight w >= 0 (finite) of the `Qp` penalty `w/2 (n_i . y_i)^2` on the force component
+    /// perpendicular to each free propeller's previous direction (`t^2 sin^2 da` for thrust t
+    /// turned by da); default 0 (off).
+    pub fn turn_weight(mut self, w: f64) -> Self {
+        self.turn_weight = w;
+        self
+    }
     /// Check every value and return the settings.
     pub fn build(self) -> Result<Settings, AllocError> {
         let (n_axes, n_propellers) = (self.n_axes, self.n_propellers);
@@ -183,6 +214,12 @@ impl SettingsBuilder {
         if self.max_iter == 0 {
             return Err(AllocError::MaxIter);
         }
+        if self.max_turn.is_nan() || self.max_turn <= 0.0 {
+            return Err(AllocError::MaxTurn(self.max_turn));
+        }
+        if !(self.turn_weight.is_finite() && self.turn_weight >= 0.0) {
+            return Err(AllocError::TurnWeight(self.turn_weight));
+        }
         Ok(Settings {
             n_axes,
             n_propellers,
@@ -193,6 +230,8 @@ impl SettingsBuilder {
             shortcut: self.shortcut,
             tolerance: self.tolerance,
             max_iter: self.max_iter,
+            max_turn: self.max_turn,
+            turn_weight: self.turn_weight,
         })
     }
 }
