@@ -109,7 +109,14 @@ fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
     }
     let step = wrap_angle(mu - prev);
     if step.abs() > max_turn {
-        (wrap_angle(prev + max_turn.copysign(step)), true)
+        let limited = prev + max_turn.copysign(step);
+        // Wrapping only when needed keeps `prev +- max_turn` exact inside (-pi, pi].
+        let limited = if limited > -PI && limited <= PI {
+            limited
+        } else {
+            wrap_angle(limited)
+        };
+        (limited, true)
     } else {
         (mu, step.abs() >= max_turn - TURN_LIMITED_TOL)
     }
@@ -194,4 +201,27 @@ pub(crate) fn realise(
         out.mu_cmd.push(mu_cmd);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_turn_limit_clamps_the_shorter_way_round() {
+        // Inside the limit: unchanged; exactly at it: flagged.
+        assert_eq!(limit_turn(0.25, 0.2, 0.1), (0.25, false));
+        assert_eq!(limit_turn(0.5, 0.0, 0.5), (0.5, true));
+        // From 3.0 to -3.0 is +0.283 the short way (across pi), not -6.
+        let (mu, hit) = limit_turn(-3.0, 3.0, 0.1);
+        assert!(hit && (mu - 3.1).abs() < 1e-15, "{mu}");
+        // Past pi the command wraps to (-pi, pi].
+        let (mu, hit) = limit_turn(-3.0, 3.1, 0.1);
+        assert!(hit && (mu - (3.2 - 2.0 * PI)).abs() < 1e-15, "{mu}");
+        assert!((wrap_angle(mu - 3.1) - 0.1).abs() < 1e-15);
+        // Downwards.
+        assert_eq!(limit_turn(-1.0, 0.0, 0.3), (-0.3, true));
+        // Degenerate: held.
+        assert_eq!(limit_turn(1.0, 0.4, 1e-12), (0.4, true));
+    }
 }

@@ -925,6 +925,70 @@ mod tests {
         }
     }
 
+    /// A sector of half-angle delta around d = (0, -1) with a floor cut `d . y >= f`, edges at
+    /// -delta (inward normal (cos, sin)(-delta)) and +delta (inward normal -(cos, sin)(delta)):
+    /// the floor chord runs between the two edges, `|s| <= f tan delta`; the edge at +delta is
+    /// the ray of direction (sin delta, -cos delta) from the floor line (`t cos delta = f`) out
+    /// to the circle.
+    #[test]
+    fn segments_end_at_the_other_cuts_of_their_propeller() {
+        let (delta, f, r): (f64, f64, f64) = (0.4, 2.0, 10.0);
+        let (sd, cd) = delta.sin_cos();
+        let cuts = [
+            Cut {
+                i: 0,
+                d: [0.0, -1.0],
+                floor: f,
+            },
+            Cut {
+                i: 0,
+                d: [cd, -sd],
+                floor: 0.0,
+            },
+            Cut {
+                i: 0,
+                d: [-cd, -sd],
+                floor: 0.0,
+            },
+        ];
+        let (Kind::Seg { c, d, lo, hi }, ends) = segment(&cuts, 0, r).unwrap() else {
+            panic!("not a segment")
+        };
+        assert_eq!(c, [0.0, -f]);
+        assert!((lo + f * sd / cd).abs() < 1e-14 && (hi - f * sd / cd).abs() < 1e-14);
+        assert_eq!(ends, [End::Cut(1), End::Cut(2)]);
+        // The chord runs along e = d turned by +90 degrees, (1, 0).
+        assert_eq!(d, [1.0, 0.0]);
+        // Edge 2, the ray at +delta: which end is which depends on the line's orientation;
+        // check them by the points they give.
+        let (Kind::Seg { c, d, lo, hi }, ends) = segment(&cuts, 2, r).unwrap() else {
+            panic!("not a segment")
+        };
+        let at = |t: f64| [c[0] + t * d[0], c[1] + t * d[1]];
+        let (near, far) = if ends[0] == End::Circle {
+            (at(hi), at(lo))
+        } else {
+            (at(lo), at(hi))
+        };
+        assert!(ends.contains(&End::Cut(0)) && ends.contains(&End::Circle));
+        assert!((near[1] + f).abs() < 1e-12, "on the floor line: {near:?}");
+        assert!(
+            (far[0].hypot(far[1]) - r).abs() < 1e-12,
+            "on the circle: {far:?}"
+        );
+        assert!(
+            (near[0] / near[1] + sd / cd).abs() < 1e-12,
+            "at +delta: {near:?}"
+        );
+        // A floor beyond the disk leaves no segment.
+        let high = [Cut {
+            i: 0,
+            d: [0.0, -1.0],
+            floor: 2.0 * r,
+        }];
+        assert!(segment(&[high[0], cuts[1]], 1, r).is_none());
+    }
+
     #[test]
     fn cholesky_refuses_an_indefinite_matrix() {
         // Eigenvalues 3 and -1.

@@ -93,10 +93,10 @@ fn the_sector_holds_over_random_demands_health_and_previous_angles() {
             for _ in 0..3 {
                 let demand: Vec<f64> = (0..4).map(|_| rng.range(-80.0, 80.0)).collect();
                 let r = a.allocate(Mode::Qp, &demand, &h).unwrap();
-                for i in 0..4 {
+                for (i, hi) in h.iter().enumerate() {
                     let f = r.f_cmd[i];
                     assert!((0.0..=F_MAX).contains(&f), "case {case} {i}: f = {f}");
-                    if h[i].stuck.is_none() && h[i].e < 1.0 {
+                    if hi.stuck.is_none() && hi.e < 1.0 {
                         let da = turn(&r, &mu_prev, i);
                         assert!(
                             da.abs() <= max_turn + 1e-9,
