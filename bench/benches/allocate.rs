@@ -97,6 +97,11 @@ fn cases() -> Vec<Case> {
             )));
         }),
     ));
+    v.push(("qp saturated with sector constraints", sector_calls(true)));
+    v.push((
+        "qp sector constraints (Clarabel, reused)",
+        sector_calls(false),
+    ));
     // Clarabel alone on the same problem: the allocator's tuned settings (screening solve), the
     // solver built once and only updated (q and b, as every allocator call does).
     let mut a = allocator(false);
@@ -120,6 +125,69 @@ fn cases() -> Vec<Case> {
         }),
     ));
     v
+}
+
+/// Rate limit of the sector cases, rad per call: a tilt servo of 2.5 rad/s at 50 Hz.
+const SECTOR_TURN: f64 = 0.05;
+
+/// The saturated demand and its mirror image in the horizontal plane and in yaw: the optimal
+/// angles of the two lie far apart, so alternating between them keeps every free propeller
+/// turning by the full `SECTOR_TURN` towards the other one: the sectors bind at every call.
+fn sector_demand(flip: bool) -> [f64; 4] {
+    let [fx, fy, fz, m] = SATURATED;
+    if flip {
+        [-fx, -fy, fz, -m]
+    } else {
+        [fx, fy, fz, m]
+    }
+}
+
+/// Calls of a rate-limited allocator (`SECTOR_TURN`) on the alternating saturated demand.
+fn sector_calls(shortcut: bool) -> Box<dyn FnMut()> {
+    let s = Settings::builder(4, 4)
+        .shortcut(shortcut)
+        .max_turn(SECTOR_TURN)
+        .build()
+        .unwrap();
+    let mut a = Allocator::new(&paper_t(), s).unwrap();
+    let h = vec![Health::default(); 4];
+    let mut flip = false;
+    Box::new(move || {
+        flip = !flip;
+        drop(black_box(a.allocate(Mode::Qp, &sector_demand(flip), &h)));
+    })
+}
+
+/// Over 200 calls of the sector case: the share of propeller-calls at the full turn, and the
+/// statuses.
+fn sector_record(shortcut: bool) -> String {
+    let s = Settings::builder(4, 4)
+        .shortcut(shortcut)
+        .max_turn(SECTOR_TURN)
+        .build()
+        .unwrap();
+    let mut a = Allocator::new(&paper_t(), s).unwrap();
+    let h = vec![Health::default(); 4];
+    let (mut limited, mut saturated) = (0, 0);
+    let mut statuses: HashMap<String, u32> = HashMap::new();
+    for k in 0..200 {
+        let r = a
+            .allocate(Mode::Qp, &sector_demand(k % 2 == 1), &h)
+            .unwrap();
+        limited += r.turn_limited.iter().filter(|&&l| l).count();
+        saturated += u32::from(r.saturated);
+        let name = format!("{:?}", r.status);
+        *statuses
+            .entry(name.split('(').next().unwrap_or("").to_string())
+            .or_default() += 1;
+    }
+    let mut statuses: Vec<_> = statuses.into_iter().collect();
+    statuses.sort();
+    format!(
+        "sectors   shortcut={shortcut:5}: {:.0}% of propeller-calls at the full turn, {saturated}/200 \
+         saturated, statuses {statuses:?}",
+        100.0 * limited as f64 / 800.0
+    )
 }
 
 /// A Clarabel solver for `problem` with the allocator's tuned screening settings.
@@ -294,6 +362,8 @@ fn summary() {
             r.status, r.iterations
         );
     }
+    println!("{}", sector_record(true));
+    println!("{}", sector_record(false));
     println!("\nmedian time per call:");
     let mut medians = Vec::new();
     for (name, mut f) in cases() {
