@@ -30,7 +30,8 @@ pub enum AllocStatus {
     /// active set verifies, which pins the thrust split down beyond the solver tolerance).
     Solved,
     /// `Qp`: Clarabel did not reach `Solved`; the result is the pinv solution (dead propellers
-    /// zeroed, stuck ones projected on their half-lines) scaled down uniformly until every
+    /// zeroed, stuck ones projected on their half-lines, rate-limited ones on their sectors)
+    /// scaled down uniformly until every
     /// propeller is within its thrust limit. The string says why.
     Fallback(String),
     /// `Pinv`: eq (25)-(26), clipped.
@@ -251,6 +252,15 @@ impl Allocator {
     /// to where it points. So it never reverses from one call to the next (a reversal would
     /// reverse its floor force too, and a small demand changing sign would drive a relay at
     /// the call rate), and every force the programme gives it is reachable.
+    ///
+    /// With a rate limit (`max_turn < pi`, [`crate::SettingsBuilder::max_turn`]), a live, free
+    /// propeller's force must also lie in the sector of half-angle `delta = min(max_turn,
+    /// pi/2)` around that direction: two more cuts through the origin, one per edge (one for
+    /// delta = pi/2: for `pi/2 < max_turn < pi` the reachable sector is not convex, and the
+    /// half-disk is its largest convex subset containing the previous direction). Its angle
+    /// command is then clamped to `mu_prev +- max_turn`. Below [`crate::DEGENERATE_TURN`] the
+    /// propeller is held on the half-line of its previous angle, like a stuck one. `Pinv` has
+    /// no rate limit.
     pub fn allocate(
         &mut self,
         mode: Mode,

@@ -8,7 +8,10 @@
 //! - [`Mode::Qp`]: the convex problem
 //!   `min 1/2 (T y - F)' W (T y - F) + 1/2 eps |y|^2 + 1/2 lambda |y - y_prev|^2`
 //!   subject to `|y_i| <= (1 - e_i)(f_max_i + df_i)^+` (a second-order cone per propeller) and,
-//!   for a stuck propeller, `y_i` on the half-line of its angle, solved by Clarabel.
+//!   for a stuck propeller, `y_i` on the half-line of its angle, solved by Clarabel; with a
+//!   tilt-rate limit ([`SettingsBuilder::max_turn`]) each free propeller's force also stays in
+//!   the sector of half-angle `min(max_turn, pi/2)` around its previous direction, and an
+//!   optional turn penalty ([`SettingsBuilder::turn_weight`]) adds `w/2 (n_i . y_i)^2`.
 //!
 //! The allocator knows no plant: T, the limits and the health are data, for any number of
 //! propellers. Maths names follow the paper and Clarabel (`T`, `P`, `q`, `A`, `b`).
