@@ -66,6 +66,7 @@ def read_phases(path):
 PAPER_PHASES = read_phases(PAPER_CSV)
 PAPER_TARGET = (-20.0, -10.0, 30.0, 0.0)
 F_MAX = 20.0  # N, section 2.3; the FMU's default f_max
+SERVO_RATE = 1.0  # rad/s, the rate-limited scenarios' mu_rate_max
 
 
 def scenarios():
@@ -120,7 +121,16 @@ def scenarios():
     wind_told = dict(wind, name="wind-told", title=in_wind + ", faults told (wind not)")
     wind_estimated = dict(wind, name="wind-estimated", knowledge="estimated", identification=True)
     wind_estimated["title"] = in_wind + ", faults and wind estimated"
-    return [paper, paper_actuator, hard, wind_told, wind_estimated]
+    # Servos that turn at most 1 rad/s (issue 13; a realistic tilt servo; the FMU's default is
+    # the paper's instantaneous actuator): the plant limits every allocator's angles, and qp
+    # (told the rate through the nominal model) only commands angles the servo can follow.
+    rate = dict(params={"mu_rate_max": SERVO_RATE}, angle_figure=True)
+    rate_titles = f", servos at most {SERVO_RATE:g} rad/s"
+    rated = [
+        dict(s, name=s["name"] + "-rate1", title=s["title"] + rate_titles, figures=False, **rate)
+        for s in (paper, paper_actuator, hard)
+    ]
+    return [paper, paper_actuator, hard, wind_told, wind_estimated] + rated
 
 
 def input_table(phases, stop, target, wind=(0.0, 0.0, 0.0)):
@@ -194,6 +204,7 @@ def simulate(fmu, md, scenario, variant):
         "allocator": items["allocator"][allocator],
         "compensation": items["compensation"][scenario["compensation"]],
         "fault_knowledge": items["fault_knowledge"][scenario["knowledge"]],
+        **scenario.get("params", {}),
         **extra,
     }
     wall = time.perf_counter()
@@ -226,6 +237,12 @@ def metrics(result, scenario):
     settled = t[outside[-1]] if len(outside) else 0.0
     mu_cmd = np.stack([result[f"mu_cmd[{i}]"] for i in IDX], axis=1)
     turn = np.abs(np.angle(np.exp(1j * np.diff(mu_cmd, axis=0))))
+    # The servos' actual angles: how far they travelled, and how long some servo ran at its
+    # rate limit (moved at least 99 % of mu_rate_max over an output interval).
+    mu = np.stack([result[f"mu[{i}]"] for i in IDX], axis=1)
+    moved = np.abs(np.angle(np.exp(1j * np.diff(mu, axis=0))))
+    rate = scenario.get("params", {}).get("mu_rate_max", math.inf)
+    at_rate = np.any(moved >= 0.99 * rate * np.diff(t)[:, None], axis=1)
     return dict(
         rms_position_m=float(np.sqrt(np.mean(err**2))),
         rms_yaw_deg=float(np.sqrt(np.mean(yaw**2))),
@@ -236,6 +253,9 @@ def metrics(result, scenario):
         max_f_cmd_N=float(max(np.max(result[f"f_cmd[{i}]"]) for i in IDX)),
         angle_reversals=int(np.sum(turn > math.pi / 2)),
         servo_travel_rad_s=float(np.sum(turn) / (t[-1] - t[0])),
+        actual_travel_rad_s=float(np.sum(moved) / (t[-1] - t[0])),
+        time_at_rate_limit_s=float(np.sum(np.diff(t)[at_rate])),
+        mu_rate_max=f"{rate:g}",
     )
 
 
@@ -344,6 +364,14 @@ def main():
                     f"Identification in wind ({name}, {alloc})",
                     out / f"{prefix}_identification_{alloc}.png",
                 )
+            if scenario.get("angle_figure") and alloc in ("pinv", "qp"):
+                plot_per_propeller(
+                    result,
+                    [("mu_cmd[{i}]", "-", "commanded mu_cmd"), ("mu[{i}]", "-", "actual mu")],
+                    "angle (rad)",
+                    f"Angle commands against the servos' actual angles ({name}, {alloc})",
+                    out / f"{prefix}_angle_{alloc}.png",
+                )
             if not scenario["figures"] or alloc not in ("pinv", "qp"):
                 continue
             offsets = true_offsets(scenario["phases"], result["time"])
@@ -387,7 +415,10 @@ def main():
         ("settling_time_s", "settling time (s)", "{:.1f}"),
         ("max_f_cmd_N", "max f_cmd (N)", "{:.2f}"),
         ("angle_reversals", "angle reversals", "{}"),
-        ("servo_travel_rad_s", "servo travel (rad/s)", "{:.1f}"),
+        ("servo_travel_rad_s", "servo travel (rad/s)", "{:.2f}"),
+        ("actual_travel_rad_s", "actual servo travel (rad/s)", "{:.2f}"),
+        ("mu_rate_max", "mu_rate_max (rad/s)", "{}"),
+        ("time_at_rate_limit_s", "time at the rate limit (s)", "{:.1f}"),
     ]
     lines = [
         "| " + " | ".join(c[1] for c in columns) + " |",
@@ -408,7 +439,9 @@ def main():
         + "Peak alloc_error: the W-weighted norm of achieved minus demanded force. "
         + "Time at f_max: how long some thrust command sat at 20 N. "
         + "Angle reversals: angle commands that turned by more than 90 degrees in one sample "
-        + "(all propellers); servo travel: the angle swept by the commands per second.\n\n"
+        + "(all propellers); servo travel: the angle swept by the commands per second; actual "
+        + "servo travel: the same for the actual angles mu; time at the rate limit: how long "
+        + "some servo turned at 99 % or more of mu_rate_max (inf: the paper's instant servo).\n\n"
         + table
         + "\n"
     )

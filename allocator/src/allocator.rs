@@ -279,8 +279,26 @@ impl Allocator {
         };
         let max_turn = self.settings.max_turn;
         let limit = (mode == Mode::Qp && max_turn < PI).then_some(max_turn);
-        let r = realise(&out.y, health, &self.settings.f_max, &self.mu_prev, limit);
+        let preferred = limit.and_then(|_| self.unconstrained(demand, health));
+        let r = realise(
+            &out.y,
+            health,
+            &self.settings.f_max,
+            &self.mu_prev,
+            limit,
+            preferred.as_deref(),
+        );
         self.finish(r, demand, out)
+    }
+
+    /// The unconstrained `Qp` minimiser `gain_f F` with dead propellers zeroed (the cache is
+    /// the current call's): where a rate-limited propeller given no force turns to.
+    fn unconstrained(&self, demand: &[f64], health: &[Health]) -> Option<Vec<f64>> {
+        let cache = self.cache.as_ref()?;
+        let mut y = vec![0.0; 2 * self.settings.n_propellers];
+        mat_vec(&cache.gain_f, demand, &mut y);
+        zero_dead(&mut y, &self.dead_mask(health));
+        Some(y)
     }
 
     /// The `Qp` problem for this demand and health in Clarabel's data format, exactly as the

@@ -97,6 +97,10 @@ pub(crate) struct Realised {
 /// at its previous angle (its force on the half-line there, like a stuck one).
 pub const DEGENERATE_TURN: f64 = 1e-9;
 
+/// With a rate limit, a force below this fraction of f_max (1 N of 20 N) does not steer its
+/// propeller (see `free_angle`).
+pub const TURN_DEADBAND: f64 = 0.05;
+
 /// An angle command that moved by at least `max_turn - TURN_LIMITED_TOL` counts as turn-limited.
 const TURN_LIMITED_TOL: f64 = 1e-9;
 
@@ -122,6 +126,75 @@ fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
     }
 }
 
+/// A free propeller's angle command and the actual thrust wanted along it.
+struct Free {
+    mu_cmd: f64,
+    thrust: f64,
+    /// The rate limit binds (see [`Realised::turn_limited`]).
+    limited: bool,
+}
+
+/// A free propeller's command for the force `y`: eq (26) minus the known angle offset, with
+/// the thrust `|y|`. Rate-limited (`max_turn` given):
+/// - a force below [`TURN_DEADBAND`] `f_max` does not steer its propeller (the direction of a
+///   near-zero force is ill-determined, and following it sweeps the servo back and forth for
+///   nothing): the propeller turns toward its force in `preferred` (the unconstrained
+///   minimiser) when that is above the deadband and it has no thrust floor, else holds;
+/// - the angle is clamped to `prev +- max_turn` ([`limit_turn`]);
+/// - whenever the angle is not `y`'s own, the thrust is `y`'s projection on it, `max(0, y . u)`,
+///   so no propeller pushes against the force it was given.
+fn free_angle(
+    i: usize,
+    y: [f64; 2],
+    h: &Health,
+    fmax: f64,
+    prev: f64,
+    max_turn: Option<f64>,
+    preferred: Option<&[f64]>,
+) -> Free {
+    let t = y[0].hypot(y[1]);
+    let own = wrap_angle(y[0].atan2(-y[1]) - h.dmu);
+    let Some(m) = max_turn else {
+        let mu_cmd = if t > ZERO_FORCE * fmax { own } else { prev };
+        return Free {
+            mu_cmd,
+            thrust: t,
+            limited: false,
+        };
+    };
+    let wanted = if t > TURN_DEADBAND * fmax {
+        own
+    } else {
+        idle_angle(i, h, fmax, prev, preferred)
+    };
+    let (mu_cmd, limited) = limit_turn(wanted, prev, m);
+    let thrust = if mu_cmd == own && t > TURN_DEADBAND * fmax {
+        t
+    } else {
+        let a = mu_cmd + h.dmu;
+        (y[0] * a.sin() - y[1] * a.cos()).max(0.0)
+    };
+    Free {
+        mu_cmd,
+        thrust,
+        limited,
+    }
+}
+
+/// Where a rate-limited free propeller with a force below the deadband points: toward its
+/// force in `preferred` when that force is above the deadband and the propeller has no thrust
+/// floor (so its angle moves no force of its own), else where it pointed.
+fn idle_angle(i: usize, h: &Health, fmax: f64, prev: f64, preferred: Option<&[f64]>) -> f64 {
+    let n = preferred.map_or(0, |p| p.len() / 2);
+    let floor = (1.0 - h.e) * h.df.max(0.0);
+    match preferred {
+        Some(p) if floor <= TURN_DEADBAND * fmax && p[i].hypot(p[n + i]) > TURN_DEADBAND * fmax => {
+            wrap_angle(p[i].atan2(-p[n + i]) - h.dmu)
+        }
+        _ => prev,
+    }
+}
+
 /// Eq (26) with the fault correction, then clipping, then the actual force.
 ///
 /// `target` is in the column order of T, `[H_1..H_n, V_1..V_n]`. For each propeller:
@@ -139,6 +212,11 @@ fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
 /// max(0, y . (sin a, -cos a))` at the actual angle a, so the bound holds exactly whatever the
 /// solver's tolerance or the direction of a tiny force.
 ///
+/// A rate-limited propeller without force (`|y| <= ZERO_FORCE f_max` and no thrust floor, so
+/// its angle changes no force) turns toward `preferred` (the unconstrained minimiser, in the
+/// column order of T) instead of holding its angle: else a propeller whose sector points where
+/// the optimum wants no force would keep zero force, and its angle, for good.
+///
 /// Then `f_cmd = clamp(t / (1 - e) - df, 0, f_max)` and the actual force is
 /// `max(0, (1 - e)(f_cmd + df))` along the actual angle.
 pub(crate) fn realise(
@@ -147,6 +225,7 @@ pub(crate) fn realise(
     f_max: &[f64],
     prev_mu: &[f64],
     max_turn: Option<f64>,
+    preferred: Option<&[f64]>,
 ) -> Realised {
     let n = health.len();
     let mut out = Realised {
@@ -172,21 +251,9 @@ pub(crate) fn realise(
                 (t, wrap_angle(ms), ms)
             }
             None => {
-                let t = yh.hypot(yv);
-                let mu = if t > ZERO_FORCE * fmax {
-                    wrap_angle(yh.atan2(-yv) - h.dmu)
-                } else {
-                    prev_mu[i]
-                };
-                let (limited, hit) =
-                    max_turn.map_or((mu, false), |m| limit_turn(mu, prev_mu[i], m));
-                out.turn_limited[i] = hit;
-                if limited == mu {
-                    (t, mu, mu + h.dmu)
-                } else {
-                    let a = limited + h.dmu;
-                    ((yh * a.sin() - yv * a.cos()).max(0.0), limited, a)
-                }
+                let free = free_angle(i, [yh, yv], h, fmax, prev_mu[i], max_turn, preferred);
+                out.turn_limited[i] = free.limited;
+                (free.thrust, free.mu_cmd, free.mu_cmd + h.dmu)
             }
         };
         let g = 1.0 - h.e;

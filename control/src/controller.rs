@@ -121,6 +121,11 @@ pub struct ControllerSettings {
     /// [`MAX_COMMAND_DELAY`].
     #[serde(default)]
     pub command_delay: usize,
+    /// Weight of `qp`'s penalty on angle change (`allocator::SettingsBuilder::turn_weight`),
+    /// at least 0, default 0 (off). The rate limit itself comes from the nominal model's
+    /// servos: `qp` turns no propeller by more than `nominal.mu_rate_max * ts` per sample.
+    #[serde(default)]
+    pub turn_weight: f64,
 }
 
 /// Largest [`ControllerSettings::command_delay`], samples.
@@ -142,6 +147,7 @@ impl Default for ControllerSettings {
             excitation: ExcitationSettings::default(),
             reconfigure: ReconfigureSettings::default(),
             command_delay: 0,
+            turn_weight: 0.0,
         }
     }
 }
@@ -191,6 +197,8 @@ impl ControllerSettings {
         Ok(Settings::builder(4, N_PROPELLERS)
             .weights(&self.weights)
             .f_max(&[self.nominal.f_max; N_PROPELLERS])
+            .max_turn(self.nominal.mu_rate_max * self.ts)
+            .turn_weight(self.turn_weight)
             .build()?)
     }
 }

@@ -224,6 +224,31 @@ impl Coupling {
     }
 }
 
+block! {
+    /// The rate-limited allocation of issue 13, declared after every older variable so that no
+    /// value reference moved. The rate itself is the servo group's `mu_rate_max`.
+    pub struct RateLimits {
+        turn_weight: Real = parameter("turn_weight", 0.0).min(0.0)
+            => "Weight of qp's penalty on angle change (the squared force component across each propeller's previous direction, N^-2 relative to the axis weights); 0 is off",
+        turn_limited: Booleans<4> = output("turn_limited")
+            => "qp: propeller {i}'s angle command turned by the full mu_rate_max Ts this sample, or was held because the rate allows no turn",
+    }
+}
+
+impl RateLimits {
+    /// Writes the outputs (`None`: before the first sample).
+    pub fn write(
+        &self,
+        values: &mut Values,
+        output: Option<&ControlOutput>,
+    ) -> Result<(), VarError> {
+        let limited: [bool; 4] = std::array::from_fn(|i| {
+            output.is_some_and(|o| o.allocation.turn_limited.get(i).copied().unwrap_or(false))
+        });
+        values.set(&self.turn_limited, &limited)
+    }
+}
+
 fn reconfigure_defaults() -> ReconfigureSettings {
     ReconfigureSettings::default()
 }
@@ -374,6 +399,7 @@ impl ControlParams {
         values: &Values,
         nominal: Params,
         reconfig: &Reconfig,
+        rate: &RateLimits,
         command_delay: usize,
     ) -> Result<ControllerSettings, ModelError> {
         let t = self.tunables(values)?;
@@ -397,6 +423,7 @@ impl ControlParams {
             },
             reconfigure: reconfig.settings(values)?,
             command_delay,
+            turn_weight: values.get(&rate.turn_weight)?,
         };
         settings
             .validate()

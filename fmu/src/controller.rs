@@ -35,8 +35,8 @@ use fmi2_export::prelude::*;
 use plant::Params;
 
 use crate::control_io::{
-    self, ControlOutputs, ControlParams, Coupling, KnownFaults, Measurements, Reconfig, Setpoint,
-    Tunables,
+    self, ControlOutputs, ControlParams, Coupling, KnownFaults, Measurements, RateLimits, Reconfig,
+    Setpoint, Tunables,
 };
 use crate::plant_io;
 
@@ -62,6 +62,8 @@ blocks! {
         /// The servos' `mu_rate_max` and `servo_tau` in the nominal model.
         pub servo: Fields<Params> =
             plant_io::servo_parameters().note("the controller's nominal model"),
+        /// The rate-limited allocation's weight and outputs.
+        pub rate: RateLimits,
     }
 }
 
@@ -115,6 +117,7 @@ fn declare_dependencies(t: &mut TableBuilder, v: &Vars) {
         v.reconfig.reconfigured.vrs(),
         v.reconfig.stalemate.vrs(),
         v.reconfig.psi_cmd.vrs(),
+        v.rate.turn_limited.vrs(),
     ] {
         t.depends(r, &inputs);
     }
@@ -205,6 +208,7 @@ impl Running {
         let output = outcome?;
         vars().outputs.write(values, Some(&output))?;
         vars().reconfig.write(values, Some(&output))?;
+        vars().rate.write(values, Some(&output))?;
         self.pending = Some(Pending {
             key: sample_key(values),
             after,
@@ -240,6 +244,7 @@ impl Running {
         if let Some(o) = &last {
             vars().outputs.write(values, Some(o))?;
             vars().reconfig.write(values, Some(o))?;
+            vars().rate.write(values, Some(o))?;
         }
         self.samples = samples;
         Ok(())
@@ -257,7 +262,7 @@ fn build(values: &Values) -> Result<Controller, ModelError> {
     let delay = v.coupling.command_delay(values)?;
     let settings = v
         .params
-        .settings(values, nominal(values)?, &v.reconfig, delay)?;
+        .settings(values, nominal(values)?, &v.reconfig, &v.rate, delay)?;
     Controller::new(settings).map_err(|e| ModelError::InvalidParameters(e.to_string()))
 }
 

@@ -21,7 +21,9 @@ use control::ClosedLoop;
 use fmi2_export::prelude::*;
 use plant::Params;
 
-use crate::control_io::{self, ControlOutputs, ControlParams, Reconfig, Setpoint, Tunables};
+use crate::control_io::{
+    self, ControlOutputs, ControlParams, RateLimits, Reconfig, Setpoint, Tunables,
+};
 use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
 blocks! {
@@ -51,6 +53,8 @@ blocks! {
         /// The servos' `mu_rate_max` and `servo_tau` (plant and nominal model).
         pub servo: Fields<Params> =
             plant_io::servo_parameters().note("plant and the controller's nominal model"),
+        /// The rate-limited allocation's weight and outputs.
+        pub rate: RateLimits,
     }
 }
 
@@ -84,13 +88,16 @@ fn write_outputs(cl: &ClosedLoop, values: &mut Values) -> Result<(), ModelError>
     v.plant
         .write(values, cl.plant().state(), &nu_dot, cl.actuation())?;
     v.outputs.write(values, cl.last_output())?;
-    Ok(v.reconfig.write(values, cl.last_output())?)
+    v.reconfig.write(values, cl.last_output())?;
+    Ok(v.rate.write(values, cl.last_output())?)
 }
 
 fn build(values: &Values) -> Result<ClosedLoop, ModelError> {
     let v = vars();
     let params = plant_io::with_servo(values.get(&v.params)?, &values.get(&v.servo)?);
-    let mut settings = v.control.settings(values, params.clone(), &v.reconfig, 0)?;
+    let mut settings = v
+        .control
+        .settings(values, params.clone(), &v.reconfig, &v.rate, 0)?;
     let initial = plant_io::state_of(values.get(&v.initial.state0)?);
     let noise = v.sensors.read(values)?;
     // The identifier assumes at least the noise the plant makes: the two stay in step.
