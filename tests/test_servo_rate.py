@@ -102,3 +102,18 @@ def test_pinv_ignores_the_rate_and_the_plant_limits_it(runs):
     # servo turns in a sample (the plant's servos then lag behind, test above).
     cmd = turns(runs["pinv"], "mu_cmd")
     assert cmd.max() > 10 * RATE * TS, cmd.max()
+
+
+def test_a_rate_too_low_to_turn_holds_the_angles_and_says_so(ftc_fmu):  # noqa: F811
+    # 1e-9 rad/s: qp may turn 1e-11 rad per sample, below the allocator's degenerate rate
+    # (1e-9 rad). Every angle command stays where it started (0: up), every output is finite,
+    # and turn_limited reports the held propellers.
+    md = read_model_description(ftc_fmu)
+    start = {"allocator": items(md, "allocator")["qp"], "mu_rate_max": 1e-9}
+    names = [f"mu_cmd[{i}]" for i in IDX] + [f"turn_limited[{i}]" for i in IDX]
+    r = simulate_fmu(ftc_fmu, start_values=start, stop_time=5.0, output_interval=TS,
+                     output=["x", "y", "z"] + names)
+    for i in IDX:
+        assert np.all(r[f"mu_cmd[{i}]"] == 0.0)
+        assert np.all(r[f"turn_limited[{i}]"][1:])
+    assert all(np.all(np.isfinite(r[n])) for n in ("x", "y", "z"))
