@@ -45,7 +45,9 @@ def wilson(k, n, z=Z95):
     denom = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / denom
     half = z / denom * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # The interval contains p; at k = 0 or k = n rounding can put an end a few ulps past it
+    # (a negative error bar for the plots), so the ends are clamped to p as well as to [0, 1].
+    return max(0.0, min(p, centre - half)), min(1.0, max(p, centre + half))
 
 
 def sign_test(positive, negative):

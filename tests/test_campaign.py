@@ -358,6 +358,12 @@ def test_wilson_interval_and_sign_test_by_hand():
     assert low == pytest.approx(0.71673 - 0.22657, abs=1e-4)
     assert high == pytest.approx(0.71673 + 0.22657, abs=1e-4)
     assert summary.wilson(0, 0) == (0.0, 1.0)
+    # The interval contains k / n, at the ends too: (0, 7) put its low end 1e-17 above 0 and
+    # (10, 10) its high end below 1 before the clamp, a negative error bar in the plots.
+    for n in range(1, 400):
+        for k in (0, n // 3, n):
+            low, high = summary.wilson(k, n)
+            assert 0.0 <= low <= k / n <= high <= 1.0, (k, n, low, high)
     # Sign test: 1 against 9: 2 (C(10,0) + C(10,1)) / 2^10 = 22 / 1024; 5 : 5 -> 1.
     assert summary.sign_test(1, 9) == pytest.approx(22 / 1024)
     assert summary.sign_test(9, 1) == pytest.approx(22 / 1024)
