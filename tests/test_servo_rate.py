@@ -26,12 +26,12 @@ def items(md, name):
     return {i.name: int(i.value) for i in variable.declaredType.items}
 
 
-def run(path, allocator, rate=None):
+def run(path, allocator, rate=None, knowledge="told"):
     md = read_model_description(path)
     start = {
         "allocator": items(md, "allocator")[allocator],
         "compensation": items(md, "compensation")["actuator"],
-        "fault_knowledge": items(md, "fault_knowledge")["told"],
+        "fault_knowledge": items(md, "fault_knowledge")[knowledge],
     }
     if rate is not None:
         start["mu_rate_max"] = rate
@@ -117,3 +117,13 @@ def test_a_rate_too_low_to_turn_holds_the_angles_and_says_so(ftc_fmu):  # noqa: 
         assert np.all(r[f"mu_cmd[{i}]"] == 0.0)
         assert np.all(r[f"turn_limited[{i}]"][1:])
     assert all(np.all(np.isfinite(r[n])) for n in ("x", "y", "z"))
+
+
+def test_the_identifiers_excitation_keeps_to_the_rate_too(ftc_fmu):  # noqa: F811
+    # fault_knowledge = estimated adds the identifier's null-space excitation to qp's commands
+    # after the allocation; it too may turn no propeller by more than mu_rate_max Ts per sample
+    # (before this was enforced, one command turned 2.6 rad in a sample).
+    r = run(ftc_fmu, "qp", RATE, knowledge="estimated")
+    cmd = turns(r, "mu_cmd")
+    assert cmd.max() <= RATE * TS + 1e-9, cmd.max()
+    assert position_error(r)[-1] < 0.1

@@ -106,8 +106,9 @@ const TURN_LIMITED_TOL: f64 = 1e-9;
 
 /// The rate limit on a free propeller's angle command: `mu` (eq 26) clamped to
 /// `prev +- max_turn`, the shorter way round; held at `prev` for a degenerate rate. Returns the
-/// command and whether the limit binds (the full turn taken, or held).
-fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
+/// command and whether the limit binds (the full turn taken, or held). Public for callers that
+/// change an allocation's angles afterwards (the controller's identification excitation).
+pub fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
     if max_turn < DEGENERATE_TURN {
         return (prev, true);
     }

@@ -56,7 +56,7 @@ pub use attainable::{
     BNB_MAX_SOLVES, LOCAL_MAX_AGE, LOCAL_MAX_TURN, MARGIN_TOLERANCE, MAX_MARGIN, MAX_PEAKS,
     PEAK_BAND, SOLVER_CACHE,
 };
-pub use command::{wrap_angle, Health, DEGENERATE_TURN, TURN_DEADBAND};
+pub use command::{limit_turn, wrap_angle, Health, DEGENERATE_TURN, TURN_DEADBAND};
 pub use error::AllocError;
 pub use qp::{QpProblem, OBJECTIVE_SCALE, SCREENING_TOLERANCE};
 pub use settings::{

@@ -551,6 +551,7 @@ impl Controller {
                     &seen.dmu,
                     &command,
                 );
+                self.limit_excited_turns(&mut command);
             }
         }
         let estimate = match (&identifier, estimate) {
@@ -653,6 +654,21 @@ impl Controller {
         let ts = self.settings.ts;
         let mu = std::array::from_fn(|i| servo.angle(from[i], plant::wrap_angle(last.mu[i]), ts));
         (mu, Some(Command { f: last.f, mu }))
+    }
+
+    /// The servos' rate limit on a command the excitation changed after the allocation: each
+    /// angle within `nominal.mu_rate_max * Ts` of the last command issued (the allocator
+    /// bounds its own angles against its previous ones, which the excitation moved).
+    fn limit_excited_turns(&self, command: &mut Command) {
+        let max_turn = self.settings.nominal.mu_rate_max * self.settings.ts;
+        let issued = self.pending.last().or(self.last_command.as_ref());
+        let Some(prev) = issued.filter(|_| max_turn < std::f64::consts::PI) else {
+            return;
+        };
+        for i in 0..N_PROPELLERS {
+            let prev_mu = plant::wrap_angle(prev.mu[i]);
+            command.mu[i] = allocator::limit_turn(command.mu[i], prev_mu, max_turn).0;
+        }
     }
 
     /// Hands `command` to the plant: it acts from the next sample on, or after
