@@ -27,6 +27,7 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod fmi3_fmus;
 mod package;
 mod ssp;
 
@@ -268,8 +269,9 @@ fn build_release(package: &str, args: &[&str], kind: &str) -> Result<PathBuf, St
         if !kinds.iter().any(|k| k == kind) {
             continue;
         }
-        // Dependencies can be cdylibs too (Clarabel is): only the fmu library counts.
-        if kind == "cdylib" && msg["target"]["name"] != "fmu" {
+        // Dependencies can be cdylibs too (Clarabel and fmu are): only the package's own
+        // library counts.
+        if kind == "cdylib" && msg["target"]["name"] != package.replace('-', "_").as_str() {
             continue;
         }
         let path = if kind == "bin" {
@@ -330,6 +332,7 @@ fn fmu() -> Result<Built, String> {
         );
     }
     ssp::write(&fmu_dir)?;
+    fmi3_fmus::write(&fmu_dir)?;
     Ok(Built {
         fmu_dir,
         plant_trajectory,

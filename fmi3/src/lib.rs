@@ -1,0 +1,116 @@
+//! FMI 3.0 co-simulation variants of the aerostat FMUs (issue 16), exported through the rust-fmi
+//! family's `fmi-export` 0.3 from the same `plant` and `control` crates as the FMI 2.0 FMUs.
+//!
+//! One table drives both variants: the FMI 3.0 interface ([`interface`]) is derived from the
+//! FMI 2.0 table of `fmu::MODELS`, folding every per-propeller family `name[1]..name[4]` into an
+//! array `name` of dimension 4, and the model ([`model::Fmu3`]) forwards to an instance of the
+//! FMI 2.0 layer, so values, checks, refusals and numbers are the FMI 2.0 variant's.
+//!
+//! `export_fmu!` of fmi-export defines the C symbols, so one shared library exports one model:
+//! the cdylib crates `fmi3/aerostat` and `fmi3/ftc` each call [`export!`] on a [`Spec`].
+//! `modelDescription.xml` is written by [`xml`] (see there why not by fmi-export).
+//! What fmi-export 0.3.0 offers and lacks: `docs/architecture.md`, "FMI 3.0 variants".
+
+pub mod interface;
+pub mod metadata;
+pub mod model;
+pub mod xml;
+
+use std::sync::LazyLock;
+
+use interface::Interface;
+pub use model::{Fmu3, Spec};
+
+/// The FMI 3.0 interface of the FMI 2.0 model `identifier` (panics if there is none: only
+/// called with the names of [`Aerostat`] and [`AerostatFtc`]).
+fn interface_of(identifier: &str) -> Interface {
+    let entry = fmu::model(identifier).unwrap_or_else(|| panic!("no FMI 2.0 model {identifier}"));
+    Interface::of(&(entry.info)().description)
+}
+
+/// The plant, `Aerostat`.
+pub struct Aerostat;
+
+static AEROSTAT: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerostat"));
+
+impl Spec for Aerostat {
+    const NAME: &'static str = "Aerostat";
+    const TOKEN: &'static str = "{9b8a08b9-fc1a-8426-d062-5f3cfe1c57e6}";
+    const ENTRY: fmi2_export::ModelEntry = fmu::aerostat::ENTRY;
+    fn interface() -> &'static Interface {
+        &AEROSTAT
+    }
+}
+
+/// The closed loop, `AerostatFTC`.
+pub struct AerostatFtc;
+
+static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("AerostatFTC"));
+
+impl Spec for AerostatFtc {
+    const NAME: &'static str = "AerostatFTC";
+    const TOKEN: &'static str = "{b5f7c239-3f92-2908-949c-9b8e1372af72}";
+    const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
+    fn interface() -> &'static Interface {
+        &AEROSTAT_FTC
+    }
+}
+
+/// The FMI 3.0 models, by identifier: `modelDescription.xml` of each.
+pub fn model_description(identifier: &str) -> Option<String> {
+    match identifier {
+        "Aerostat" => Some(xml::write(Aerostat::interface(), Aerostat::TOKEN)),
+        "AerostatFTC" => Some(xml::write(AerostatFtc::interface(), AerostatFtc::TOKEN)),
+        _ => None,
+    }
+}
+
+/// The identifiers of the FMI 3.0 models, with the cargo package of each one's library.
+pub const MODELS: &[(&str, &str)] = &[("Aerostat", "fmi3-aerostat"), ("AerostatFTC", "fmi3-ftc")];
+
+/// Exports the FMI 3.0 C API of `Fmu3<$spec>` from the calling cdylib (fmi-export's
+/// `export_fmu!`).
+#[macro_export]
+macro_rules! export {
+    ($spec:ty) => {
+        ::fmi_export::export_fmu!($crate::Fmu3<$spec>);
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_are_the_hashes_of_the_interfaces() {
+        // An interface change changes the hash: paste the new one into the Spec.
+        let aerostat = xml::token(Aerostat::interface());
+        assert_eq!(
+            Aerostat::TOKEN,
+            aerostat,
+            "Aerostat::TOKEN must be {aerostat}"
+        );
+        let ftc = xml::token(AerostatFtc::interface());
+        assert_eq!(AerostatFtc::TOKEN, ftc, "AerostatFtc::TOKEN must be {ftc}");
+    }
+
+    #[test]
+    fn families_become_arrays_of_four() {
+        let i = Aerostat::interface();
+        for name in [
+            "f_cmd",
+            "mu_cmd",
+            "fault.df",
+            "fault.stuck",
+            "f",
+            "mu",
+            "dfV",
+        ] {
+            let v = i.by_name(name).unwrap_or_else(|| panic!("no {name}"));
+            assert_eq!(v.len(), 4, "{name}");
+            assert!(v.array);
+        }
+        assert!(i.by_name("f_cmd[1]").is_none());
+        assert_eq!(i.by_name("x").map(|v| v.len()), Some(1));
+    }
+}
