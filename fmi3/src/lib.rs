@@ -35,7 +35,7 @@ static AEROSTAT: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerostat")
 
 impl Spec for Aerostat {
     const NAME: &'static str = "Aerostat";
-    const TOKEN: &'static str = "{9b8a08b9-fc1a-8426-d062-5f3cfe1c57e6}";
+    const TOKEN: &'static str = "{118e0657-2f49-e02f-8c4e-dda7ff1be007}";
     const ENTRY: fmi2_export::ModelEntry = fmu::aerostat::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT
@@ -49,7 +49,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{b5f7c239-3f92-2908-949c-9b8e1372af72}";
+    const TOKEN: &'static str = "{0273bdf0-60a4-ead8-9e60-26bc0eaca61a}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC
@@ -83,15 +83,14 @@ mod tests {
 
     #[test]
     fn tokens_are_the_hashes_of_the_interfaces() {
-        // An interface change changes the hash: paste the new one into the Spec.
+        // An interface change changes the hash: fmi3/update_tokens.sh pastes the new ones.
         let aerostat = xml::token(Aerostat::interface());
-        assert_eq!(
-            Aerostat::TOKEN,
-            aerostat,
-            "Aerostat::TOKEN must be {aerostat}"
-        );
         let ftc = xml::token(AerostatFtc::interface());
-        assert_eq!(AerostatFtc::TOKEN, ftc, "AerostatFtc::TOKEN must be {ftc}");
+        assert_eq!(
+            (Aerostat::TOKEN, AerostatFtc::TOKEN),
+            (aerostat.as_str(), ftc.as_str()),
+            "TOKENS Aerostat {aerostat} AerostatFtc {ftc}"
+        );
     }
 
     #[test]

@@ -5,7 +5,9 @@
 //! builds them from (`fmi-schema` 0.8.0) have no `unit` attribute on a variable and no
 //! `<Enumeration>` variable at all (`src/fmi3/variable/mod.rs` `impl_float_type!`,
 //! `src/fmi3/variable/model_variables.rs` `ModelVariables`), while the unit and type
-//! definitions are left to the packager (`cargo fmi`). The header, units, enumeration types,
+//! definitions are left to the packager (`cargo fmi`). A Float64 variable's unit is given
+//! through its declared type (a `<Float64Type>` per unit, named as the unit): standard FMI 3.0,
+//! and the form fmi-schema reads. The header, units, enumeration types,
 //! log categories and default experiment are those of the FMI 2.0 description; the variables
 //! are [`Interface::vars`].
 
@@ -63,7 +65,7 @@ pub fn write(interface: &Interface, token: &str) -> String {
     let _ = writeln!(x, "  <ModelVariables>");
     let _ = writeln!(
         x,
-        r#"    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#
+        r#"    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" declaredType="s" description="Simulation time"/>"#
     );
     for v in &interface.vars {
         write_variable(&mut x, v);
@@ -102,12 +104,25 @@ fn write_units(x: &mut String, interface: &Interface) {
     let _ = writeln!(x, "  </UnitDefinitions>");
 }
 
+/// The units of the Float64 variables, each once, in order of first use after `time`'s `s`.
+fn used_units(interface: &Interface) -> Vec<&'static str> {
+    let mut units: Vec<&'static str> = vec!["s"];
+    for u in interface.vars.iter().filter_map(|v| v.unit) {
+        if !units.contains(&u) {
+            units.push(u);
+        }
+    }
+    units
+}
+
+/// One `<Float64Type>` per unit (named as the unit), which the Float64 variables of that unit
+/// declare as their type, and the enumeration types.
 fn write_types(x: &mut String, interface: &Interface) {
     let enumerations = &interface.fmi2.enumerations;
-    if enumerations.is_empty() {
-        return;
-    }
     let _ = writeln!(x, "  <TypeDefinitions>");
+    for u in used_units(interface) {
+        let _ = writeln!(x, r#"    <Float64Type name="{0}" unit="{0}"/>"#, esc(u));
+    }
     for e in enumerations {
         let _ = writeln!(
             x,
@@ -178,7 +193,9 @@ fn write_variable(x: &mut String, v: &Var3) {
         let _ = write!(attrs, r#" declaredType="{}""#, esc(t));
     }
     if let Some(u) = v.unit {
-        let _ = write!(attrs, r#" unit="{}""#, esc(u));
+        // The unit through the declared type: fmi-schema 0.8.0, which the Rust `fmi` importer
+        // reads descriptions with, refuses a `unit` attribute on a variable.
+        let _ = write!(attrs, r#" declaredType="{}""#, esc(u));
     }
     if let Some(m) = v.min {
         let _ = write!(attrs, r#" min="{}""#, bound(v.kind, m));

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AerostatFTC" instantiationToken="{b5f7c239-3f92-2908-949c-9b8e1372af72}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate (FMI 3.0 through fmi-export)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AerostatFTC" instantiationToken="{0273bdf0-60a4-ead8-9e60-26bc0eaca61a}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate (FMI 3.0 through fmi-export)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="false" canSerializeFMUState="false" canBeInstantiatedOnlyOncePerProcess="false" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -22,6 +22,24 @@
     <Unit name="1/s3"><BaseUnit s="-3"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="s" unit="s"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="kg.m2" unit="kg.m2"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="kg/m3" unit="kg/m3"/>
+    <Float64Type name="m2" unit="m2"/>
+    <Float64Type name="N.m.s" unit="N.m.s"/>
+    <Float64Type name="N.m.s2" unit="N.m.s2"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="1/s2" unit="1/s2"/>
+    <Float64Type name="1/s3" unit="1/s3"/>
+    <Float64Type name="1/s" unit="1/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+    <Float64Type name="N.m" unit="N.m"/>
     <EnumerationType name="AllocatorMode" description="Control allocation method">
       <Item name="pinv" value="1" description="Pseudo-inverse, eq (25)-(26), thrust clipped to [0, f_max]"/>
       <Item name="qp" value="2" description="Clarabel second-order-cone programme with thrust limits and known faults"/>
@@ -51,15 +69,15 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="200.0" stepSize="0.01"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" unit="s" description="Simulation time"/>
-    <Float64 name="x_c" valueReference="1" description="Target north position x_c (eq 22; paper: -20 m)" causality="input" variability="continuous" unit="m" start="-20.0"/>
-    <Float64 name="y_c" valueReference="2" description="Target east position y_c (eq 22; paper: -10 m)" causality="input" variability="continuous" unit="m" start="-10.0"/>
-    <Float64 name="z_c" valueReference="3" description="Target down position z_c (eq 22; paper: 30 m)" causality="input" variability="continuous" unit="m" start="30.0"/>
-    <Float64 name="psi_c" valueReference="4" description="Target yaw psi_c (eq 22; paper: 0)" causality="input" variability="continuous" unit="rad" start="0.0"/>
-    <Float64 name="fault.df" valueReference="5" description="Thrust offset fault of propeller i (eq 10), added to the clipped thrust" causality="input" variability="continuous" unit="N" start="0.0 0.0 0.0 0.0">
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" declaredType="s" description="Simulation time"/>
+    <Float64 name="x_c" valueReference="1" description="Target north position x_c (eq 22; paper: -20 m)" causality="input" variability="continuous" declaredType="m" start="-20.0"/>
+    <Float64 name="y_c" valueReference="2" description="Target east position y_c (eq 22; paper: -10 m)" causality="input" variability="continuous" declaredType="m" start="-10.0"/>
+    <Float64 name="z_c" valueReference="3" description="Target down position z_c (eq 22; paper: 30 m)" causality="input" variability="continuous" declaredType="m" start="30.0"/>
+    <Float64 name="psi_c" valueReference="4" description="Target yaw psi_c (eq 22; paper: 0)" causality="input" variability="continuous" declaredType="rad" start="0.0"/>
+    <Float64 name="fault.df" valueReference="5" description="Thrust offset fault of propeller i (eq 10), added to the clipped thrust" causality="input" variability="continuous" declaredType="N" start="0.0 0.0 0.0 0.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="fault.dmu" valueReference="6" description="Angle offset fault of propeller i (eq 10), ignored while stuck" causality="input" variability="continuous" unit="rad" start="0.0 0.0 0.0 0.0">
+    <Float64 name="fault.dmu" valueReference="6" description="Angle offset fault of propeller i (eq 10), ignored while stuck" causality="input" variability="continuous" declaredType="rad" start="0.0 0.0 0.0 0.0">
       <Dimension start="4"/>
     </Float64>
     <Float64 name="fault.e" valueReference="7" description="Efficiency loss of propeller i (eq 12): fraction of thrust lost, 0 healthy" causality="input" variability="continuous" min="0.0" max="1.0" start="0.0 0.0 0.0 0.0">
@@ -68,129 +86,129 @@
     <Boolean name="fault.stuck" valueReference="8" description="Propeller i's vectoring angle is stuck at fault.mu_stuck (eq 12)" causality="input" variability="discrete" start="false false false false">
       <Dimension start="4"/>
     </Boolean>
-    <Float64 name="fault.mu_stuck" valueReference="9" description="Angle at which propeller i is stuck while fault.stuck[i]" causality="input" variability="continuous" unit="rad" start="0.0 0.0 0.0 0.0">
+    <Float64 name="fault.mu_stuck" valueReference="9" description="Angle at which propeller i is stuck while fault.stuck[i]" causality="input" variability="continuous" declaredType="rad" start="0.0 0.0 0.0 0.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="wind_x" valueReference="10" description="Wind velocity along inertial x (the drag acts on the airspeed)" causality="input" variability="continuous" unit="m/s" start="0.0"/>
-    <Float64 name="wind_y" valueReference="11" description="Wind velocity along inertial y (the drag acts on the airspeed)" causality="input" variability="continuous" unit="m/s" start="0.0"/>
-    <Float64 name="wind_z" valueReference="12" description="Wind velocity along inertial z (the drag acts on the airspeed)" causality="input" variability="continuous" unit="m/s" start="0.0"/>
-    <Float64 name="m" valueReference="13" description="Mass m (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg" min="0.0" start="72.0"/>
-    <Float64 name="m11" valueReference="14" description="Added mass along x, m11 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg" min="0.0" start="10.8147"/>
-    <Float64 name="m22" valueReference="15" description="Added mass along y, m22 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg" min="0.0" start="10.8147"/>
-    <Float64 name="m33" valueReference="16" description="Added mass along z, m33 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg" min="0.0" start="38.9521"/>
-    <Float64 name="m66" valueReference="17" description="Added yaw inertia m66 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg.m2" min="0.0" start="0.0"/>
-    <Float64 name="Iz" valueReference="18" description="Yaw moment of inertia Iz (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg.m2" min="0.0" start="34.5941"/>
-    <Float64 name="Rp" valueReference="19" description="Propeller arm Rp, enters T of eq 4 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="m" min="0.0" start="2.81"/>
-    <Float64 name="f_max" valueReference="20" description="Largest commanded thrust of one propeller (section 2.3) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="N" min="0.0" start="20.0"/>
-    <Float64 name="g" valueReference="21" description="Gravitational acceleration (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="m/s2" min="0.0" start="9.81"/>
-    <Float64 name="buoyancy" valueReference="22" description="Buoyancy B, upward (default m g: neutral) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="N" min="0.0" start="706.32"/>
-    <Float64 name="rho" valueReference="23" description="Air density (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="kg/m3" min="0.0" start="1.225"/>
+    <Float64 name="wind_x" valueReference="10" description="Wind velocity along inertial x (the drag acts on the airspeed)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
+    <Float64 name="wind_y" valueReference="11" description="Wind velocity along inertial y (the drag acts on the airspeed)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
+    <Float64 name="wind_z" valueReference="12" description="Wind velocity along inertial z (the drag acts on the airspeed)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
+    <Float64 name="m" valueReference="13" description="Mass m (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg" min="0.0" start="72.0"/>
+    <Float64 name="m11" valueReference="14" description="Added mass along x, m11 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg" min="0.0" start="10.8147"/>
+    <Float64 name="m22" valueReference="15" description="Added mass along y, m22 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg" min="0.0" start="10.8147"/>
+    <Float64 name="m33" valueReference="16" description="Added mass along z, m33 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg" min="0.0" start="38.9521"/>
+    <Float64 name="m66" valueReference="17" description="Added yaw inertia m66 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0.0" start="0.0"/>
+    <Float64 name="Iz" valueReference="18" description="Yaw moment of inertia Iz (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0.0" start="34.5941"/>
+    <Float64 name="Rp" valueReference="19" description="Propeller arm Rp, enters T of eq 4 (Table 1) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="m" min="0.0" start="2.81"/>
+    <Float64 name="f_max" valueReference="20" description="Largest commanded thrust of one propeller (section 2.3) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="N" min="0.0" start="20.0"/>
+    <Float64 name="g" valueReference="21" description="Gravitational acceleration (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="m/s2" min="0.0" start="9.81"/>
+    <Float64 name="buoyancy" valueReference="22" description="Buoyancy B, upward (default m g: neutral) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="N" min="0.0" start="706.32"/>
+    <Float64 name="rho" valueReference="23" description="Air density (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="kg/m3" min="0.0" start="1.225"/>
     <Float64 name="cd_h" valueReference="24" description="Horizontal drag coefficient of the hull (plant and the controller's nominal model)" causality="parameter" variability="fixed" min="0.0" start="0.3"/>
-    <Float64 name="area_h" valueReference="25" description="Horizontal drag reference area (side silhouette) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="m2" min="0.0" start="14.883797851206218"/>
+    <Float64 name="area_h" valueReference="25" description="Horizontal drag reference area (side silhouette) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="m2" min="0.0" start="14.883797851206218"/>
     <Float64 name="cd_v" valueReference="26" description="Vertical drag coefficient of the hull (plant and the controller's nominal model)" causality="parameter" variability="fixed" min="0.0" start="0.3"/>
-    <Float64 name="area_v" valueReference="27" description="Vertical drag reference area (plan-view disc) (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="m2" min="0.0" start="24.806329752010367"/>
-    <Float64 name="c_r1" valueReference="28" description="Linear yaw damping (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="N.m.s" min="0.0" start="0.5393957843651835"/>
-    <Float64 name="c_r2" valueReference="29" description="Quadratic yaw damping (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="N.m.s2" min="0.0" start="5.393957843651835"/>
-    <Float64 name="h_int" valueReference="30" description="Internal RK4 step inside each communication step (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="s" min="0.0" start="0.001"/>
-    <Float64 name="mu_rate_max" valueReference="31" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="rad/s" min="0.0" max="INF" start="INF"/>
-    <Float64 name="servo_tau" valueReference="32" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (plant and the controller's nominal model)" causality="parameter" variability="fixed" unit="s" min="0.0" start="0.0"/>
-    <Float64 name="x0" valueReference="33" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="y0" valueReference="34" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="z0" valueReference="35" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="psi0" valueReference="36" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed" unit="rad" start="0.0"/>
-    <Float64 name="u0" valueReference="37" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="v0" valueReference="38" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="w0" valueReference="39" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="r0" valueReference="40" description="Initial value of Yaw rate r" causality="parameter" variability="fixed" unit="rad/s" start="0.0"/>
-    <Float64 name="accel_noise" valueReference="41" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed" unit="m/s2" min="0.0" start="0.0"/>
+    <Float64 name="area_v" valueReference="27" description="Vertical drag reference area (plan-view disc) (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="m2" min="0.0" start="24.806329752010367"/>
+    <Float64 name="c_r1" valueReference="28" description="Linear yaw damping (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="N.m.s" min="0.0" start="0.5393957843651835"/>
+    <Float64 name="c_r2" valueReference="29" description="Quadratic yaw damping (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="N.m.s2" min="0.0" start="5.393957843651835"/>
+    <Float64 name="h_int" valueReference="30" description="Internal RK4 step inside each communication step (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.001"/>
+    <Float64 name="mu_rate_max" valueReference="31" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="rad/s" min="0.0" max="INF" start="INF"/>
+    <Float64 name="servo_tau" valueReference="32" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag (plant and the controller's nominal model)" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.0"/>
+    <Float64 name="x0" valueReference="33" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="y0" valueReference="34" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="z0" valueReference="35" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="psi0" valueReference="36" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed" declaredType="rad" start="0.0"/>
+    <Float64 name="u0" valueReference="37" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="v0" valueReference="38" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="w0" valueReference="39" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="r0" valueReference="40" description="Initial value of Yaw rate r" causality="parameter" variability="fixed" declaredType="rad/s" start="0.0"/>
+    <Float64 name="accel_noise" valueReference="41" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed" declaredType="m/s2" min="0.0" start="0.0"/>
     <Int32 name="noise_seed" valueReference="42" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed" start="1"/>
     <Enumeration name="allocator" valueReference="43" description="Allocation method; may be switched between steps" causality="parameter" variability="tunable" declaredType="AllocatorMode" start="1"/>
     <Enumeration name="compensation" valueReference="44" description="Fault compensation; may be switched between steps" causality="parameter" variability="tunable" declaredType="Compensation" start="2"/>
     <Enumeration name="yaw_mode" valueReference="45" description="Yaw command mode" causality="parameter" variability="fixed" declaredType="YawMode" start="1"/>
-    <Float64 name="kp" valueReference="46" description="Proportional gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" unit="1/s2" min="0.0" start="0.1 0.1 0.05 1.0">
+    <Float64 name="kp" valueReference="46" description="Proportional gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" declaredType="1/s2" min="0.0" start="0.1 0.1 0.05 1.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="ki" valueReference="47" description="Integral gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" unit="1/s3" min="0.0" start="0.0 0.0 0.0 0.05">
+    <Float64 name="ki" valueReference="47" description="Integral gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" declaredType="1/s3" min="0.0" start="0.0 0.0 0.0 0.05">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="kd" valueReference="48" description="Derivative gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" unit="1/s" min="0.0" start="1.0 1.0 1.0 2.0">
+    <Float64 name="kd" valueReference="48" description="Derivative gain of eq (22) for x/u (paper, section 4.2.3); tunable" causality="parameter" variability="tunable" declaredType="1/s" min="0.0" start="1.0 1.0 1.0 2.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="P" valueReference="49" description="Observer gain P of eq (18) for the thrust offset of propeller i (paper: 0.1)" causality="parameter" variability="fixed" unit="1/s" min="0.0" start="0.1 0.1 0.1 0.1">
+    <Float64 name="P" valueReference="49" description="Observer gain P of eq (18) for the thrust offset of propeller i (paper: 0.1)" causality="parameter" variability="fixed" declaredType="1/s" min="0.0" start="0.1 0.1 0.1 0.1">
       <Dimension start="4"/>
     </Float64>
     <Float64 name="observer_threshold" valueReference="50" description="Singular-value threshold of the observer's solve: directions of T S_f below it are frozen" causality="parameter" variability="fixed" min="0.0" start="0.05"/>
     <Float64 name="w_alloc" valueReference="51" description="Allocation weight W of axis Fx; tunable, not all zero" causality="parameter" variability="tunable" min="0.0" start="1.0 1.0 1.0 1.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="Ts" valueReference="52" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed" unit="s" min="0.0" start="0.01"/>
+    <Float64 name="Ts" valueReference="52" description="Controller sample period; masters should step the controller with h = Ts" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.01"/>
     <Enumeration name="fault_knowledge" valueReference="53" description="Where the fault knowledge comes from: told (the fault.* inputs and the paper's observer) or estimated (the fault identifier; no fault.* input is read)" causality="parameter" variability="fixed" declaredType="FaultKnowledge" start="2"/>
-    <Float64 name="accel_noise_assumed" valueReference="54" description="Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)" causality="parameter" variability="fixed" unit="m/s2" min="1e-6" start="0.02"/>
-    <Float64 name="excitation_budget" valueReference="55" description="Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)" causality="parameter" variability="fixed" unit="N" min="0.0" start="1.0"/>
-    <Float64 name="x" valueReference="56" description="North position x (inertial, z down)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="y" valueReference="57" description="East position y (inertial)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="z" valueReference="58" description="Down position z (inertial; negative is up)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="psi" valueReference="59" description="Yaw angle psi" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="u" valueReference="60" description="Surge velocity u (body)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="v" valueReference="61" description="Sway velocity v (body)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="w" valueReference="62" description="Heave velocity w (body, down)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="r" valueReference="63" description="Yaw rate r" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="udot" valueReference="64" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="vdot" valueReference="65" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="wdot" valueReference="66" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="rdot" valueReference="67" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" unit="rad/s2"/>
-    <Float64 name="f" valueReference="68" description="Actual thrust of propeller i: (1 - e)(f + df)" causality="output" variability="continuous" unit="N" min="0.0">
+    <Float64 name="accel_noise_assumed" valueReference="54" description="Accelerometer noise the fault identifier assumes (a weighting of each sample against the faults' drift; keep it at or above the actual noise)" causality="parameter" variability="fixed" declaredType="m/s2" min="1e-6" start="0.02"/>
+    <Float64 name="excitation_budget" valueReference="55" description="Largest change of any propeller's force the identifier's null-space excitation may make with qp (0 turns it off; the net force is unchanged)" causality="parameter" variability="fixed" declaredType="N" min="0.0" start="1.0"/>
+    <Float64 name="x" valueReference="56" description="North position x (inertial, z down)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="y" valueReference="57" description="East position y (inertial)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="z" valueReference="58" description="Down position z (inertial; negative is up)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="psi" valueReference="59" description="Yaw angle psi" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="u" valueReference="60" description="Surge velocity u (body)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="v" valueReference="61" description="Sway velocity v (body)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="w" valueReference="62" description="Heave velocity w (body, down)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="r" valueReference="63" description="Yaw rate r" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="udot" valueReference="64" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="vdot" valueReference="65" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="wdot" valueReference="66" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="rdot" valueReference="67" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="rad/s2"/>
+    <Float64 name="f" valueReference="68" description="Actual thrust of propeller i: (1 - e)(f + df)" causality="output" variability="continuous" declaredType="N" min="0.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="mu" valueReference="69" description="Actual (measured) vectoring angle of propeller i, in (-pi, pi]" causality="output" variability="continuous" unit="rad" min="-3.141592653589793" max="3.141592653589793">
+    <Float64 name="mu" valueReference="69" description="Actual (measured) vectoring angle of propeller i, in (-pi, pi]" causality="output" variability="continuous" declaredType="rad" min="-3.141592653589793" max="3.141592653589793">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="fH" valueReference="70" description="Actual horizontal indirect force of propeller i (eq 3)" causality="output" variability="continuous" unit="N">
+    <Float64 name="fH" valueReference="70" description="Actual horizontal indirect force of propeller i (eq 3)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="fV" valueReference="71" description="Actual vertical indirect force of propeller i (eq 3; negative is up)" causality="output" variability="continuous" unit="N">
+    <Float64 name="fV" valueReference="71" description="Actual vertical indirect force of propeller i (eq 3; negative is up)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="Fx" valueReference="72" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="Fy" valueReference="73" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="Fz" valueReference="74" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="Mpsi" valueReference="75" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="dfH" valueReference="76" description="Horizontal fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" unit="N">
+    <Float64 name="Fx" valueReference="72" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Fy" valueReference="73" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Fz" valueReference="74" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Mpsi" valueReference="75" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="dfH" valueReference="76" description="Horizontal fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="dfV" valueReference="77" description="Vertical fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" unit="N">
+    <Float64 name="dfV" valueReference="77" description="Vertical fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="dFx" valueReference="78" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="dFy" valueReference="79" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="dFz" valueReference="80" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="dMpsi" valueReference="81" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="f_cmd" valueReference="82" description="Thrust command of propeller i (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous" unit="N">
+    <Float64 name="dFx" valueReference="78" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dFy" valueReference="79" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dFz" valueReference="80" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dMpsi" valueReference="81" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="f_cmd" valueReference="82" description="Thrust command of propeller i (eq 26 or the qp allocator), in [0, f_max]" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="mu_cmd" valueReference="83" description="Vectoring-angle command of propeller i (eq 26), in (-pi, pi]" causality="output" variability="continuous" unit="rad">
+    <Float64 name="mu_cmd" valueReference="83" description="Vectoring-angle command of propeller i (eq 26), in (-pi, pi]" causality="output" variability="continuous" declaredType="rad">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="d_hat" valueReference="84" description="Thrust-offset estimate of propeller i after this sample's observer update (eq 20)" causality="output" variability="continuous" unit="N">
+    <Float64 name="d_hat" valueReference="84" description="Thrust-offset estimate of propeller i after this sample's observer update (eq 20)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="D[1]" valueReference="85" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="D[2]" valueReference="86" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="D[3]" valueReference="87" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="D[4]" valueReference="88" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="U[1]" valueReference="89" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U[2]" valueReference="90" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U[3]" valueReference="91" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U[4]" valueReference="92" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="F_des[1]" valueReference="93" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="F_des[2]" valueReference="94" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="F_des[3]" valueReference="95" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="F_des[4]" valueReference="96" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" unit="N.m"/>
+    <Float64 name="D[1]" valueReference="85" description="Estimated fault force of axis Fx (eq 21), with the measured angles" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="D[2]" valueReference="86" description="Estimated fault force of axis Fy (eq 21), with the measured angles" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="D[3]" valueReference="87" description="Estimated fault force of axis Fz (eq 21), with the measured angles" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="D[4]" valueReference="88" description="Estimated fault force of axis Mpsi (eq 21), with the measured angles" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="U[1]" valueReference="89" description="PID force of axis Fx in body axes (eq 23)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U[2]" valueReference="90" description="PID force of axis Fy in body axes (eq 23)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U[3]" valueReference="91" description="PID force of axis Fz in body axes (eq 23)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U[4]" valueReference="92" description="PID force of axis Mpsi in body axes (eq 23)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="F_des[1]" valueReference="93" description="Demanded force of axis Fx handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="F_des[2]" valueReference="94" description="Demanded force of axis Fy handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="F_des[3]" valueReference="95" description="Demanded force of axis Fz handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="F_des[4]" valueReference="96" description="Demanded force of axis Mpsi handed to the allocator (eq 24: U - D with compensation = force)" causality="output" variability="continuous" declaredType="N.m"/>
     <Float64 name="alloc_error" valueReference="97" description="Weighted allocation error sqrt((T y - F_des)' W (T y - F_des)) of the command" causality="output" variability="continuous"/>
     <Int32 name="alloc_status" valueReference="98" description="How the allocation was obtained: 0 exact (qp, unconstrained optimum feasible), 1 solved (qp, Clarabel), 2 fallback (qp, scaled pinv after a solver failure), 3 pinv; -1 no sample yet" causality="output" variability="discrete"/>
     <Int32 name="alloc_iterations" valueReference="99" description="Clarabel iterations of the allocation (0 for exact and pinv)" causality="output" variability="discrete"/>
     <Boolean name="saturated" valueReference="100" description="A thrust limit binds: a command was clipped or a thrust cone is active" causality="output" variability="discrete"/>
-    <Float64 name="dmu_meas" valueReference="101" description="Measured angle offset of propeller i: mu[i] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous" unit="rad">
+    <Float64 name="dmu_meas" valueReference="101" description="Measured angle offset of propeller i: mu[i] minus the last angle command, wrapped (0 at the first sample)" causality="output" variability="continuous" declaredType="rad">
       <Dimension start="4"/>
     </Float64>
     <Float64 name="observer_sigma_min" valueReference="102" description="Smallest singular value of T S_f(mu) diag(1 - e) in the observer's solve; directions below observer_threshold are frozen (0 at the first sample, when nothing is observed yet)" causality="output" variability="continuous"/>
@@ -200,36 +218,36 @@
     <Boolean name="stuck_hat" valueReference="104" description="Propeller i is taken as stuck (estimated: its measured angle does not follow its command)" causality="output" variability="discrete">
       <Dimension start="4"/>
     </Boolean>
-    <Float64 name="mu_stuck_hat" valueReference="105" description="Stuck angle of propeller i while stuck_hat[i], else its measured angle" causality="output" variability="continuous" unit="rad">
+    <Float64 name="mu_stuck_hat" valueReference="105" description="Stuck angle of propeller i while stuck_hat[i], else its measured angle" causality="output" variability="continuous" declaredType="rad">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="wind_hat_x" valueReference="106" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="wind_hat_y" valueReference="107" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="wind_hat_z" valueReference="108" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="d_hat_std" valueReference="109" description="Standard deviation of d_hat[i], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous" unit="N">
+    <Float64 name="wind_hat_x" valueReference="106" description="Wind estimate along inertial x (0 when told: nothing is estimated of it)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="wind_hat_y" valueReference="107" description="Wind estimate along inertial y (0 when told: nothing is estimated of it)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="wind_hat_z" valueReference="108" description="Wind estimate along inertial z (0 when told: nothing is estimated of it)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="d_hat_std" valueReference="109" description="Standard deviation of d_hat[i], at most the identifier's prior (5 N): at the prior nothing is known of it (told: the observer gives none, the prior)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
     <Float64 name="e_hat_std" valueReference="110" description="Standard deviation of e_hat[i], at most the prior (0.05): at the prior nothing is known of it (told: 0)" causality="output" variability="continuous">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="wind_hat_std_x" valueReference="111" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="wind_hat_std_y" valueReference="112" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="wind_hat_std_z" valueReference="113" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="stuck_evidence" valueReference="114" description="Commanded angle travel that propeller i's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous" unit="rad">
+    <Float64 name="wind_hat_std_x" valueReference="111" description="Standard deviation of wind_hat_x, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="wind_hat_std_y" valueReference="112" description="Standard deviation of wind_hat_y, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="wind_hat_std_z" valueReference="113" description="Standard deviation of wind_hat_z, at most the prior (3 m/s horizontally, 0.5 m/s vertically)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="stuck_evidence" valueReference="114" description="Commanded angle travel that propeller i's measured angle has not followed since it last moved (0 for a servo seen moving; told: 0)" causality="output" variability="continuous" declaredType="rad">
       <Dimension start="4"/>
     </Float64>
     <Int32 name="alloc_solver_builds" valueReference="115" description="Clarabel solvers the qp allocator has built since instantiation: one at its first solver call, then one per change of the set of stuck propellers or floor cuts (0 with pinv)" causality="output" variability="discrete"/>
     <Float64 name="reconfigure_enter_margin" valueReference="116" description="yaw_mode = reconfigure gives up the yaw setpoint when the steady demand's attainable margin at psi_c falls below this" causality="parameter" variability="fixed" min="1.0" start="1.2"/>
     <Float64 name="reconfigure_exit_margin" valueReference="117" description="... and returns to psi_c when the margin there is back at or above this (at least reconfigure_enter_margin: the hysteresis)" causality="parameter" variability="fixed" min="1.0" start="1.5"/>
-    <Float64 name="heading_rate_max" valueReference="118" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed" unit="rad/s" min="0.0" start="0.1"/>
-    <Float64 name="reconfigure_demand_tau" valueReference="119" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed" unit="s" min="0.0" start="2.0"/>
-    <Float64 name="stalemate_time" valueReference="120" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed" unit="s" min="0.0" start="20.0"/>
-    <Float64 name="stalemate_closing_speed" valueReference="121" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed" unit="m/s" min="0.0" start="0.05"/>
-    <Float64 name="arrival_radius" valueReference="122" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed" unit="m" min="0.0" start="2.0"/>
+    <Float64 name="heading_rate_max" valueReference="118" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed" declaredType="rad/s" min="0.0" start="0.1"/>
+    <Float64 name="reconfigure_demand_tau" valueReference="119" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="2.0"/>
+    <Float64 name="stalemate_time" valueReference="120" description="A demand unattainable at the commanded heading while the aerostat does not close on its target for this long is a stalemate: the heading rule engages" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="20.0"/>
+    <Float64 name="stalemate_closing_speed" valueReference="121" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed" declaredType="m/s" min="0.0" start="0.05"/>
+    <Float64 name="arrival_radius" valueReference="122" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed" declaredType="m" min="0.0" start="2.0"/>
     <Float64 name="attainable_margin" valueReference="123" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous"/>
     <Boolean name="reconfigured" valueReference="124" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete"/>
     <Boolean name="stalemate" valueReference="125" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete"/>
-    <Float64 name="psi_cmd" valueReference="126" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous" unit="rad"/>
+    <Float64 name="psi_cmd" valueReference="126" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous" declaredType="rad"/>
     <Int32 name="allocator_code" valueReference="127" description="`allocator` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `allocator` in force; 1 = pinv, 2 = qp select that item and take precedence over `allocator`" causality="parameter" variability="tunable" min="0" max="2" start="0"/>
     <Int32 name="compensation_code" valueReference="128" description="`compensation` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `compensation` in force; 1 = none, 2 = force, 3 = actuator select that item and take precedence over `compensation`" causality="parameter" variability="tunable" min="0" max="3" start="0"/>
     <Int32 name="yaw_mode_code" valueReference="129" description="`yaw_mode` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `yaw_mode` in force; 1 = fixed, 2 = toward_target, 3 = reconfigure select that item and take precedence over `yaw_mode`" causality="parameter" variability="fixed" min="0" max="3" start="0"/>

@@ -1,0 +1,89 @@
+//! The built FMI 3.0 FMUs (`target/fmu/fmi3`), loaded by the Rust `fmi` importer (`fmi3`
+//! feature): `Aerostat` steps and matches the plant crate bit for bit.
+//!
+//! These tests need the FMUs built first (`cargo xtask fmu`), so they are ignored in the plain
+//! workspace run; run them with `FMU_DIR=target/fmu cargo test -p fmi3 -- --ignored`.
+
+use std::path::PathBuf;
+
+use fmi::fmi3::import::Fmi3Import;
+use fmi::fmi3::instance::InstanceCS;
+use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
+use fmi::traits::FmiImport;
+
+const STEP: f64 = 0.01;
+
+fn fmu_path(id: &str) -> PathBuf {
+    let dir =
+        std::env::var("FMU_DIR").expect("FMU_DIR must point at the built FMUs (cargo xtask fmu)");
+    PathBuf::from(dir).join("fmi3").join(format!("{id}.fmu"))
+}
+
+fn load(id: &str) -> Fmi3Import {
+    fmi::import::from_path(fmu_path(id)).unwrap_or_else(|e| panic!("{id}.fmu loads: {e}"))
+}
+
+/// The value reference of `name`, from the description as the importer read it.
+fn vr(import: &Fmi3Import, name: &str) -> u32 {
+    import
+        .model_description()
+        .model_variables
+        .iter_abstract()
+        .find(|v| v.name() == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference()
+}
+
+fn start(import: &Fmi3Import) -> InstanceCS {
+    let mut inst = import
+        .instantiate_cs("fmi3-import", false, false, false, false, &[])
+        .expect("instantiates");
+    inst.enter_initialization_mode(None, 0.0, None)
+        .expect("init");
+    inst.exit_initialization_mode().expect("exit init");
+    inst
+}
+
+#[test]
+#[ignore = "needs the FMUs: cargo xtask fmu, then FMU_DIR=target/fmu"]
+fn aerostat_steps_like_the_plant_crate() {
+    let import = load("Aerostat");
+    let mut inst = start(&import);
+    let f = [15.0, 12.0, 3.0, 0.0];
+    let mu = [1.2, 1.57, -0.4, 0.0];
+    inst.set_float64(&[vr(&import, "f_cmd")], &f)
+        .expect("f_cmd");
+    inst.set_float64(&[vr(&import, "mu_cmd")], &mu)
+        .expect("mu_cmd");
+    let mut plant =
+        plant::Aerostat::new(plant::Params::default(), plant::State::default()).expect("plant");
+    let faults = plant::Faults::default();
+    let cmd = plant::Command { f, mu };
+    let states: Vec<u32> = ["x", "y", "z", "psi", "u", "v", "w", "r"]
+        .iter()
+        .map(|n| vr(&import, n))
+        .collect();
+    for k in 0..200 {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        let t = f64::from(k) * STEP;
+        inst.do_step(
+            t,
+            STEP,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+        .expect("step");
+        assert_eq!(last, t + STEP);
+        plant
+            .step(&cmd, &faults, &[0.0; 3], STEP)
+            .expect("plant step");
+        let mut s = [0.0; 8];
+        inst.get_float64(&states, &mut s).expect("states");
+        let p = plant.state();
+        let want: Vec<f64> = p.eta.iter().chain(&p.nu).copied().collect();
+        assert_eq!(s.to_vec(), want, "step {k}");
+    }
+}
