@@ -1,7 +1,8 @@
 """The FMI 3.0 variants (issue 16; `target/fmu/fmi3`, built by `cargo xtask fmu` beside the
 FMI 2.0 FMUs of FMU_DIR) in fmpy: they validate, and they compute what the FMI 2.0 variants
 compute, to 1e-12 in every shared output: `Aerostat` driven by an input table (faults and wind
-switched during the run), `AerostatFTC` under the paper's fault schedule with either allocator.
+switched during the run), `AerostatFTC` under the paper's fault schedule with either allocator,
+`AerostatController` with measurements held at start values.
 
 Shared outputs: an FMI 2.0 output `name[i]` is element i of the FMI 3.0 array `name`; every
 other output (the per-axis vectors `D[1]`...`D[4]` of mixed units among them) has one name in
@@ -82,7 +83,7 @@ def assert_same_outputs(r2, r3, md2):
     return compared
 
 
-@pytest.mark.parametrize("model", ["Aerostat", "AerostatFTC"])
+@pytest.mark.parametrize("model", ["Aerostat", "AerostatController", "AerostatFTC"])
 def test_validate_fmu_reports_no_problems(model):
     assert validate_fmu(fmu3(model)) == []
 
@@ -155,3 +156,21 @@ def test_ftc_under_the_paper_schedule_equals_the_fmi2_run(allocator):
     assert assert_same_outputs(r2, r3, md2) == len(outputs(md2))
     status = set(r3["alloc_status"][1:])
     assert status == {3} if allocator == "pinv" else status <= {0, 1}
+
+
+def test_controller_with_held_measurements_equals_the_fmi2_run():
+    # A displaced, turning aerostat with one angle offset seen by the controller; fmpy cannot
+    # mix array and scalar inputs of one type in a table, so the measurements are start values.
+    md2 = read_model_description(fmu2("AerostatController"))
+    held = {"x": 1.0, "z": -2.0, "psi": 0.3, "u": 0.2, "r": -0.05, "wdot": 0.01}
+    mu = [1.5, 1.6, -0.2, 0.1]
+    r2 = simulate_fmu(fmu2("AerostatController"), stop_time=5.0, output_interval=TS,
+                      start_values={**held, **{f"mu[{i + 1}]": m for i, m in enumerate(mu)}},
+                      output=outputs(md2))
+    r3 = simulate_fmu(fmu3("AerostatController"), stop_time=5.0, output_interval=TS,
+                      start_values={**held, "mu": mu},
+                      output=outputs(read_model_description(fmu3("AerostatController"))))
+    assert assert_same_outputs(r2, r3, md2) == len(outputs(md2))
+    # Not trivial: the controller commands thrust, and its estimates move over the run.
+    assert r3["f_cmd"][-1].max() > 0.0
+    assert sum(np.ptp(np.asarray(r3[n], dtype=float)) > 0 for n in r3.dtype.names[1:]) > 5

@@ -7,7 +7,7 @@
 //! FMI 2.0 layer, so values, checks, refusals and numbers are the FMI 2.0 variant's.
 //!
 //! `export_fmu!` of fmi-export defines the C symbols, so one shared library exports one model:
-//! the cdylib crates `fmi3/aerostat` and `fmi3/ftc` each call [`export!`] on a [`Spec`].
+//! the cdylib crates `fmi3/aerostat`, `fmi3/controller` and `fmi3/ftc` each call [`export!`] on a [`Spec`].
 //! `modelDescription.xml` is written by [`xml`] (see there why not by fmi-export).
 //! What fmi-export 0.3.0 offers and lacks: `docs/architecture.md`, "FMI 3.0 variants".
 
@@ -42,6 +42,23 @@ impl Spec for Aerostat {
     }
 }
 
+/// The controller, `AerostatController`: sampled inside its steps at its parameter `Ts`, as
+/// the FMI 2.0 variant, not on an FMI 3.0 clock (fmi-export 0.3.0 cannot serve clocks in
+/// co-simulation: see `docs/architecture.md`, "FMI 3.0 variants").
+pub struct AerostatController;
+
+static AEROSTAT_CONTROLLER: LazyLock<Interface> =
+    LazyLock::new(|| interface_of("AerostatController"));
+
+impl Spec for AerostatController {
+    const NAME: &'static str = "AerostatController";
+    const TOKEN: &'static str = "{cf871c07-39c1-5717-a222-7003c8f02fbe}";
+    const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
+    fn interface() -> &'static Interface {
+        &AEROSTAT_CONTROLLER
+    }
+}
+
 /// The closed loop, `AerostatFTC`.
 pub struct AerostatFtc;
 
@@ -60,13 +77,21 @@ impl Spec for AerostatFtc {
 pub fn model_description(identifier: &str) -> Option<String> {
     match identifier {
         "Aerostat" => Some(xml::write(Aerostat::interface(), Aerostat::TOKEN)),
+        "AerostatController" => Some(xml::write(
+            AerostatController::interface(),
+            AerostatController::TOKEN,
+        )),
         "AerostatFTC" => Some(xml::write(AerostatFtc::interface(), AerostatFtc::TOKEN)),
         _ => None,
     }
 }
 
 /// The identifiers of the FMI 3.0 models, with the cargo package of each one's library.
-pub const MODELS: &[(&str, &str)] = &[("Aerostat", "fmi3-aerostat"), ("AerostatFTC", "fmi3-ftc")];
+pub const MODELS: &[(&str, &str)] = &[
+    ("Aerostat", "fmi3-aerostat"),
+    ("AerostatController", "fmi3-controller"),
+    ("AerostatFTC", "fmi3-ftc"),
+];
 
 /// Exports the FMI 3.0 C API of `Fmu3<$spec>` from the calling cdylib (fmi-export's
 /// `export_fmu!`).
@@ -85,11 +110,16 @@ mod tests {
     fn tokens_are_the_hashes_of_the_interfaces() {
         // An interface change changes the hash: fmi3/update_tokens.sh pastes the new ones.
         let aerostat = xml::token(Aerostat::interface());
+        let controller = xml::token(AerostatController::interface());
         let ftc = xml::token(AerostatFtc::interface());
         assert_eq!(
-            (Aerostat::TOKEN, AerostatFtc::TOKEN),
-            (aerostat.as_str(), ftc.as_str()),
-            "TOKENS Aerostat {aerostat} AerostatFtc {ftc}"
+            (
+                Aerostat::TOKEN,
+                AerostatController::TOKEN,
+                AerostatFtc::TOKEN
+            ),
+            (aerostat.as_str(), controller.as_str(), ftc.as_str()),
+            "TOKENS {aerostat} {controller} {ftc} END"
         );
     }
 

@@ -1,5 +1,5 @@
 //! The bad-value table against the FMI 3.0 variants, through the Rust `fmi` importer: for every
-//! settable Float64, Int32 and Enumeration variable of `Aerostat` and `AerostatFTC`, each bad
+//! settable Float64, Int32 and Enumeration variable of the three models, each bad
 //! value (non-finite, absurd, just out of its FMI range, zero, negative) is set at
 //! initialisation (element 1 of an array, the others at their start values), then the
 //! instance leaves initialisation and steps once. Every call's status must be the FMI 3.0
@@ -247,4 +247,11 @@ fn aerostat_refuses_what_the_fmi2_variant_refuses() {
 fn ftc_refuses_what_the_fmi2_variant_refuses() {
     let cases = table::<fmi3::AerostatFtc>();
     assert!(cases > 400, "{cases} cases");
+}
+
+#[test]
+#[ignore = "needs the FMUs: cargo xtask fmu, then FMU_DIR=$PWD/target/fmu"]
+fn controller_refuses_what_the_fmi2_variant_refuses() {
+    let cases = table::<fmi3::AerostatController>();
+    assert!(cases > 300, "{cases} cases");
 }

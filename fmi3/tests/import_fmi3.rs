@@ -1,5 +1,6 @@
 //! The built FMI 3.0 FMUs (`target/fmu/fmi3`), loaded by the Rust `fmi` importer (`fmi3`
-//! feature): `Aerostat` steps and matches the plant crate bit for bit.
+//! feature): `Aerostat` steps and matches the plant crate bit for bit; `AerostatFTC` and
+//! `AerostatController` load and step with finite outputs.
 //!
 //! These tests need the FMUs built first (`cargo xtask fmu`), so they are ignored in the plain
 //! workspace run; run them with `FMU_DIR=target/fmu cargo test -p fmi3 -- --ignored`.
@@ -85,5 +86,51 @@ fn aerostat_steps_like_the_plant_crate() {
         let p = plant.state();
         let want: Vec<f64> = p.eta.iter().chain(&p.nu).copied().collect();
         assert_eq!(s.to_vec(), want, "step {k}");
+    }
+}
+
+/// Steps `id` for `steps` steps; returns every Float64 output (all elements) after the last.
+fn step_all(id: &str, steps: u32) -> Vec<f64> {
+    let import = load(id);
+    let outputs: Vec<(u32, usize)> = import
+        .model_description()
+        .model_variables
+        .iter_abstract()
+        .filter(|v| v.causality() == fmi::schema::fmi3::Causality::Output)
+        .filter(|v| v.data_type() == fmi::schema::fmi3::VariableType::FmiFloat64)
+        .map(|v| (v.value_reference(), 4))
+        .collect();
+    let mut inst = start(&import);
+    for k in 0..steps {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        let t = f64::from(k) * STEP;
+        inst.do_step(
+            t,
+            STEP,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+        .unwrap_or_else(|e| panic!("{id}: step {k}: {e:?}"));
+    }
+    let mut all = Vec::new();
+    for (vr, n) in outputs {
+        let mut x = vec![f64::NAN; n];
+        inst.get_float64(&[vr], &mut x).expect("output");
+        all.extend(x.into_iter().filter(|x| !x.is_nan()));
+    }
+    all
+}
+
+#[test]
+#[ignore = "needs the FMUs: cargo xtask fmu, then FMU_DIR=target/fmu"]
+fn ftc_and_controller_load_and_step() {
+    for id in ["AerostatFTC", "AerostatController"] {
+        let outputs = step_all(id, 300);
+        assert!(outputs.len() > 40, "{id}: {} outputs", outputs.len());
+        assert!(outputs.iter().all(|x| x.is_finite()), "{id}");
+        assert!(outputs.iter().any(|x| *x != 0.0), "{id}: all zero");
     }
 }
