@@ -93,9 +93,7 @@ impl Interface {
             let members: Vec<u32> = (k..k + n)
                 .map(|j| u32::try_from(j).unwrap_or(u32::MAX))
                 .collect();
-            for j in k..k + n {
-                of_fmi2[j] = vr;
-            }
+            of_fmi2[k..k + n].fill(vr);
             vars.push(fold(&fmi2.variables[k..k + n], vr, members, array));
             k += n;
         }
