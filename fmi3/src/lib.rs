@@ -86,6 +86,16 @@ pub fn model_description(identifier: &str) -> Option<String> {
     }
 }
 
+/// The instantiation token of the FMI 3.0 model `identifier`.
+pub fn token(identifier: &str) -> Option<&'static str> {
+    match identifier {
+        "Aerostat" => Some(Aerostat::TOKEN),
+        "AerostatController" => Some(AerostatController::TOKEN),
+        "AerostatFTC" => Some(AerostatFtc::TOKEN),
+        _ => None,
+    }
+}
+
 /// The identifiers of the FMI 3.0 models, with the cargo package of each one's library.
 pub const MODELS: &[(&str, &str)] = &[
     ("Aerostat", "fmi3-aerostat"),

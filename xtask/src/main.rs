@@ -140,6 +140,11 @@ fn test() -> Result<(), String> {
             "--ignored",
         ])
         .env("FMU_DIR", &built.fmu_dir))?;
+    // The same for the FMI 3.0 variants (issue 16): the Rust importer and the bad-value table
+    // against `<FMU_DIR>/fmi3`.
+    run(cargo()
+        .args(["test", "-p", "fmi3", "--tests", "--", "--ignored"])
+        .env("FMU_DIR", &built.fmu_dir))?;
     // The closed-loop cases of the reconfiguration take minutes in a debug build: release.
     run(cargo().args([
         "test",
