@@ -209,9 +209,13 @@ impl<S: Spec> Fmu3<S> {
             return;
         };
         for (status, category, message) in queue.drain(..) {
+            // Under its own category when that is on, else under `logAll` when that is.
             let category = category.parse().unwrap_or(Category::LogAll);
-            let all = context.logging_on(Category::LogAll);
-            let category = if all { Category::LogAll } else { category };
+            let category = if context.logging_on(category) {
+                category
+            } else {
+                Category::LogAll
+            };
             context.log(status3(status), category, format_args!("{message}"));
         }
     }
