@@ -88,6 +88,111 @@ pub(crate) struct Realised {
     pub mu_cmd: Vec<f64>,
     /// Some thrust command was clipped to 0 or f_max.
     pub clipped: bool,
+    /// Per propeller: its angle command moved by the full `max_turn` or was held (degenerate
+    /// rate).
+    pub turn_limited: Vec<bool>,
+}
+
+/// A rate limit below this, rad, leaves the sector no usable interior: the propeller is held
+/// at its previous angle (its force on the half-line there, like a stuck one).
+pub const DEGENERATE_TURN: f64 = 1e-9;
+
+/// With a rate limit, a force below this fraction of f_max (1 N of 20 N) does not steer its
+/// propeller (see `free_angle`).
+pub const TURN_DEADBAND: f64 = 0.05;
+
+/// An angle command that moved by at least `max_turn - TURN_LIMITED_TOL` counts as turn-limited.
+const TURN_LIMITED_TOL: f64 = 1e-9;
+
+/// The rate limit on a free propeller's angle command: `mu` (eq 26) clamped to
+/// `prev +- max_turn`, the shorter way round; held at `prev` for a degenerate rate. Returns the
+/// command and whether the limit binds (the full turn taken, or held).
+fn limit_turn(mu: f64, prev: f64, max_turn: f64) -> (f64, bool) {
+    if max_turn < DEGENERATE_TURN {
+        return (prev, true);
+    }
+    let step = wrap_angle(mu - prev);
+    if step.abs() > max_turn {
+        let limited = prev + max_turn.copysign(step);
+        // Wrapping only when needed keeps `prev +- max_turn` exact inside (-pi, pi].
+        let limited = if limited > -PI && limited <= PI {
+            limited
+        } else {
+            wrap_angle(limited)
+        };
+        (limited, true)
+    } else {
+        (mu, step.abs() >= max_turn - TURN_LIMITED_TOL)
+    }
+}
+
+/// A free propeller's angle command and the actual thrust wanted along it.
+struct Free {
+    mu_cmd: f64,
+    thrust: f64,
+    /// The rate limit binds (see [`Realised::turn_limited`]).
+    limited: bool,
+}
+
+/// A free propeller's command for the force `y`: eq (26) minus the known angle offset, with
+/// the thrust `|y|`. Rate-limited (`max_turn` given):
+/// - a force below [`TURN_DEADBAND`] `f_max` does not steer its propeller (the direction of a
+///   near-zero force is ill-determined, and following it sweeps the servo back and forth for
+///   nothing): the propeller turns toward its force in `preferred` (the unconstrained
+///   minimiser) when that is above the deadband and it has no thrust floor, else holds;
+/// - the angle is clamped to `prev +- max_turn` ([`limit_turn`]);
+/// - whenever the angle is not `y`'s own, the thrust is `y`'s projection on it, `max(0, y . u)`,
+///   so no propeller pushes against the force it was given.
+fn free_angle(
+    i: usize,
+    y: [f64; 2],
+    h: &Health,
+    fmax: f64,
+    prev: f64,
+    max_turn: Option<f64>,
+    preferred: Option<&[f64]>,
+) -> Free {
+    let t = y[0].hypot(y[1]);
+    let own = wrap_angle(y[0].atan2(-y[1]) - h.dmu);
+    let Some(m) = max_turn else {
+        let mu_cmd = if t > ZERO_FORCE * fmax { own } else { prev };
+        return Free {
+            mu_cmd,
+            thrust: t,
+            limited: false,
+        };
+    };
+    let wanted = if t > TURN_DEADBAND * fmax {
+        own
+    } else {
+        idle_angle(i, h, fmax, prev, preferred)
+    };
+    let (mu_cmd, limited) = limit_turn(wanted, prev, m);
+    let thrust = if mu_cmd == own && t > TURN_DEADBAND * fmax {
+        t
+    } else {
+        let a = mu_cmd + h.dmu;
+        (y[0] * a.sin() - y[1] * a.cos()).max(0.0)
+    };
+    Free {
+        mu_cmd,
+        thrust,
+        limited,
+    }
+}
+
+/// Where a rate-limited free propeller with a force below the deadband points: toward its
+/// force in `preferred` when that force is above the deadband and the propeller has no thrust
+/// floor (so its angle moves no force of its own), else where it pointed.
+fn idle_angle(i: usize, h: &Health, fmax: f64, prev: f64, preferred: Option<&[f64]>) -> f64 {
+    let n = preferred.map_or(0, |p| p.len() / 2);
+    let floor = (1.0 - h.e) * h.df.max(0.0);
+    match preferred {
+        Some(p) if floor <= TURN_DEADBAND * fmax && p[i].hypot(p[n + i]) > TURN_DEADBAND * fmax => {
+            wrap_angle(p[i].atan2(-p[n + i]) - h.dmu)
+        }
+        _ => prev,
+    }
 }
 
 /// Eq (26) with the fault correction, then clipping, then the actual force.
@@ -101,6 +206,17 @@ pub(crate) struct Realised {
 /// - otherwise: `mu_cmd = wrap(atan2(f_H, -f_V) - dmu)` (eq 26 minus the known offset) and the
 ///   wanted actual thrust is `t = |y|`; for `|y| <= ZERO_FORCE f_max` the angle keeps `prev_mu`.
 ///
+/// With a rate limit `max_turn` (`Some` only in `Qp` with `max_turn < pi`) a free propeller's
+/// angle command is then clamped to `prev_mu +- max_turn` (see [`limit_turn`]); when that
+/// changes it, the wanted thrust is the target's projection on the clamped direction, `t =
+/// max(0, y . (sin a, -cos a))` at the actual angle a, so the bound holds exactly whatever the
+/// solver's tolerance or the direction of a tiny force.
+///
+/// A rate-limited propeller without force (`|y| <= ZERO_FORCE f_max` and no thrust floor, so
+/// its angle changes no force) turns toward `preferred` (the unconstrained minimiser, in the
+/// column order of T) instead of holding its angle: else a propeller whose sector points where
+/// the optimum wants no force would keep zero force, and its angle, for good.
+///
 /// Then `f_cmd = clamp(t / (1 - e) - df, 0, f_max)` and the actual force is
 /// `max(0, (1 - e)(f_cmd + df))` along the actual angle.
 pub(crate) fn realise(
@@ -108,6 +224,8 @@ pub(crate) fn realise(
     health: &[Health],
     f_max: &[f64],
     prev_mu: &[f64],
+    max_turn: Option<f64>,
+    preferred: Option<&[f64]>,
 ) -> Realised {
     let n = health.len();
     let mut out = Realised {
@@ -115,6 +233,7 @@ pub(crate) fn realise(
         f_cmd: Vec::with_capacity(n),
         mu_cmd: Vec::with_capacity(n),
         clipped: false,
+        turn_limited: vec![false; n],
     };
     for i in 0..n {
         let h = &health[i];
@@ -132,13 +251,9 @@ pub(crate) fn realise(
                 (t, wrap_angle(ms), ms)
             }
             None => {
-                let t = yh.hypot(yv);
-                let mu = if t > ZERO_FORCE * fmax {
-                    wrap_angle(yh.atan2(-yv) - h.dmu)
-                } else {
-                    prev_mu[i]
-                };
-                (t, mu, mu + h.dmu)
+                let free = free_angle(i, [yh, yv], h, fmax, prev_mu[i], max_turn, preferred);
+                out.turn_limited[i] = free.limited;
+                (free.thrust, free.mu_cmd, free.mu_cmd + h.dmu)
             }
         };
         let g = 1.0 - h.e;
@@ -153,4 +268,27 @@ pub(crate) fn realise(
         out.mu_cmd.push(mu_cmd);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_turn_limit_clamps_the_shorter_way_round() {
+        // Inside the limit: unchanged; exactly at it: flagged.
+        assert_eq!(limit_turn(0.25, 0.2, 0.1), (0.25, false));
+        assert_eq!(limit_turn(0.5, 0.0, 0.5), (0.5, true));
+        // From 3.0 to -3.0 is +0.283 the short way (across pi), not -6.
+        let (mu, hit) = limit_turn(-3.0, 3.0, 0.1);
+        assert!(hit && (mu - 3.1).abs() < 1e-15, "{mu}");
+        // Past pi the command wraps to (-pi, pi].
+        let (mu, hit) = limit_turn(-3.0, 3.1, 0.1);
+        assert!(hit && (mu - (3.2 - 2.0 * PI)).abs() < 1e-15, "{mu}");
+        assert!((wrap_angle(mu - 3.1) - 0.1).abs() < 1e-15);
+        // Downwards.
+        assert_eq!(limit_turn(-1.0, 0.0, 0.3), (-0.3, true));
+        // Degenerate: held.
+        assert_eq!(limit_turn(1.0, 0.4, 1e-12), (0.4, true));
+    }
 }

@@ -35,7 +35,7 @@ static AEROSTAT: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerostat")
 
 impl Spec for Aerostat {
     const NAME: &'static str = "Aerostat";
-    const TOKEN: &'static str = "{118e0657-2f49-e02f-8c4e-dda7ff1be007}";
+    const TOKEN: &'static str = "{3f41a61e-8e9e-1e02-ee25-db23d0f3e9b9}";
     const ENTRY: fmi2_export::ModelEntry = fmu::aerostat::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT
@@ -52,7 +52,7 @@ static AEROSTAT_CONTROLLER: LazyLock<Interface> =
 
 impl Spec for AerostatController {
     const NAME: &'static str = "AerostatController";
-    const TOKEN: &'static str = "{cf871c07-39c1-5717-a222-7003c8f02fbe}";
+    const TOKEN: &'static str = "{43e3f5dd-c763-0d59-9da7-4db18a8448f2}";
     const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_CONTROLLER
@@ -66,7 +66,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{0273bdf0-60a4-ead8-9e60-26bc0eaca61a}";
+    const TOKEN: &'static str = "{45d06ae6-6e5b-6171-4493-577faeedc060}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC

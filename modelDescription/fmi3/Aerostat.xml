@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Aerostat" instantiationToken="{118e0657-2f49-e02f-8c4e-dda7ff1be007}" description="Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four vectored propellers and their actuator faults, RK4 inside each step" generationTool="aerostat-ftc fmu crate (FMI 3.0 through fmi-export)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Aerostat" instantiationToken="{3f41a61e-8e9e-1e02-ee25-db23d0f3e9b9}" description="Multi-vectored-propeller aerostat (Chen et al. 2022): 4-DOF dynamics, four vectored propellers and their actuator faults, RK4 inside each step" generationTool="aerostat-ftc fmu crate (FMI 3.0 through fmi-export)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Aerostat" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="false" canSerializeFMUState="false" canBeInstantiatedOnlyOncePerProcess="false" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -88,70 +88,72 @@
     <Float64 name="c_r1" valueReference="26" description="Linear yaw damping" causality="parameter" variability="fixed" declaredType="N.m.s" min="0.0" start="0.5393957843651835"/>
     <Float64 name="c_r2" valueReference="27" description="Quadratic yaw damping" causality="parameter" variability="fixed" declaredType="N.m.s2" min="0.0" start="5.393957843651835"/>
     <Float64 name="h_int" valueReference="28" description="Internal RK4 step inside each communication step" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.001"/>
-    <Float64 name="mu_rate_max" valueReference="29" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator" causality="parameter" variability="fixed" declaredType="rad/s" min="0.0" max="INF" start="INF"/>
-    <Float64 name="servo_tau" valueReference="30" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.0"/>
-    <Float64 name="x0" valueReference="31" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
-    <Float64 name="y0" valueReference="32" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
-    <Float64 name="z0" valueReference="33" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
-    <Float64 name="psi0" valueReference="34" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed" declaredType="rad" start="0.0"/>
-    <Float64 name="u0" valueReference="35" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
-    <Float64 name="v0" valueReference="36" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
-    <Float64 name="w0" valueReference="37" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
-    <Float64 name="r0" valueReference="38" description="Initial value of Yaw rate r" causality="parameter" variability="fixed" declaredType="rad/s" start="0.0"/>
-    <Float64 name="accel_noise" valueReference="39" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed" declaredType="m/s2" min="0.0" start="0.0"/>
-    <Int32 name="noise_seed" valueReference="40" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed" start="1"/>
-    <Float64 name="x" valueReference="41" description="North position x (inertial, z down)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="y" valueReference="42" description="East position y (inertial)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="z" valueReference="43" description="Down position z (inertial; negative is up)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="psi" valueReference="44" description="Yaw angle psi" causality="output" variability="continuous" declaredType="rad"/>
-    <Float64 name="u" valueReference="45" description="Surge velocity u (body)" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="v" valueReference="46" description="Sway velocity v (body)" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="w" valueReference="47" description="Heave velocity w (body, down)" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="r" valueReference="48" description="Yaw rate r" causality="output" variability="continuous" declaredType="rad/s"/>
-    <Float64 name="udot" valueReference="49" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
-    <Float64 name="vdot" valueReference="50" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
-    <Float64 name="wdot" valueReference="51" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
-    <Float64 name="rdot" valueReference="52" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="rad/s2"/>
-    <Float64 name="f" valueReference="53" description="Actual thrust of propeller i: (1 - e)(f + df)" causality="output" variability="continuous" declaredType="N" min="0.0">
+    <Float64 name="x0" valueReference="29" description="Initial value of North position x (inertial, z down)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="y0" valueReference="30" description="Initial value of East position y (inertial)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="z0" valueReference="31" description="Initial value of Down position z (inertial; negative is up)" causality="parameter" variability="fixed" declaredType="m" start="0.0"/>
+    <Float64 name="psi0" valueReference="32" description="Initial value of Yaw angle psi" causality="parameter" variability="fixed" declaredType="rad" start="0.0"/>
+    <Float64 name="u0" valueReference="33" description="Initial value of Surge velocity u (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="v0" valueReference="34" description="Initial value of Sway velocity v (body)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="w0" valueReference="35" description="Initial value of Heave velocity w (body, down)" causality="parameter" variability="fixed" declaredType="m/s" start="0.0"/>
+    <Float64 name="r0" valueReference="36" description="Initial value of Yaw rate r" causality="parameter" variability="fixed" declaredType="rad/s" start="0.0"/>
+    <Float64 name="accel_noise" valueReference="37" description="Standard deviation of white noise on the measured accelerations udot, vdot, wdot (m/s2) and rdot (rad/s2), one sample per step; 0 is a perfect accelerometer" causality="parameter" variability="fixed" declaredType="m/s2" min="0.0" start="0.0"/>
+    <Int32 name="noise_seed" valueReference="38" description="Seed of the accelerometer noise (the same seed gives the same noise)" causality="parameter" variability="fixed" start="1"/>
+    <Float64 name="x" valueReference="39" description="North position x (inertial, z down)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="y" valueReference="40" description="East position y (inertial)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="z" valueReference="41" description="Down position z (inertial; negative is up)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="psi" valueReference="42" description="Yaw angle psi" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="u" valueReference="43" description="Surge velocity u (body)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="v" valueReference="44" description="Sway velocity v (body)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="w" valueReference="45" description="Heave velocity w (body, down)" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="r" valueReference="46" description="Yaw rate r" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="udot" valueReference="47" description="Body acceleration udot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="vdot" valueReference="48" description="Body acceleration vdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="wdot" valueReference="49" description="Body acceleration wdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="rdot" valueReference="50" description="Body acceleration rdot at the current state under the held inputs (eq 2)" causality="output" variability="continuous" declaredType="rad/s2"/>
+    <Float64 name="f" valueReference="51" description="Actual thrust of propeller i: (1 - e)(f + df)" causality="output" variability="continuous" declaredType="N" min="0.0">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="mu" valueReference="54" description="Actual (measured) vectoring angle of propeller i, in (-pi, pi]" causality="output" variability="continuous" declaredType="rad" min="-3.141592653589793" max="3.141592653589793">
+    <Float64 name="mu" valueReference="52" description="Actual (measured) vectoring angle of propeller i, in (-pi, pi]" causality="output" variability="continuous" declaredType="rad" min="-3.141592653589793" max="3.141592653589793">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="fH" valueReference="55" description="Actual horizontal indirect force of propeller i (eq 3)" causality="output" variability="continuous" declaredType="N">
+    <Float64 name="fH" valueReference="53" description="Actual horizontal indirect force of propeller i (eq 3)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="fV" valueReference="56" description="Actual vertical indirect force of propeller i (eq 3; negative is up)" causality="output" variability="continuous" declaredType="N">
+    <Float64 name="fV" valueReference="54" description="Actual vertical indirect force of propeller i (eq 3; negative is up)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="Fx" valueReference="57" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="Fy" valueReference="58" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="Fz" valueReference="59" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="Mpsi" valueReference="60" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N.m"/>
-    <Float64 name="dfH" valueReference="61" description="Horizontal fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
+    <Float64 name="Fx" valueReference="55" description="Actual direct force Fx = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Fy" valueReference="56" description="Actual direct force Fy = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Fz" valueReference="57" description="Actual direct force Fz = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="Mpsi" valueReference="58" description="Actual direct force Mpsi = T [fH; fV] (eq 4)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="dfH" valueReference="59" description="Horizontal fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="dfV" valueReference="62" description="Vertical fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
+    <Float64 name="dfV" valueReference="60" description="Vertical fault force of propeller i: actual minus nominal (eq 9)" causality="output" variability="continuous" declaredType="N">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="dFx" valueReference="63" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="dFy" valueReference="64" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="dFz" valueReference="65" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
-    <Float64 name="dMpsi" valueReference="66" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="dFx" valueReference="61" description="Direct fault force dFx: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dFy" valueReference="62" description="Direct fault force dFy: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dFz" valueReference="63" description="Direct fault force dFz: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="dMpsi" valueReference="64" description="Direct fault force dMpsi: actual minus nominal (eq 14, 16)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="mu_rate_max" valueReference="65" description="Largest angular rate of each vectoring servo, &gt; 0; INF (the default) is the paper's instantaneous actuator" causality="parameter" variability="fixed" declaredType="rad/s" min="0.0" max="INF" start="INF"/>
+    <Float64 name="servo_tau" valueReference="66" description="Time constant of each vectoring servo's first-order lag; 0 (the default) is no lag" causality="parameter" variability="fixed" declaredType="s" min="0.0" start="0.0"/>
   </ModelVariables>
   <ModelStructure>
+    <Output valueReference="39" dependencies=""/>
+    <Output valueReference="40" dependencies=""/>
     <Output valueReference="41" dependencies=""/>
     <Output valueReference="42" dependencies=""/>
     <Output valueReference="43" dependencies=""/>
     <Output valueReference="44" dependencies=""/>
     <Output valueReference="45" dependencies=""/>
     <Output valueReference="46" dependencies=""/>
-    <Output valueReference="47" dependencies=""/>
-    <Output valueReference="48" dependencies=""/>
+    <Output valueReference="47" dependencies="1 2 3 4 5 6 7 8 9 10"/>
+    <Output valueReference="48" dependencies="1 2 3 4 5 6 7 8 9 10"/>
     <Output valueReference="49" dependencies="1 2 3 4 5 6 7 8 9 10"/>
     <Output valueReference="50" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-    <Output valueReference="51" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-    <Output valueReference="52" dependencies="1 2 3 4 5 6 7 8 9 10"/>
+    <Output valueReference="51" dependencies="1 2 3 4 5 6 7"/>
+    <Output valueReference="52" dependencies="1 2 3 4 5 6 7"/>
     <Output valueReference="53" dependencies="1 2 3 4 5 6 7"/>
     <Output valueReference="54" dependencies="1 2 3 4 5 6 7"/>
     <Output valueReference="55" dependencies="1 2 3 4 5 6 7"/>
@@ -164,8 +166,8 @@
     <Output valueReference="62" dependencies="1 2 3 4 5 6 7"/>
     <Output valueReference="63" dependencies="1 2 3 4 5 6 7"/>
     <Output valueReference="64" dependencies="1 2 3 4 5 6 7"/>
-    <Output valueReference="65" dependencies="1 2 3 4 5 6 7"/>
-    <Output valueReference="66" dependencies="1 2 3 4 5 6 7"/>
+    <InitialUnknown valueReference="39"/>
+    <InitialUnknown valueReference="40"/>
     <InitialUnknown valueReference="41"/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
@@ -190,7 +192,5 @@
     <InitialUnknown valueReference="62"/>
     <InitialUnknown valueReference="63"/>
     <InitialUnknown valueReference="64"/>
-    <InitialUnknown valueReference="65"/>
-    <InitialUnknown valueReference="66"/>
   </ModelStructure>
 </fmiModelDescription>
