@@ -23,6 +23,12 @@ per scenario, allocator and fault knowledge (`told`, the paper's setting, or `es
   swept per second of the run (rad/s): a relay at the sample rate shows in both.
 
 Usage: paper_scenario.py --fmu target/fmu/AerostatFTC.fmu --out out/
+
+`--fmu` takes either variant: the FMI 2.0 FMU or the FMI 3.0 one (`target/fmu/fmi3/`), whose
+per-propeller families are arrays (`f_cmd` of length 4 for `f_cmd[1]` ... `f_cmd[4]`): the
+script then hands fmpy the time-varying Real families as array columns and every constant
+input as a start value (fmpy 0.3.32 cannot mix array and scalar inputs of one type in a table,
+nor set a Boolean array from one), and reads the arrays back under the FMI 2.0 names.
 """
 
 import argparse
@@ -30,6 +36,7 @@ import csv
 import json
 import math
 import pathlib
+import re
 import time
 
 import sys
@@ -196,8 +203,117 @@ VARIANTS = {
 }
 
 
-def simulate(fmu, md, scenario, variant):
-    """One run; returns the fmpy result and the wall time."""
+INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+
+
+def is_fmi3(md):
+    return md.fmiVersion.startswith("3")
+
+
+def array_starts(md):
+    """FMI 3.0: name -> start values (a list) of each array variable."""
+    out = {}
+    for v in md.modelVariables:
+        if v.dimensions:
+            n = int(v.dimensions[0].start)
+            start = (v.start or "").split() or ["0"] * n
+            kind = bool if v.type == "Boolean" else float
+            out[v.name] = [kind(x not in ("false", "0")) if kind is bool else float(x)
+                           for x in start]
+    return out
+
+
+def fmi3_start_values(start_values, md):
+    """FMI 2.0 start values (`w_alloc[4]` = 10) as FMI 3.0 ones (`w_alloc` = [1, 1, 1, 10]):
+    an element of an array sets that element, the others keep their start values."""
+    arrays = array_starts(md)
+    out = {}
+    for name, value in start_values.items():
+        m = INDEXED.match(name)
+        if m and m.group(1) in arrays:
+            base = m.group(1)
+            out.setdefault(base, list(arrays[base]))[int(m.group(2)) - 1] = value
+        else:
+            out[name] = value
+    return out
+
+
+def held_constants(table, keep):
+    """(the table's columns for which `keep(name)` holds, the other columns as start values);
+    ValueError naming a column that is not kept and varies over the run."""
+    constants = {}
+    for name in table.dtype.names[1:]:
+        if keep(name):
+            continue
+        if not np.all(table[name] == table[name][0]):
+            raise ValueError(f"input {name} varies over the run: fmpy cannot feed it to an "
+                             "FMI 3.0 FMU beside its arrays")
+        constants[name] = table[name][0].item()
+    kept = ["time"] + [n for n in table.dtype.names[1:] if keep(n)]
+    return np.array(table[kept]), constants
+
+
+def fmi3_inputs(table, md):
+    """An FMI 2.0 input table for the FMI 3.0 variant: (array table, start values). The Real
+    families become array columns; every other column must be constant over the run and
+    becomes a start value (ValueError naming it otherwise)."""
+    arrays = array_starts(md)
+    types = {v.name: v.type for v in md.modelVariables}
+
+    def family(name):
+        m = INDEXED.match(name)
+        return bool(m) and m.group(1) in arrays and types[m.group(1)] == "Float64"
+
+    kept, constants = held_constants(table, family)
+    families = {}
+    for name in kept.dtype.names[1:]:
+        m = INDEXED.match(name)
+        families.setdefault(m.group(1), {})[int(m.group(2))] = name
+    fields = [("time", np.float64)] + [(b, np.float64, (len(arrays[b]),)) for b in families]
+    out = np.zeros(len(table), dtype=fields)
+    out["time"] = table["time"]
+    for base, columns in families.items():
+        full = np.tile(np.array(arrays[base], dtype=float), (len(table), 1))
+        for k, name in columns.items():
+            full[:, k - 1] = table[name]
+        out[base] = full
+    return out, fmi3_start_values(constants, md)
+
+
+def fmi3_outputs(names, md):
+    """The FMI 3.0 outputs to record for the FMI 2.0 names `names`."""
+    arrays = array_starts(md)
+    out = []
+    for name in names:
+        m = INDEXED.match(name)
+        base = m.group(1) if m and m.group(1) in arrays else name
+        if base not in out:
+            out.append(base)
+    return out
+
+
+def as_fmi2(result, names, md):
+    """An FMI 3.0 result with its array columns split back into the FMI 2.0 names."""
+    arrays = array_starts(md)
+    columns = {"time": result["time"]}
+    for name in names:
+        m = INDEXED.match(name)
+        if m and m.group(1) in arrays:
+            columns[name] = result[m.group(1)][:, int(m.group(2)) - 1]
+        else:
+            columns[name] = result[name]
+    out = np.zeros(len(result), dtype=[(n, np.asarray(c).dtype) for n, c in columns.items()])
+    for n, c in columns.items():
+        out[n] = c
+    return out
+
+
+def simulate(fmu, md, scenario, variant, hold_constants=False):
+    """One run (either FMI variant); returns the fmpy result, under the FMI 2.0 names, and the
+    wall time. The FMI 3.0 variant always gets its constant inputs as start values;
+    `hold_constants` does the same for the FMI 2.0 one (fmpy's table inputs and start values
+    differ in the last bits, which saturated runs amplify: 4e-13 m after 51 s, 7e-5 m after
+    60 s of the hard scenario)."""
     items = enum_items(md)
     allocator, extra = VARIANTS[variant]
     start_values = {
@@ -207,6 +323,16 @@ def simulate(fmu, md, scenario, variant):
         **scenario.get("params", {}),
         **extra,
     }
+    table = input_table(scenario["phases"], scenario["stop"], scenario["target"], scenario["wind"])
+    outputs = OUTPUTS
+    if is_fmi3(md):
+        table, constants = fmi3_inputs(table, md)
+        start_values = {**constants, **fmi3_start_values(start_values, md)}
+        outputs = fmi3_outputs(OUTPUTS, md)
+    elif hold_constants:
+        table, constants = held_constants(table, lambda n: INDEXED.match(n) is not None
+                                          and not n.startswith("fault.stuck"))
+        start_values = {**constants, **start_values}
     wall = time.perf_counter()
     result = fmpy.simulate_fmu(
         fmu,
@@ -214,13 +340,12 @@ def simulate(fmu, md, scenario, variant):
         stop_time=scenario["stop"],
         output_interval=0.01,
         start_values=start_values,
-        input=input_table(
-            scenario["phases"], scenario["stop"], scenario["target"], scenario["wind"]
-        ),
-        output=OUTPUTS,
+        input=table,
+        output=outputs,
         model_description=md,
     )
-    return result, time.perf_counter() - wall
+    wall = time.perf_counter() - wall
+    return (as_fmi2(result, OUTPUTS, md) if is_fmi3(md) else result), wall
 
 
 def metrics(result, scenario):

@@ -174,3 +174,28 @@ def test_controller_with_held_measurements_equals_the_fmi2_run():
     # Not trivial: the controller commands thrust, and its estimates move over the run.
     assert r3["f_cmd"][-1].max() > 0.0
     assert sum(np.ptp(np.asarray(r3[n], dtype=float)) > 0 for n in r3.dtype.names[1:]) > 5
+
+
+@pytest.mark.parametrize("name", ["hard", "paper-actuator-rate1"])
+def test_the_study_script_runs_either_variant_alike(name):
+    # examples/paper_scenario.py takes the FMI 3.0 FMU too: the `hard` scenario has a stuck
+    # propeller (a Boolean array, constant: a start value), a loss switching at 30 s (a Real
+    # array in the table) and yaw-priority weights (`w_alloc[4]`, one array element); the
+    # rate-limited one sets `mu_rate_max`. 60 s of each, every recorded output to 1e-12,
+    # against the FMI 2.0 run given its constant inputs as start values too (fmpy's table
+    # inputs and start values differ in the last bits, which saturation amplifies).
+    import paper_scenario as study
+
+    scenario = dict(next(s for s in study.scenarios() if s["name"] == name), stop=60.0)
+    runs = []
+    for path in (fmu2("AerostatFTC"), fmu3("AerostatFTC")):
+        md = read_model_description(path)
+        result, _ = study.simulate(path, md, scenario, "qp, yaw priority", hold_constants=True)
+        runs.append(result)
+    r2, r3 = runs
+    assert set(r2.dtype.names) == set(r3.dtype.names)
+    for n in r2.dtype.names:
+        np.testing.assert_allclose(np.asarray(r3[n], dtype=float), np.asarray(r2[n], dtype=float),
+                                   rtol=1e-12, atol=1e-12, err_msg=n)
+    # Not trivial: the loss and the stuck angle acted (propeller 3's thrust changed at 30 s).
+    assert study.metrics(r3, scenario)["max_f_cmd_N"] > 0.0
