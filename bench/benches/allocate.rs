@@ -142,14 +142,19 @@ fn sector_demand(flip: bool) -> [f64; 4] {
     }
 }
 
-/// Calls of a rate-limited allocator (`SECTOR_TURN`) on the alternating saturated demand.
-fn sector_calls(shortcut: bool) -> Box<dyn FnMut()> {
+/// A rate-limited allocator (`SECTOR_TURN`) on the paper's T.
+fn sector_allocator(shortcut: bool) -> Allocator {
     let s = Settings::builder(4, 4)
         .shortcut(shortcut)
         .max_turn(SECTOR_TURN)
         .build()
         .unwrap();
-    let mut a = Allocator::new(&paper_t(), s).unwrap();
+    Allocator::new(&paper_t(), s).unwrap()
+}
+
+/// Calls of a rate-limited allocator (`SECTOR_TURN`) on the alternating saturated demand.
+fn sector_calls(shortcut: bool) -> Box<dyn FnMut()> {
+    let mut a = sector_allocator(shortcut);
     let h = vec![Health::default(); 4];
     let mut flip = false;
     Box::new(move || {
@@ -161,12 +166,7 @@ fn sector_calls(shortcut: bool) -> Box<dyn FnMut()> {
 /// Over 200 calls of the sector case: the share of propeller-calls at the full turn, and the
 /// statuses.
 fn sector_record(shortcut: bool) -> String {
-    let s = Settings::builder(4, 4)
-        .shortcut(shortcut)
-        .max_turn(SECTOR_TURN)
-        .build()
-        .unwrap();
-    let mut a = Allocator::new(&paper_t(), s).unwrap();
+    let mut a = sector_allocator(shortcut);
     let h = vec![Health::default(); 4];
     let (mut limited, mut saturated) = (0, 0);
     let mut statuses: HashMap<String, u32> = HashMap::new();
