@@ -127,23 +127,25 @@ fn test() -> Result<(), String> {
     ]))?;
     run(cargo().args(["test", "--workspace", "--doc"]))?;
     let built = fmu()?;
-    // The Rust importer test (`fmi` crate) needs the built FMU, so it is ignored in the
-    // workspace run above and run here, where FMU_DIR is set (it fails without it).
+    // The Rust importer tests (`fmi` crate) need the built FMUs, so they are ignored in the
+    // workspace run above and run here, where FMU_DIR is set (they fail without it): the FMI
+    // 2.0 importer test, and for the FMI 3.0 variants (issue 16) the importer and the
+    // bad-value table against `<FMU_DIR>/fmi3`. Selected with `--workspace`, so that they are
+    // built with the workspace run's features and reuse its build (`-p` resolves features per
+    // package and rebuilt the layer and the models: minutes of CI).
     run(cargo()
         .args([
             "test",
-            "-p",
-            "fmu",
+            "--workspace",
             "--test",
             "import_fmi",
+            "--test",
+            "import_fmi3",
+            "--test",
+            "bad_values_fmi3",
             "--",
             "--ignored",
         ])
-        .env("FMU_DIR", &built.fmu_dir))?;
-    // The same for the FMI 3.0 variants (issue 16): the Rust importer and the bad-value table
-    // against `<FMU_DIR>/fmi3`.
-    run(cargo()
-        .args(["test", "-p", "fmi3", "--tests", "--", "--ignored"])
         .env("FMU_DIR", &built.fmu_dir))?;
     // The closed-loop cases of the reconfiguration take minutes in a debug build: release.
     run(cargo().args([
