@@ -17,7 +17,7 @@ import pathlib
 # Fields that identify the campaign a row belongs to.
 IDENTITY = ("campaign_seed", "duration_s", "output_interval_s", "fmu_sha256")
 # Fields that may differ between two runs of the same task (where and how fast it ran).
-TIMING = ("wall_s", "cpu_s", "worker")
+TIMING = ("wall_s", "cpu_s", "thread_cpu_s", "worker")
 
 
 class ResultsError(ValueError):

@@ -76,7 +76,8 @@ def failed_row(spec, error):
     """The row of a run whose task itself failed (a worker that died, say)."""
     row = dict(spec["row"])
     row.update({m: None for m in worker.METRICS})
-    row.update(settled_windows_above=None, held=None, wall_s=None, cpu_s=None, worker=None)
+    row.update(settled_windows_above=None, held=None, wall_s=None, cpu_s=None, thread_cpu_s=None,
+               worker=None)
     row["error"] = f"{type(error).__name__}: {error}"
     return row
 

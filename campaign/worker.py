@@ -220,6 +220,7 @@ def run_spec(spec, blob, root=None):
     row = dict(spec["row"])
     wall = time.perf_counter()
     cpu = time.process_time()
+    thread_cpu = time.thread_time()
     try:
         unzipdir = extracted_fmu(blob, root or unzip_root())
         result = simulate(unzipdir, spec["start_values"], spec["duration_s"], spec["output_interval_s"])
@@ -231,6 +232,7 @@ def run_spec(spec, blob, root=None):
         row["error"] = f"{type(e).__name__}: {e}".strip() or traceback.format_exc(limit=1)
     row["wall_s"] = time.perf_counter() - wall
     row["cpu_s"] = time.process_time() - cpu
+    row["thread_cpu_s"] = time.thread_time() - thread_cpu
     row["worker"] = f"{os.uname().nodename}:{os.getpid()}"
     return row
 
