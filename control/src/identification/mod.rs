@@ -126,6 +126,12 @@ pub struct IdentificationSettings {
     pub drift_wind: f64,
     /// Memory of the change detector, s (the time constant of its moving average).
     pub change_window: f64,
+    /// Memory of the change detector's fast window, s: a step that the filter would absorb
+    /// within a few samples (see [`DEFAULT_CHANGE_WINDOW_FAST`]) is tested over this window as
+    /// well as over `change_window` and over the single sample, each against
+    /// `change_threshold`.
+    #[serde(default = "default_change_window_fast")]
+    pub change_window_fast: f64,
     /// Threshold of the change detector's chi-square statistic (4 degrees of freedom).
     pub change_threshold: f64,
     /// When a change is detected every thrust offset's standard deviation is raised to at
@@ -194,17 +200,30 @@ pub const DEFAULT_DRIFT_DF: f64 = 0.01;
 /// its variance grows to the prior's 0.05^2 in 2500 s without data, so what was learnt is kept
 /// through long hovers, while the change detector re-opens it at a step.
 pub const DEFAULT_DRIFT_E: f64 = 0.001;
-/// Default `drift_wind`, m/s / sqrt(s): 0.005. The soak's wind changes by up to 0.01 m/s per
-/// second; a random walk of 0.005 m/s / sqrt(s) follows that within a few tenths of a m/s over
-/// the minutes the wind needs to change, while at a fault step (where the offsets are re-opened
-/// to 3 N) the wind, which grows by only 2.5e-5 (m/s)^2 per second, takes almost none of the
-/// change: it does not jump.
-pub const DEFAULT_DRIFT_WIND: f64 = 0.005;
+/// Default `drift_wind`, m/s / sqrt(s): 0.02. At hover in a wind a common loss of all four
+/// propellers and the wind's magnitude are one direction that neither the hover nor the
+/// null-space excitation shows: the thrusts balance the drag, so a common loss `e` misplaces
+/// `e F_A`, and a wind error `dw` along the wind `2 k_h |w| dw = 2 F_A dw / |w|` (`e = 2 dw /
+/// |w|`); a common gain scales the excitation too, which then still leaks nothing (`(1 - e) T
+/// dy = 0`). While the wind changes, its change goes into whichever of the two the random
+/// walks let move faster. With 0.005 the wind estimate lagged the soak's ramps (up to 0.01 m/s
+/// per second) by 0.15 m/s and the four losses took the rest, 0.1 together at 2.5 m/s within
+/// 500 s of hover without any loss. 0.02 m/s / sqrt(s) lets the random walk cover such a ramp
+/// over `(0.02 / 0.01)^2` = 4 s, so the wind follows it (within 0.01-0.05 m/s in the soak)
+/// and the losses stay put; at a fault step the wind's variance still grows by only 4e-4
+/// (m/s)^2 per second against the offsets' re-opened 9 N^2, so it does not jump.
+pub const DEFAULT_DRIFT_WIND: f64 = 0.02;
 /// Default `change_window`, s: half a second, 50 samples at Ts = 0.01 s. At 0.02 m/s^2 of
 /// noise a single axis measures a force to 1.7 N per sample, 0.24 N over the window, so a 1 N
 /// step of an offset shows within it, while the window is short against the 45 s the issue
 /// allows for re-convergence.
 pub const DEFAULT_CHANGE_WINDOW: f64 = 0.5;
+/// Default `change_window_fast`, s: 0.05 s, five samples at Ts = 0.01 s. A thrust step on a
+/// propeller at a high command is absorbed by its gain within a few samples (the gain's thrust
+/// uncertainty `sigma_g f` grows with the command, and at a constant command an offset and a
+/// loss are told apart only by their priors, observability point 2), after which the
+/// half-second average no longer sees it; five samples see it while it is still unexplained.
+pub const DEFAULT_CHANGE_WINDOW_FAST: f64 = 0.05;
 /// Default `change_threshold`: 40, far in the tail of chi-square(4) (p about 1e-7 per
 /// independent window).
 pub const DEFAULT_CHANGE_THRESHOLD: f64 = 40.0;
@@ -242,6 +261,10 @@ pub const DEFAULT_LOSS_THRESHOLD: f64 = 25.0;
 /// 1.0 and the loop drifting away (control/README.md, the loss test); kept at the prior until
 /// that is understood.
 pub const DEFAULT_BOOST_LOSS: f64 = 0.05;
+
+fn default_change_window_fast() -> f64 {
+    DEFAULT_CHANGE_WINDOW_FAST
+}
 
 fn default_loss_window() -> f64 {
     DEFAULT_LOSS_WINDOW
@@ -290,6 +313,7 @@ impl Default for IdentificationSettings {
             drift_e: DEFAULT_DRIFT_E,
             drift_wind: DEFAULT_DRIFT_WIND,
             change_window: DEFAULT_CHANGE_WINDOW,
+            change_window_fast: DEFAULT_CHANGE_WINDOW_FAST,
             change_threshold: DEFAULT_CHANGE_THRESHOLD,
             boost_df: DEFAULT_BOOST_DF,
             boost_e: DEFAULT_BOOST_E,
@@ -317,6 +341,7 @@ impl IdentificationSettings {
             ("prior_wind", self.prior_wind, POSITIVE),
             ("prior_wind_z", self.prior_wind_z, POSITIVE),
             ("change_window", self.change_window, POSITIVE),
+            ("change_window_fast", self.change_window_fast, POSITIVE),
             ("change_threshold", self.change_threshold, POSITIVE),
             ("drift_df", self.drift_df, NON_NEGATIVE),
             ("drift_e", self.drift_e, NON_NEGATIVE),
@@ -370,6 +395,11 @@ impl IdentificationSettings {
     /// the change detector and of the escape test.
     fn detector_weight(&self) -> f64 {
         (self.ts / self.change_window).min(1.0)
+    }
+
+    /// The weight of a sample in the fast window of the change detector.
+    fn fast_detector_weight(&self) -> f64 {
+        (self.ts / self.change_window_fast).min(1.0)
     }
 
     fn drift_variance(&self) -> [f64; N_THETA] {
@@ -448,6 +478,13 @@ pub struct IdentificationMemory {
     pub covariance: [[f64; N_THETA]; N_THETA],
     /// The change detector's moving average of whitened innovations.
     pub change_average: [f64; 4],
+    /// The change detector's moving average over its fast window (`change_window_fast`).
+    #[serde(default)]
+    pub change_average_fast: [f64; 4],
+    /// The gains `g_i` averaged over the change detector's two windows (slow, fast): what the
+    /// gains were before the window's samples, restored when that window finds a change.
+    #[serde(default = "unit_gains")]
+    pub gain_reference: [[f64; 4]; 2],
     /// Per propeller, the moving average of the unexplained force along its direction while it
     /// is predicted off, N (the escape test).
     pub escape_average: [f64; 4],
@@ -467,6 +504,12 @@ pub struct IdentificationMemory {
     pub last_f: [f64; 4],
     /// Updates taken.
     pub samples: u64,
+}
+
+/// The gain references of a fresh identifier (and of a memory saved before they existed):
+/// healthy propellers, `g = 1`.
+fn unit_gains() -> [[f64; 4]; 2] {
+    [[1.0; 4]; 2]
 }
 
 /// Relative tolerance of the symmetry and positive-semi-definiteness checks of a restored
@@ -491,6 +534,8 @@ impl IdentificationMemory {
             },
             covariance,
             change_average: [0.0; 4],
+            change_average_fast: [0.0; 4],
+            gain_reference: unit_gains(),
             escape_average: [0.0; 4],
             changes: 0,
             loss: [LossTest::default(); 4],
@@ -536,6 +581,17 @@ impl IdentificationMemory {
     /// at a finite angle in (-pi, pi] with a finite, non-negative evidence.
     fn check_detectors(&self) -> Result<(), IdentificationError> {
         refuse_non_finite("change_average", &self.change_average)?;
+        refuse_non_finite("change_average_fast", &self.change_average_fast)?;
+        for (w, reference) in self.gain_reference.iter().enumerate() {
+            for (i, &g) in reference.iter().enumerate() {
+                refuse_if(
+                    !g.is_finite() || !(GAIN_RANGE.0..=GAIN_RANGE.1).contains(&g),
+                    || format!("gain_reference[{}][{}]", w + 1, i + 1),
+                    g,
+                    "must be a gain in [-0.5, 1.5]",
+                )?;
+            }
+        }
         refuse_non_finite("escape_average", &self.escape_average)?;
         for (i, t) in self.loss.iter().enumerate() {
             refuse_broken(
@@ -922,22 +978,39 @@ impl Identifier {
     }
 
     /// The extended Kalman filter step: drift, cap, iterated update with the kink, bounds,
-    /// change detection.
+    /// change detection, loss tests.
+    ///
+    /// The change detector tests the innovation of the sample at the prediction; when it
+    /// fires, the prediction's propeller variances are re-opened and the sample is processed
+    /// again from them, so that the sample which shows a step already updates under the
+    /// hypothesis of a step. Updated first and re-opened after, as before, the step's first
+    /// samples went into whatever the covariance favoured: at a high command that is the gain
+    /// (its thrust uncertainty `sigma_g f` grows with `f`), a false loss at every offset step.
     fn filter(&mut self, m: &Measurement, command: &Command) {
         let prior = self.settings.cap_std();
-        let prediction = self.predict(m, command, &prior);
-        let Some(posterior) = self.iterated_update(&prediction, &prior) else {
+        let mut prediction = self.predict(m, command, &prior);
+        let Some(mut posterior) = self.iterated_update(&prediction, &prior) else {
             return;
         };
         self.last_nis = posterior.whitened.norm_squared();
+        let (averages, window) = self.detect_change(&posterior.whitened, &mut prediction.p, &prior);
+        if self.last_change {
+            if let Some(w) = window {
+                for i in 0..N_PROPELLERS {
+                    prediction.x[G + i] = self.memory.gain_reference[w][i];
+                }
+            }
+            if let Some(again) = self.iterated_update(&prediction, &prior) {
+                posterior = again;
+            }
+        }
         let mut p = posterior.p;
-        let change_average = self.detect_change(&posterior.whitened, &mut p, &prior);
         self.test_losses(&posterior, &mut p, &prior);
         self.commit(
             &posterior.x,
             &p,
             posterior.f,
-            change_average,
+            averages,
             posterior.escape_average,
         );
     }
@@ -1060,40 +1133,67 @@ impl Identifier {
         })
     }
 
-    /// The change detector: the moving average of the whitened innovation `L^-1 nu`
-    /// (`S = L L'`) over `change_window`, tested as chi-square with 4 degrees of freedom
-    /// against `change_threshold`. When it fires, each propeller variance of `p` is raised to
-    /// at least its boost (adding a non-negative diagonal keeps P positive semi-definite, and
-    /// a false alarm while the estimate is still uncertain then changes nothing) and capped at
-    /// the prior, and the average starts again. Returns the new average.
+    /// The change detector: the whitened innovation `L^-1 nu` (`S = L L'`) of the sample at
+    /// the prediction, alone and in moving averages over `change_window_fast` and
+    /// `change_window`, each tested as chi-square with 4 degrees of freedom (an average `a` of
+    /// weight `beta` has the statistic `|a|^2 (2 - beta) / beta`) against `change_threshold`.
+    /// When one fires, each propeller variance of `p` (the prediction's) is raised to at least
+    /// its boost (adding a non-negative diagonal keeps P positive semi-definite, and a false
+    /// alarm while the estimate is still uncertain then changes nothing) and capped at the
+    /// prior, the averages and the loss tests start again (a loss test's window holds the step's
+    /// innovations), and `last_change` is set. Returns the new (slow, fast) averages and the
+    /// longest window that fired (0 slow, 1 fast; `None` for the single sample or no change),
+    /// whose gain reference the caller restores.
+    ///
+    /// Why restore: until a window fires, its samples updated the filter as if nothing had
+    /// changed, and at a nearly constant command a thrust step can only be split between the
+    /// offset and the gain by the covariance (observability point 2), which at a high command
+    /// gives most of it to the gain. The change detector's hypothesis is a step of the offsets;
+    /// the gains' movement during the window is then an artefact of the step, and the gain
+    /// references (moving averages of `g` over the same windows) are what they were before it.
+    /// A loss is learnt from the slope afterwards (and a new one is found by the loss test).
     fn detect_change(
         &mut self,
         whitened: &nalgebra::Vector4<f64>,
         p: &mut Cov,
         prior: &[f64; N_THETA],
-    ) -> [f64; 4] {
+    ) -> (([f64; 4], [f64; 4]), Option<usize>) {
         let s = &self.settings;
-        let beta = s.detector_weight();
-        let mut avg = self.memory.change_average;
-        for j in 0..4 {
-            avg[j] += beta * (whitened[j] - avg[j]);
+        let mut fired = whitened.norm_squared() > s.change_threshold;
+        let mut window = None;
+        let mut averages = [self.memory.change_average, self.memory.change_average_fast];
+        for (w, (avg, beta)) in averages
+            .iter_mut()
+            .zip([s.detector_weight(), s.fast_detector_weight()])
+            .enumerate()
+        {
+            for j in 0..4 {
+                avg[j] += beta * (whitened[j] - avg[j]);
+            }
+            let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
+            if chi2.is_finite() && chi2 > s.change_threshold {
+                fired = true;
+                window.get_or_insert(w);
+            }
         }
-        let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
-        if chi2.is_finite() && chi2 > s.change_threshold {
+        if fired {
             for i in 0..N_PROPELLERS {
                 for (k, boost) in [(C + i, s.boost_df), (G + i, s.boost_e)] {
                     p[(k, k)] += (boost * boost - p[(k, k)]).max(0.0);
                 }
             }
             cap_covariance(p, prior);
-            avg = [0.0; 4];
+            averages = [[0.0; 4]; 2];
+            self.memory.loss = [LossTest::default(); N_PROPELLERS];
             self.memory.changes += 1;
             self.last_change = true;
         }
-        if !avg.iter().all(|a| a.is_finite()) {
-            avg = [0.0; 4];
+        for avg in averages.iter_mut() {
+            if !avg.iter().all(|a| a.is_finite()) {
+                *avg = [0.0; 4];
+            }
         }
-        avg
+        ((averages[0], averages[1]), window)
     }
 
     /// Each propeller's loss test ([`loss`]) on the first pass's whitened innovation; where one
@@ -1141,7 +1241,7 @@ impl Identifier {
         x: &Vec11,
         p: &Cov,
         f: [f64; 4],
-        change_average: [f64; 4],
+        (change_average, change_average_fast): ([f64; 4], [f64; 4]),
         escape_average: [f64; 4],
     ) {
         let post = Gains::from_array(&(*x).into());
@@ -1149,6 +1249,22 @@ impl Identifier {
         self.memory.covariance = p.transpose().into();
         self.memory.last_f = f;
         self.memory.change_average = change_average;
+        self.memory.change_average_fast = change_average_fast;
+        let s = &self.settings;
+        for (reference, beta) in self
+            .memory
+            .gain_reference
+            .iter_mut()
+            .zip([s.detector_weight(), s.fast_detector_weight()])
+        {
+            for (r, g) in reference.iter_mut().zip(post.g) {
+                *r = if self.last_change || !r.is_finite() {
+                    g
+                } else {
+                    *r + beta * (g - *r)
+                };
+            }
+        }
         self.memory.escape_average = escape_average;
         self.last_thrust = std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
