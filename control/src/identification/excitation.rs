@@ -56,6 +56,28 @@ pub struct ExcitationSettings {
     /// this far from them (see [`plan`]).
     #[serde(default = "default_command_spread")]
     pub command_spread: f64,
+    /// The thrust, N, to which a constant tilt of the horizontal null-space pattern raises the
+    /// lightest propeller while every propeller is movable (0: no tilt); see [`Excitation`].
+    #[serde(default = "default_lift")]
+    pub lift: f64,
+}
+
+/// Default `lift`, N: 2 N, the gain's `kink_margin` (1 N) plus the default budget (1 N). A
+/// propeller below the kink margin does not learn its gain at all, and one just above it can
+/// swing its thrust by at most half of it: its loss is invisible (a loss of 0.3 from 30 s of
+/// the paper's propeller 3, at 0.3-1.5 N, was not seen before the 50 s step). Tilting all four
+/// by the horizontal pattern `H = tau (1, -1, 1, -1)` changes no net force and no moment, raises
+/// a vertical propeller's thrust to `sqrt(V^2 + tau^2)`, lets the excitation swing it by the
+/// whole budget and shows its thrust in the yaw moment (`Rp sin mu` of arm, measured seven
+/// times better than the vertical force, observability point 1).
+pub const DEFAULT_LIFT: f64 = 2.0;
+
+/// How fast the tilt changes, N/s: 0.5 N/s, so that a change of the tilt, which leaks a force
+/// only through the identification error, is a slow ramp the position loop follows.
+pub const LIFT_RATE: f64 = 0.5;
+
+fn default_lift() -> f64 {
+    DEFAULT_LIFT
 }
 
 /// Default `command_spread`, N: 5 N, a quarter of the paper's f_max: a loss's error `de`
@@ -85,6 +107,7 @@ impl Default for ExcitationSettings {
             min_thrust: DEFAULT_MIN_THRUST,
             angle_probe: DEFAULT_ANGLE_PROBE,
             command_spread: DEFAULT_COMMAND_SPREAD,
+            lift: DEFAULT_LIFT,
         }
     }
 }
@@ -108,6 +131,7 @@ impl ExcitationSettings {
                 self.command_spread,
                 NON_NEGATIVE,
             ),
+            ("excitation.lift", self.lift, NON_NEGATIVE),
         ])?)
     }
 }
@@ -454,6 +478,55 @@ pub struct Excitation {
     pub probed: [bool; 4],
     /// Time of the next re-plan, s (`None` before the first).
     pub next_plan: Option<f64>,
+    /// The tilt `tau` of the horizontal null-space pattern in force, N (`dH = tau (1, -1, 1,
+    /// -1)`), moved toward the one that lifts the lightest propeller to `lift` at
+    /// [`LIFT_RATE`].
+    #[serde(default)]
+    pub tilt: f64,
+}
+
+/// The horizontal null-space pattern's signs, `(1, -1, 1, -1)` (twice [`NULL_SPACE`]'s first
+/// row).
+const TILT: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
+
+/// The tilt that lifts the lightest propeller of `y` to `lift` (the smallest in magnitude
+/// that does, searched over +-2 `lift` in steps of `lift / 40`), or the one that lifts it most
+/// when none does; 0 when the lightest is already at `lift`, when a propeller may not move, is
+/// dead or below `min_thrust` (the pattern moves all four, and a propeller held at zero thrust
+/// by its offset has no command room to follow it).
+fn wanted_tilt(
+    excitation: &ExcitationSettings,
+    theta: &Theta,
+    y: &[[f64; 2]; 4],
+    movable: &[bool; 4],
+) -> f64 {
+    let lift = excitation.lift;
+    let lightest = |tau: f64| {
+        (0..N_PROPELLERS)
+            .map(|i| (y[i][0] + TILT[i] * tau).hypot(y[i][1]))
+            .fold(f64::INFINITY, f64::min)
+    };
+    if lift <= 0.0
+        || !movable.iter().all(|&m| m)
+        || theta.e.iter().any(|&e| e >= 1.0)
+        || lightest(0.0) >= lift
+        || lightest(0.0) < excitation.min_thrust
+    {
+        return 0.0;
+    }
+    let mut best = (0.0, lightest(0.0));
+    for k in 1..=80 {
+        for tau in [k as f64 * lift / 40.0, -(k as f64) * lift / 40.0] {
+            let m = lightest(tau);
+            if m >= lift {
+                return tau;
+            }
+            if m > best.1 {
+                best = (tau, m);
+            }
+        }
+    }
+    best.0
 }
 
 impl Excitation {
@@ -471,6 +544,19 @@ impl Excitation {
         y: &[[f64; 2]; 4],
         movable: &[bool; 4],
     ) -> Probe {
+        let wanted = if self.probed.iter().any(|&p| p) {
+            0.0
+        } else {
+            wanted_tilt(excitation, theta, y, movable)
+        };
+        let step = LIFT_RATE * settings.ts;
+        self.tilt += (wanted - self.tilt).clamp(-step, step);
+        if !self.tilt.is_finite() {
+            self.tilt = 0.0;
+        }
+        let tilt = self.tilt;
+        let lifted: [[f64; 2]; 4] = std::array::from_fn(|i| [y[i][0] + TILT[i] * tilt, y[i][1]]);
+        let y = &lifted;
         if self.next_plan.is_none_or(|next| t >= next) {
             let mut fresh = plan(settings, excitation, theta, covariance, y, movable);
             let dot: f64 = (0..8).map(|k| fresh.shape[k] * self.plan.shape[k]).sum();
@@ -488,8 +574,12 @@ impl Excitation {
         }
         let phase = std::f64::consts::TAU * t / excitation.period;
         let lift = 0.5 * excitation.budget * (1.0 - (2.0 * phase).cos());
+        let mut dy = perturbation(&self.plan, excitation, t);
+        for i in 0..N_PROPELLERS {
+            dy[i] += TILT[i] * tilt;
+        }
         Probe {
-            dy: perturbation(&self.plan, excitation, t),
+            dy,
             thrust: std::array::from_fn(|i| if self.probed[i] { lift } else { 0.0 }),
             angle: std::array::from_fn(|i| {
                 if movable[i] {
