@@ -23,7 +23,7 @@ use control::identification::excitation::{plan, Excitation, ExcitationSettings, 
 use control::identification::model::{Theta, DF, E, N_THETA, WIND};
 use control::identification::observability::{posterior_std, ObservabilityWindow};
 use control::identification::stuck::StuckSettings;
-use control::identification::IdentificationMemory;
+use control::identification::{Alternative, IdentificationMemory};
 use control::{
     paper_faults, IdentificationError, IdentificationSettings, Identifier, Measurement,
     PAPER_TARGET,
@@ -689,7 +689,7 @@ fn a_memory_no_run_produces_is_refused_naming_the_field() {
     let mut id = driven();
     let memory = id.memory();
     type Spoil = fn(&mut IdentificationMemory);
-    let cases: [(Spoil, &str); 6] = [
+    let cases: [(Spoil, &str); 9] = [
         (|m| m.gains.g[2] = 1.6, "gains.g[3]"),
         (|m| m.covariance[4][7] = f64::NAN, "covariance[5][8]"),
         (|m| m.covariance[1][0] += 1.0, "covariance[2][1]"),
@@ -702,6 +702,30 @@ fn a_memory_no_run_produces_is_refused_naming_the_field() {
         ),
         (|m| m.covariance[8][8] = 100.0, "covariance[9][9]"),
         (|m| m.stuck[1].angle = 4.0, "stuck[2].angle"),
+        (
+            |m| {
+                let mut alt = second_hypothesis(m);
+                alt.memory.gains.g[2] = 1.6;
+                m.alternative = Some(Box::new(alt));
+            },
+            "alternative.gains.g[3]",
+        ),
+        (
+            |m| {
+                let mut alt = second_hypothesis(m);
+                alt.advantage = f64::NAN;
+                m.alternative = Some(Box::new(alt));
+            },
+            "alternative.advantage",
+        ),
+        (
+            |m| {
+                let mut alt = second_hypothesis(m);
+                alt.memory.alternative = Some(Box::new(second_hypothesis(m)));
+                m.alternative = Some(Box::new(alt));
+            },
+            "alternative.alternative",
+        ),
     ];
     for (spoil, expected) in cases {
         let mut bad = memory.clone();
@@ -712,6 +736,86 @@ fn a_memory_no_run_produces_is_refused_naming_the_field() {
         }
     }
     assert_eq!(id.memory(), memory, "unchanged on refusal");
+}
+
+/// A second hypothesis made of `m` itself (without its own alternative).
+fn second_hypothesis(m: &IdentificationMemory) -> Alternative {
+    let mut memory = m.clone();
+    memory.alternative = None;
+    Alternative {
+        memory,
+        advantage: 0.0,
+        samples: 10,
+    }
+}
+
+/// Exact data at a fixed state, the commands of propellers 1 and 3 swung by 3 N (period 2 s),
+/// the offsets `(1, -1, 2, 0)` N stepping to `(-2, 1, 3, 1)` N at 30 s, with or without a loss
+/// of 0.3 on propeller 1 from the same step: the estimate 20 s after the step.
+fn after_a_step(loss: bool) -> (control::Estimate, u64) {
+    let mut id = Identifier::new(IdentificationSettings::default()).unwrap();
+    let state = State {
+        eta: [0.0, 0.0, 0.0, 0.2],
+        nu: [0.5, -0.2, 0.1, 0.05],
+    };
+    let mut last = None;
+    for k in 0..5000 {
+        let t = k as f64 * TS;
+        let (df, e) = if t < 30.0 {
+            ([1.0, -1.0, 2.0, 0.0], [0.0; 4])
+        } else {
+            (
+                [-2.0, 1.0, 3.0, 1.0],
+                [if loss { 0.3 } else { 0.0 }, 0.0, 0.0, 0.0],
+            )
+        };
+        let faults: Faults = std::array::from_fn(|i| PropellerFault {
+            df: df[i],
+            e: e[i],
+            ..PropellerFault::default()
+        });
+        let f = 8.0 + 3.0 * (PI * t).sin();
+        let command = Command {
+            f: [f, 16.0 - f, f, 10.0],
+            mu: TILTED,
+        };
+        let m = measure(&state, &command, &faults, &[1.0, 0.5, 0.0]);
+        last = Some(id.update(&m, &command).unwrap());
+    }
+    (last.unwrap(), id.memory().adoptions)
+}
+
+/// At a detected change the filter follows a second hypothesis (the losses re-opened too) and
+/// takes it only when the data favour it: an offset step alone leaves every loss where it was
+/// (the reported filter re-opens only the offsets), an offset step with a new loss of 0.3 on
+/// a swung propeller is found (the loss explains the slope of its thrust against its command,
+/// which no offset does) and the other losses stay put.
+#[test]
+fn a_change_takes_the_second_hypothesis_only_when_a_loss_explains_the_data() {
+    let (plain, adopted) = after_a_step(false);
+    assert_eq!(adopted, 0, "no loss: the first hypothesis kept");
+    for i in 0..4 {
+        assert!(
+            plain.e_hat[i] < 0.01,
+            "no loss: e_hat[{i}] = {}",
+            plain.e_hat[i]
+        );
+    }
+    let (lossy, adopted) = after_a_step(true);
+    assert!(adopted >= 1, "a loss: the second hypothesis taken");
+    assert!(
+        (lossy.e_hat[0] - 0.3).abs() < 0.02,
+        "e_hat[1] = {}",
+        lossy.e_hat[0]
+    );
+    for i in 1..4 {
+        assert!(
+            lossy.e_hat[i] < 0.01,
+            "a loss: e_hat[{}] = {}",
+            i + 1,
+            lossy.e_hat[i]
+        );
+    }
 }
 
 /// Settings and inputs that are not finite (or out of range) are refused, naming the field.

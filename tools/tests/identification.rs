@@ -191,7 +191,6 @@ fn loss(noise: f64) -> (f64, f64) {
 }
 
 #[test]
-#[ignore = "issue 11, not met yet: e_hat[3] is 0.23 at 60 s noise-free (bound: within 0.05 of 0.3) and 0.22 with noise (within 0.1: met) with the 2 N tilt of the excitation; the loss is learnt gradually from 31 s and the 0.05 prior still pulls it (control/README.md, Limitations)"]
 fn an_efficiency_loss_is_found_and_healthy_propellers_stay_healthy() {
     for (noise, scale) in [(0.0, 1.0), (NOISE, 2.0)] {
         let (at_60, healthy) = loss(noise);
@@ -338,7 +337,7 @@ fn soak_run(
 /// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
 /// long_ -- --ignored`.
 #[test]
-#[ignore = "issue 11, not met yet (and long: run in release): an e_hat reaches 0.28 without any loss, first above 0.1 at 1800 s, in the samples after fault steps (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-20); no stuck flag"]
+#[ignore = "issue 11, not met yet (and long: 3 min in release): an e_hat reaches 0.21 without any loss (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-21), in the seconds after fault-set steps taken saturated in transit; no stuck flag"]
 fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
     let knobs = control::scenario::SoakKnobs {
         stuck: 0.0,
@@ -355,7 +354,7 @@ fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
 /// (offsets, angle offsets, stuck propellers and losses), RMS position error with the faults
 /// estimated within 20 % of the told controller's.
 #[test]
-#[ignore = "issue 11, not met yet (and long: run in release): RMS position error told 33.1 m, estimated 55.3 m on seed 2022 (2026-12-20)"]
+#[ignore = "long (two simulated hours, minutes in a debug build): run in release, as `cargo xtask test` does"]
 fn long_soak_with_estimated_faults_tracks_as_well_as_told() {
     let knobs = control::scenario::SoakKnobs::default();
     let (told, _, _) = soak_run("told", knobs.clone(), 3600.0);

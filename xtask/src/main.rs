@@ -158,6 +158,20 @@ fn test() -> Result<(), String> {
         "--",
         "--ignored",
     ]))?;
+    // Issue 11, against the oracle: an hour of the soak schedule told and estimated through
+    // `AerostatFTC` (13 s in release, many minutes in debug). The 24-hour false-alarm run stays
+    // a manual one (`cargo test --release -p tools --test identification long_run -- --ignored`).
+    run(cargo().args([
+        "test",
+        "--release",
+        "-p",
+        "tools",
+        "--test",
+        "identification",
+        "--",
+        "--ignored",
+        "long_soak",
+    ]))?;
     valgrind_run(&built)?;
     let python = venv_python()?;
     run(Command::new(python)

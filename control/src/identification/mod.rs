@@ -137,8 +137,9 @@ pub struct IdentificationSettings {
     /// When a change is detected every thrust offset's standard deviation is raised to at
     /// least this, N.
     pub boost_df: f64,
-    /// When a change is detected every efficiency loss's standard deviation is raised to at
-    /// least this.
+    /// The second hypothesis of a detected change raises every efficiency loss's standard
+    /// deviation to at least this, along the direction that keeps the propeller's thrust at
+    /// the sample's command (`dc = -f dg`): the step itself is the offset's to explain.
     pub boost_e: f64,
     /// A propeller predicted off is taken as on when the moving average (memory
     /// `change_window`) of the force along its direction exceeds this many standard
@@ -167,6 +168,20 @@ pub struct IdentificationSettings {
     /// the cap of every loss's standard deviation when above `prior_e`.
     #[serde(default = "default_boost_loss")]
     pub boost_loss: f64,
+    /// After a detected change the filter follows two hypotheses for this long, s: the
+    /// offsets re-opened alone (the one reported) and the offsets and the losses re-opened
+    /// (`boost_e`); 0 re-opens both at once, with no decision.
+    #[serde(default = "default_decision_window")]
+    pub decision_window: f64,
+    /// The second hypothesis replaces the first at the end of the window (or at the next
+    /// change) when twice its log-likelihood advantage over the window exceeds this.
+    #[serde(default = "default_decision_threshold")]
+    pub decision_threshold: f64,
+    /// The first this many seconds after the change do not count in the decision, s: the step
+    /// itself is absorbed then, and the hypothesis with more freedom (the second) explains
+    /// any large innovation better, whether or not a loss explains what follows.
+    #[serde(default = "default_decision_delay")]
+    pub decision_delay: f64,
     /// The stuck detector's settings.
     pub stuck: StuckSettings,
 }
@@ -230,8 +245,13 @@ pub const DEFAULT_CHANGE_THRESHOLD: f64 = 40.0;
 /// Default `boost_df`, N: 3 N: the paper's steps change an offset by up to 7 N (propeller 4 at
 /// 50 s), within 2.5 standard deviations.
 pub const DEFAULT_BOOST_DF: f64 = 3.0;
-/// Default `boost_e`: 0.05, the prior's: a step re-opens a loss to what nothing is known of it.
-pub const DEFAULT_BOOST_E: f64 = 0.05;
+/// Default `boost_e`: 0.15, for the second hypothesis of a change (the losses re-opened along
+/// the direction that keeps each thrust at the command, see [`IdentificationSettings::
+/// decision_window`]). With the prior's 0.05 a new loss of 0.3 is anchored six standard
+/// deviations away and reaches only half of it in 20 s (issue 11's loss case: 0.16 at 50 s);
+/// with 0.15 the data of 20 s of excitation outweigh the anchor nine to one (0.28 at 60 s),
+/// while 0.3 let the transients after the paper's later steps push healthy losses to 0.08.
+pub const DEFAULT_BOOST_E: f64 = 0.15;
 /// Default `escape_sigma`: 3 standard deviations (with the defaults, a force of 0.3 N along
 /// the propeller's direction, held for about half a second).
 pub const DEFAULT_ESCAPE_SIGMA: f64 = 3.0;
@@ -245,6 +265,20 @@ pub const DEFAULT_KINK_MARGIN: f64 = 1.0;
 /// then leaks into the others at every sample; in the closed-loop cases the leak did more harm
 /// (see `control/README.md`).
 pub const DEFAULT_MIN_ON_PROBABILITY: f64 = 0.0;
+/// Default `decision_window`, s: 20 s. A loss `dg` of a propeller whose thrust the excitation
+/// swings by `A` (rms) along a direction measured with the noise `sigma` gains the second
+/// hypothesis `dg^2 A^2 n / (2 sigma^2)` of log-likelihood over `n` samples: 30 % on a tilted
+/// propeller swung by 1 N (the paper's propeller 3 from 30 s) about 20 in 20 s, while a step
+/// that a loss does not explain gains it nothing but what its extra freedom fits of the noise.
+pub const DEFAULT_DECISION_WINDOW: f64 = 20.0;
+/// Default `decision_threshold`: 20, twice the log-likelihood ratio, far in the tail of the
+/// chi-square with four degrees of freedom (the four re-opened losses; p about 5e-4).
+pub const DEFAULT_DECISION_THRESHOLD: f64 = 20.0;
+/// Default `decision_delay`, s: 1 s, twice the change detector's window. Counted from the
+/// change, a soak's fault-set step (four new offsets, up to 8 N each, against the 3 N the
+/// offsets are re-opened to) favoured the second hypothesis by 20 within a second and put
+/// losses of 0.2-0.4 on healthy propellers.
+pub const DEFAULT_DECISION_DELAY: f64 = 1.0;
 /// Default `loss_window`, s: 10 s, five periods of the default excitation. A loss `dg` of a
 /// propeller whose command swings by `A` N (rms `A / sqrt 2`) along a direction measured with
 /// the noise `sigma` N gives the statistic `dg^2 A^2 n / (2 sigma^2)` after `n` samples of the
@@ -264,6 +298,18 @@ pub const DEFAULT_BOOST_LOSS: f64 = 0.05;
 
 fn default_change_window_fast() -> f64 {
     DEFAULT_CHANGE_WINDOW_FAST
+}
+
+fn default_decision_window() -> f64 {
+    DEFAULT_DECISION_WINDOW
+}
+
+fn default_decision_threshold() -> f64 {
+    DEFAULT_DECISION_THRESHOLD
+}
+
+fn default_decision_delay() -> f64 {
+    DEFAULT_DECISION_DELAY
 }
 
 fn default_loss_window() -> f64 {
@@ -324,6 +370,9 @@ impl Default for IdentificationSettings {
             loss_window: DEFAULT_LOSS_WINDOW,
             loss_threshold: DEFAULT_LOSS_THRESHOLD,
             boost_loss: DEFAULT_BOOST_LOSS,
+            decision_window: DEFAULT_DECISION_WINDOW,
+            decision_threshold: DEFAULT_DECISION_THRESHOLD,
+            decision_delay: DEFAULT_DECISION_DELAY,
             stuck: StuckSettings::default(),
         }
     }
@@ -355,6 +404,9 @@ impl IdentificationSettings {
             ("loss_window", self.loss_window, POSITIVE),
             ("loss_threshold", self.loss_threshold, POSITIVE),
             ("boost_loss", self.boost_loss, NON_NEGATIVE),
+            ("decision_window", self.decision_window, NON_NEGATIVE),
+            ("decision_threshold", self.decision_threshold, NON_NEGATIVE),
+            ("decision_delay", self.decision_delay, NON_NEGATIVE),
         ])?;
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
@@ -378,10 +430,11 @@ impl IdentificationSettings {
     }
 
     /// The cap of each posterior standard deviation: the prior's, the losses' raised to
-    /// `boost_loss` (a loss found by the loss test may be far from the healthy prior).
+    /// `boost_loss` and `boost_e` (a loss found by the loss test or by the second hypothesis
+    /// of a change may be far from the healthy prior).
     pub fn cap_std(&self) -> [f64; N_THETA] {
         let mut s = self.prior_std();
-        s[G..G + 4].fill(self.prior_e.max(self.boost_loss));
+        s[G..G + 4].fill(self.prior_e.max(self.boost_loss).max(self.boost_e));
         s
     }
 
@@ -490,6 +543,9 @@ pub struct IdentificationMemory {
     pub escape_average: [f64; 4],
     /// Changes detected so far.
     pub changes: u64,
+    /// Decisions for the second hypothesis (losses re-opened) so far.
+    #[serde(default)]
+    pub adoptions: u64,
     /// Each propeller's loss test ([`loss`]).
     #[serde(default)]
     pub loss: [LossTest; 4],
@@ -503,6 +559,23 @@ pub struct IdentificationMemory {
     /// reported at it, see [`Gains::theta_at`]).
     pub last_f: [f64; 4],
     /// Updates taken.
+    pub samples: u64,
+    /// The second hypothesis while a decision window is open (see
+    /// [`IdentificationSettings::decision_window`]).
+    #[serde(default)]
+    pub alternative: Option<Box<Alternative>>,
+}
+
+/// The second hypothesis after a detected change: the filter with the losses re-opened too,
+/// followed beside the reported one until the decision.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Alternative {
+    /// Its filter memory (without an alternative of its own).
+    pub memory: IdentificationMemory,
+    /// The sum over the window of the reported filter's negative log-likelihood of each
+    /// sample's innovation minus this one's.
+    pub advantage: f64,
+    /// Samples followed since the change.
     pub samples: u64,
 }
 
@@ -544,6 +617,8 @@ impl IdentificationMemory {
             last_mu_command: None,
             last_f: [0.0; 4],
             samples: 0,
+            adoptions: 0,
+            alternative: None,
         }
     }
 
@@ -558,7 +633,34 @@ impl IdentificationMemory {
         self.check_gains(settings)?;
         check_covariance(&self.covariance, &settings.cap_std())?;
         self.check_detectors()?;
-        self.check_commands(settings.nominal.f_max)
+        self.check_commands(settings.nominal.f_max)?;
+        if let Some(alt) = &self.alternative {
+            refuse_if(
+                alt.memory.alternative.is_some(),
+                || "alternative.alternative".to_string(),
+                1.0,
+                "the second hypothesis has none of its own",
+            )?;
+            refuse_if(
+                !alt.advantage.is_finite(),
+                || "alternative.advantage".to_string(),
+                alt.advantage,
+                "must be finite",
+            )?;
+            alt.memory.validate(settings).map_err(|e| match e {
+                IdentificationError::Memory {
+                    field,
+                    value,
+                    reason,
+                } => IdentificationError::Memory {
+                    field: format!("alternative.{field}"),
+                    value,
+                    reason,
+                },
+                other => other,
+            })?;
+        }
+        Ok(())
     }
 
     /// Every filter coordinate finite and within its safety bounds.
@@ -987,25 +1089,106 @@ impl Identifier {
     /// samples went into whatever the covariance favoured: at a high command that is the gain
     /// (its thrust uncertainty `sigma_g f` grows with `f`), a false loss at every offset step.
     fn filter(&mut self, m: &Measurement, command: &Command) {
+        // The second hypothesis follows the sample first; the reported filter's transient
+        // outputs (NIS, change flag, predicted thrusts) are the ones kept.
+        let alternative = self.memory.alternative.take().map(|mut alt| {
+            std::mem::swap(&mut self.memory, &mut alt.memory);
+            let (nll, _) = self.filter_one(m, command, false);
+            std::mem::swap(&mut self.memory, &mut alt.memory);
+            (alt, nll)
+        });
+        self.last_change = false;
+        self.last_nis = 0.0;
+        let (nll, fork) = self.filter_one(m, command, true);
+        let new_alternative = |memory| {
+            Box::new(Alternative {
+                memory,
+                advantage: 0.0,
+                samples: 0,
+            })
+        };
+        let Some((mut alt, alt_nll)) = alternative else {
+            self.memory.alternative = fork.map(new_alternative);
+            return;
+        };
+        let s = &self.settings;
+        if let (Some(a), Some(b)) = (nll, alt_nll) {
+            if alt.samples as f64 * s.ts >= s.decision_delay {
+                alt.advantage += a - b;
+            }
+        }
+        alt.samples += 1;
+        let due = alt.samples as f64 * s.ts >= s.decision_window;
+        if 2.0 * alt.advantage > s.decision_threshold {
+            // A sequential decision: as soon as the data favour the second hypothesis enough.
+            // It saw this sample's change (if any) itself.
+            self.adopt(*alt);
+        } else if fork.is_none() && !due {
+            self.memory.alternative = Some(alt);
+        } else {
+            self.memory.alternative = fork.map(new_alternative);
+        }
+    }
+
+    /// One filter's step on the current memory: drift, cap, iterated update with the kink,
+    /// bounds, change detection, loss tests. Returns the sample's negative log-likelihood at
+    /// the prediction and, for the reported filter (`main`) at a detected change with a
+    /// decision window, the memory of the second hypothesis (the same sample with the losses
+    /// re-opened too).
+    ///
+    /// The change detector tests the innovation of the sample at the prediction; when it
+    /// fires, the prediction's propeller variances are re-opened and the sample is processed
+    /// again from them, so that the sample which shows a step already updates under the
+    /// hypothesis of a step. Updated first and re-opened after, as before, the step's first
+    /// samples went into whatever the covariance favoured: at a high command that is the gain
+    /// (its thrust uncertainty `sigma_g f` grows with `f`), a false loss at every offset step.
+    fn filter_one(
+        &mut self,
+        m: &Measurement,
+        command: &Command,
+        main: bool,
+    ) -> (Option<f64>, Option<IdentificationMemory>) {
         let prior = self.settings.cap_std();
         let mut prediction = self.predict(m, command, &prior);
         let Some(mut posterior) = self.iterated_update(&prediction, &prior) else {
-            return;
+            return (None, None);
         };
+        let nll = posterior.nll;
         self.last_nis = posterior.whitened.norm_squared();
-        let (averages, window) = self.detect_change(&posterior.whitened, &mut prediction.p, &prior);
-        if self.last_change {
+        let (averages, window, fired) = self.detect_change(&posterior.whitened);
+        let mut fork = None;
+        if fired {
             if let Some(w) = window {
                 for i in 0..N_PROPELLERS {
                     prediction.x[G + i] = self.memory.gain_reference[w][i];
                 }
             }
+            let split = main && self.settings.decision_window > 0.0;
+            if split {
+                let mut both = prediction.clone();
+                self.reopen(&mut both.p, &posterior.f, true, &prior);
+                if let Some(b) = self.iterated_update(&both, &prior) {
+                    let mut memory = self.memory.clone();
+                    std::mem::swap(&mut self.memory, &mut memory);
+                    self.finish(&b, averages);
+                    std::mem::swap(&mut self.memory, &mut memory);
+                    fork = Some(memory);
+                }
+            }
+            self.reopen(&mut prediction.p, &posterior.f, !split, &prior);
             if let Some(again) = self.iterated_update(&prediction, &prior) {
                 posterior = again;
             }
         }
+        self.finish(&posterior, averages);
+        (Some(nll), fork)
+    }
+
+    /// The loss tests and the commit of a posterior.
+    fn finish(&mut self, posterior: &Posterior, averages: ([f64; 4], [f64; 4])) {
+        let prior = self.settings.cap_std();
         let mut p = posterior.p;
-        self.test_losses(&posterior, &mut p, &prior);
+        self.test_losses(posterior, &mut p, &prior);
         self.commit(
             &posterior.x,
             &p,
@@ -1013,6 +1196,45 @@ impl Identifier {
             averages,
             posterior.escape_average,
         );
+    }
+
+    /// Re-opens the propeller parameters of `p` at a detected change: each offset's standard
+    /// deviation raised to at least `boost_df`, and with `gains` each gain's to `boost_e` along
+    /// the direction that keeps the thrust at this sample's command `f` (`dc = -f dg`, so the
+    /// step itself is the offset's to explain); adding a non-negative diagonal or `k v v'`
+    /// keeps P positive semi-definite. Capped at the prior.
+    fn reopen(&self, p: &mut Cov, f: &[f64; 4], gains: bool, prior: &[f64; N_THETA]) {
+        let s = &self.settings;
+        for (i, &f) in f.iter().enumerate() {
+            let (c, g) = (C + i, G + i);
+            p[(c, c)] += (s.boost_df * s.boost_df - p[(c, c)]).max(0.0);
+            if gains {
+                let k = (s.boost_e * s.boost_e - p[(g, g)]).max(0.0);
+                let v = [(c, -f), (g, 1.0)];
+                for (a, va) in v {
+                    for (b, vb) in v {
+                        p[(a, b)] += k * va * vb;
+                    }
+                }
+            }
+        }
+        cap_covariance(p, prior);
+    }
+
+    /// Takes the second hypothesis for the reported one (the stuck detectors, the angle
+    /// history and the counters stay the reported filter's: the second hypothesis does not
+    /// follow them).
+    fn adopt(&mut self, alt: Alternative) {
+        let mut b = alt.memory;
+        b.stuck = self.memory.stuck;
+        b.last_mu = self.memory.last_mu;
+        b.last_mu_command = self.memory.last_mu_command;
+        b.samples = self.memory.samples;
+        b.changes = self.memory.changes;
+        b.alternative = None;
+        self.memory = b;
+        self.memory.adoptions += 1;
+        self.last_thrust = self.predicted_thrust();
     }
 
     /// The prediction of one period: the parameters are random walks, so the mean stays and
@@ -1061,7 +1283,10 @@ impl Identifier {
                 break;
             };
             first.get_or_insert_with(|| {
-                (pass.whitened(), pass.escape_average, pass.thrust_columns())
+                let log_det: f64 = pass.chol.l().diagonal().iter().map(|d| 2.0 * d.ln()).sum();
+                let whitened = pass.whitened();
+                let nll = 0.5 * (whitened.norm_squared() + log_det);
+                ((whitened, pass.escape_average, pass.thrust_columns()), nll)
             });
             if !pass.x.iter().all(|v| v.is_finite()) || !pass.p.iter().all(|v| v.is_finite()) {
                 break;
@@ -1075,7 +1300,7 @@ impl Identifier {
                 break;
             }
         }
-        let ((whitened, escape_average, thrust_columns), (x, p, f)) = (first?, accepted?);
+        let (((whitened, escape_average, thrust_columns), nll), (x, p, f)) = (first?, accepted?);
         Some(Posterior {
             x,
             p,
@@ -1083,6 +1308,7 @@ impl Identifier {
             whitened,
             escape_average,
             thrust_columns,
+            nll,
         })
     }
 
@@ -1155,9 +1381,7 @@ impl Identifier {
     fn detect_change(
         &mut self,
         whitened: &nalgebra::Vector4<f64>,
-        p: &mut Cov,
-        prior: &[f64; N_THETA],
-    ) -> (([f64; 4], [f64; 4]), Option<usize>) {
+    ) -> (([f64; 4], [f64; 4]), Option<usize>, bool) {
         let s = &self.settings;
         let mut fired = whitened.norm_squared() > s.change_threshold;
         let mut window = None;
@@ -1177,12 +1401,6 @@ impl Identifier {
             }
         }
         if fired {
-            for i in 0..N_PROPELLERS {
-                for (k, boost) in [(C + i, s.boost_df), (G + i, s.boost_e)] {
-                    p[(k, k)] += (boost * boost - p[(k, k)]).max(0.0);
-                }
-            }
-            cap_covariance(p, prior);
             averages = [[0.0; 4]; 2];
             self.memory.loss = [LossTest::default(); N_PROPELLERS];
             self.memory.changes += 1;
@@ -1193,7 +1411,7 @@ impl Identifier {
                 *avg = [0.0; 4];
             }
         }
-        ((averages[0], averages[1]), window)
+        ((averages[0], averages[1]), window, fired)
     }
 
     /// Each propeller's loss test ([`loss`]) on the first pass's whitened innovation; where one
@@ -1266,17 +1484,24 @@ impl Identifier {
             }
         }
         self.memory.escape_average = escape_average;
-        self.last_thrust = std::array::from_fn(|i| {
+        self.last_thrust = self.predicted_thrust();
+    }
+
+    /// The actual thrusts predicted at the last clipped commands by the current estimate.
+    fn predicted_thrust(&self) -> [f64; 4] {
+        let (post, f) = (&self.memory.gains, &self.memory.last_f);
+        std::array::from_fn(|i| {
             if post.g[i] > 0.0 {
                 (post.g[i] * f[i] + post.c[i]).max(0.0)
             } else {
                 0.0
             }
-        });
+        })
     }
 }
 
 /// What every pass of one sample's update shares.
+#[derive(Clone)]
 struct Prediction<'a> {
     /// The sample's measurement.
     m: &'a Measurement,
@@ -1350,6 +1575,9 @@ struct Posterior {
     /// The first pass's whitened thrust columns and whether each gain learns
     /// ([`Pass::thrust_columns`]).
     thrust_columns: [(nalgebra::Vector4<f64>, bool); 4],
+    /// The first pass's negative log-likelihood of the innovation, `(nu' S^-1 nu + ln det S)
+    /// / 2` (without the constant).
+    nll: f64,
 }
 
 /// Replaces the wind columns of `jacobian` by the drag's slope averaged over the wind's
