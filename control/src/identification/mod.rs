@@ -1199,16 +1199,19 @@ impl Identifier {
     }
 
     /// Re-opens the propeller parameters of `p` at a detected change: each offset's standard
-    /// deviation raised to at least `boost_df`, and with `gains` each gain's to `boost_e` along
-    /// the direction that keeps the thrust at this sample's command `f` (`dc = -f dg`, so the
-    /// step itself is the offset's to explain); adding a non-negative diagonal or `k v v'`
+    /// deviation raised to at least `boost_df`, and with `gains` the gain of each propeller
+    /// commanded above `kink_margin` to `boost_e` along the direction that keeps the thrust at
+    /// this sample's command `f` (`dc = -f dg`, so the step itself is the offset's to explain); adding a non-negative diagonal or `k v v'`
     /// keeps P positive semi-definite. Capped at the prior.
     fn reopen(&self, p: &mut Cov, f: &[f64; 4], gains: bool, prior: &[f64; N_THETA]) {
         let s = &self.settings;
         for (i, &f) in f.iter().enumerate() {
             let (c, g) = (C + i, G + i);
             p[(c, c)] += (s.boost_df * s.boost_df - p[(c, c)]).max(0.0);
-            if gains {
+            // Not below the kink margin: there the gain learns nothing anyway (a propeller on
+            // its kink, whose offset stepped, only gave the second hypothesis a transient to
+            // absorb: a false decision at a soak's fault-set step).
+            if gains && f > s.kink_margin {
                 let k = (s.boost_e * s.boost_e - p[(g, g)]).max(0.0);
                 let v = [(c, -f), (g, 1.0)];
                 for (a, va) in v {
