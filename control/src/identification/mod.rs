@@ -1170,7 +1170,7 @@ impl Identifier {
                 if let Some(b) = self.iterated_update(&both, &prior) {
                     let mut memory = self.memory.clone();
                     std::mem::swap(&mut self.memory, &mut memory);
-                    self.finish(&b, averages);
+                    self.finish(&b, averages, &prior);
                     std::mem::swap(&mut self.memory, &mut memory);
                     fork = Some(memory);
                 }
@@ -1180,15 +1180,19 @@ impl Identifier {
                 posterior = again;
             }
         }
-        self.finish(&posterior, averages);
+        self.finish(&posterior, averages, &prior);
         (Some(nll), fork)
     }
 
     /// The loss tests and the commit of a posterior.
-    fn finish(&mut self, posterior: &Posterior, averages: ([f64; 4], [f64; 4])) {
-        let prior = self.settings.cap_std();
+    fn finish(
+        &mut self,
+        posterior: &Posterior,
+        averages: ([f64; 4], [f64; 4]),
+        prior: &[f64; N_THETA],
+    ) {
         let mut p = posterior.p;
-        self.test_losses(posterior, &mut p, &prior);
+        self.test_losses(posterior, &mut p, prior);
         self.commit(
             &posterior.x,
             &p,
@@ -1366,13 +1370,11 @@ impl Identifier {
     /// the prediction, alone and in moving averages over `change_window_fast` and
     /// `change_window`, each tested as chi-square with 4 degrees of freedom (an average `a` of
     /// weight `beta` has the statistic `|a|^2 (2 - beta) / beta`) against `change_threshold`.
-    /// When one fires, each propeller variance of `p` (the prediction's) is raised to at least
-    /// its boost (adding a non-negative diagonal keeps P positive semi-definite, and a false
-    /// alarm while the estimate is still uncertain then changes nothing) and capped at the
-    /// prior, the averages and the loss tests start again (a loss test's window holds the step's
-    /// innovations), and `last_change` is set. Returns the new (slow, fast) averages and the
-    /// longest window that fired (0 slow, 1 fast; `None` for the single sample or no change),
-    /// whose gain reference the caller restores.
+    /// When one fires, the averages and the loss tests start again (a loss test's window holds
+    /// the step's innovations) and `last_change` is set; the caller re-opens the propeller
+    /// parameters ([`Self::reopen`]). Returns the new (slow, fast) averages, the longest window
+    /// that fired (0 slow, 1 fast; `None` for the single sample or no change), whose gain
+    /// reference the caller restores, and whether a change was detected.
     ///
     /// Why restore: until a window fires, its samples updated the filter as if nothing had
     /// changed, and at a nearly constant command a thrust step can only be split between the
