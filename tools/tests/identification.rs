@@ -337,7 +337,7 @@ fn soak_run(
 /// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
 /// long_ -- --ignored`.
 #[test]
-#[ignore = "issue 11, not met yet (and long: 4 min in release): an e_hat reaches 0.158 without any loss (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-21), in the seconds after fault-set steps taken saturated in transit; no stuck flag"]
+#[ignore = "issue 11, not met yet (and long: 1.5-4 min in release): an e_hat reaches 0.158 without any loss (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-21) in the seconds after fault-set changes, chiefly an offset step at a command jump to f_max that the change detector misses (control/README.md, Limitations); no stuck flag"]
 fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
     let knobs = control::scenario::SoakKnobs {
         stuck: 0.0,
