@@ -65,19 +65,7 @@ fn aerostat_steps_like_the_plant_crate() {
         .map(|n| vr(&import, n))
         .collect();
     for k in 0..200 {
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        let t = f64::from(k) * STEP;
-        inst.do_step(
-            t,
-            STEP,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        )
-        .expect("step");
-        assert_eq!(last, t + STEP);
+        step(&mut inst, k).unwrap_or_else(|e| panic!("Aerostat: step {k}: {e}"));
         plant
             .step(&cmd, &faults, &[0.0; 3], STEP)
             .expect("plant step");
@@ -87,6 +75,27 @@ fn aerostat_steps_like_the_plant_crate() {
         let want: Vec<f64> = p.eta.iter().chain(&p.nu).copied().collect();
         assert_eq!(s.to_vec(), want, "step {k}");
     }
+}
+
+/// The `k`-th communication step of `STEP` from `k * STEP`; the FMU must report having reached
+/// its end (no early return).
+fn step(inst: &mut InstanceCS, k: u32) -> Result<(), String> {
+    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+    let t = f64::from(k) * STEP;
+    inst.do_step(
+        t,
+        STEP,
+        true,
+        &mut event,
+        &mut terminate,
+        &mut early,
+        &mut last,
+    )
+    .map_err(|e| format!("{e:?}"))?;
+    if last != t + STEP {
+        return Err(format!("reached {last}, not {}", t + STEP));
+    }
+    Ok(())
 }
 
 /// Steps `id` for `steps` steps; returns every Float64 output (all elements) after the last.
@@ -102,18 +111,7 @@ fn step_all(id: &str, steps: u32) -> Vec<f64> {
         .collect();
     let mut inst = start(&import);
     for k in 0..steps {
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        let t = f64::from(k) * STEP;
-        inst.do_step(
-            t,
-            STEP,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        )
-        .unwrap_or_else(|e| panic!("{id}: step {k}: {e:?}"));
+        step(&mut inst, k).unwrap_or_else(|e| panic!("{id}: step {k}: {e}"));
     }
     let mut all = Vec::new();
     for (vr, n) in outputs {
