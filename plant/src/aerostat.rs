@@ -192,8 +192,16 @@ impl Aerostat {
                 let mu = std::array::from_fn(|i| servo.angle(s0[i], target[i], t));
                 actuate(&Command { f: cmd.f, mu }, faults, params)
             };
+            // A substep starts where the previous one ended: its end forces are reused.
+            let mut last_end: Option<(f64, _)> = None;
             let state = self.integrate(dt, |state, t, h| {
-                let ends = [at(t).forces, at(t + h / 2.0).forces, at(t + h).forces];
+                let start = match last_end {
+                    Some((end, forces)) if end == t => forces,
+                    _ => at(t).forces,
+                };
+                let end = at(t + h).forces;
+                last_end = Some((t + h, end));
+                let ends = [start, at(t + h / 2.0).forces, end];
                 dynamics.rk4_step_varying(state, &ends, wind, h)
             });
             (at(dt), state)
