@@ -97,7 +97,23 @@ def progress_bar(total, done, quiet):
 # nothing here reads the profiles (there is no dashboard). Workers of an existing cluster keep
 # their own configuration: start them with DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False
 # for the same flat memory.
-LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+#
+# The local cluster's servers also wake less often. The scheduler, the nannies (both in the
+# client process) and the workers check their event loop every 20 ms (`admin.tick`), sample
+# the memory every 100 ms and the system every 500 ms; on two cores every such wake-up is
+# taken from a run. At 1 s, 1 s and 2 s the client process took 1.1 s of CPU per 100 runs
+# instead of 1.4-2.1 s, and a worker's threads beside the run 0.4 s instead of 0.8-1.3 s
+# (docs/results.md, "Fault campaign"); the memory limit is then enforced within a second
+# instead of 0.1 s, and nothing here reads the tick's warnings. Work stealing is off: the
+# scheduler queues the tasks (`worker-saturation`) and hands one to each worker that is free,
+# so there is nothing to steal.
+LOCAL_WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.scheduler.work-stealing": False,
+}
 
 
 @contextlib.contextmanager

@@ -379,12 +379,33 @@ def test_paired_configurations_differ_only_in_the_allocator(ftc_fmu):
                                                   ("qp-actuator", "pinv-actuator")]
 
 
-def test_the_local_cluster_workers_run_without_the_profiler():
+def test_the_local_cluster_runs_without_the_profiler_and_with_slow_timers():
     # The profiler's per-second history grew every worker's memory with every run (README,
-    # Scheduling); the setting must reach the worker processes, not only the client.
+    # Scheduling); the setting must reach the worker processes, not only the client, and the
+    # slower ticks and monitors (schedule.LOCAL_WORKER_CONFIG, in ms here) the servers that
+    # were started with it: the scheduler (in this process, without work stealing) and the
+    # workers. The client's own configuration is left as it was.
     import dask
     from campaign import schedule
 
+    def scheduler_timers(dask_scheduler):
+        pcs = dask_scheduler.periodic_callbacks
+        return (pcs["tick"].callback_time, pcs["monitor"].callback_time,
+                sorted(dask_scheduler.extensions))
+
+    def worker_timers(dask_worker):
+        import dask
+
+        pcs = dask_worker.periodic_callbacks
+        return (pcs["tick"].callback_time, pcs["monitor"].callback_time,
+                pcs["memory_monitor"].callback_time,
+                dask.config.get("distributed.worker.profile.enabled"))
+
     with schedule.client_for(None, 1) as client:
-        on = client.run(lambda: dask.config.get("distributed.worker.profile.enabled"))
-    assert list(on.values()) == [False]
+        tick, monitor, extensions = client.run_on_scheduler(scheduler_timers)
+        workers = client.run(worker_timers)
+    assert (tick, monitor) == (1000, 2000)
+    assert "stealing" not in extensions
+    assert list(workers.values()) == [(1000, 2000, 1000, False)]
+    assert dask.config.get("distributed.worker.profile.enabled") is True
+
