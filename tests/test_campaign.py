@@ -408,4 +408,3 @@ def test_the_local_cluster_runs_without_the_profiler_and_with_slow_timers():
     assert "stealing" not in extensions
     assert list(workers.values()) == [(1000, 2000, 1000, False)]
     assert dask.config.get("distributed.worker.profile.enabled") is True
-

@@ -192,19 +192,21 @@ impl Aerostat {
                 let mu = std::array::from_fn(|i| servo.angle(s0[i], target[i], t));
                 actuate(&Command { f: cmd.f, mu }, faults, params)
             };
-            // A substep starts where the previous one ended: its end forces are reused.
-            let mut last_end: Option<(f64, _)> = None;
+            // A substep starts where the previous one ended, and the step's actuation is the
+            // last substep's end: each is reused where the times are equal.
+            let mut last_end: Option<(f64, Actuation)> = None;
+            let reuse = |last: Option<(f64, Actuation)>, t: f64| match last {
+                Some((end, act)) if end == t => act,
+                _ => at(t),
+            };
             let state = self.integrate(dt, |state, t, h| {
-                let start = match last_end {
-                    Some((end, forces)) if end == t => forces,
-                    _ => at(t).forces,
-                };
-                let end = at(t + h).forces;
+                let start = reuse(last_end, t).forces;
+                let end = at(t + h);
                 last_end = Some((t + h, end));
-                let ends = [start, at(t + h / 2.0).forces, end];
+                let ends = [start, at(t + h / 2.0).forces, end.forces];
                 dynamics.rk4_step_varying(state, &ends, wind, h)
             });
-            (at(dt), state)
+            (reuse(last_end, dt), state)
         };
         // Absurd but finite parameters or inputs (say a 1e300 N thrust offset) overflow the
         // integration; such a step is refused like a non-finite input and changes nothing.
