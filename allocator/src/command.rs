@@ -172,8 +172,8 @@ fn free_angle(
     let thrust = if mu_cmd == own && t > TURN_DEADBAND * fmax {
         t
     } else {
-        let a = mu_cmd + h.dmu;
-        (y[0] * a.sin() - y[1] * a.cos()).max(0.0)
+        let (s, c) = (mu_cmd + h.dmu).sin_cos();
+        (y[0] * s - y[1] * c).max(0.0)
     };
     Free {
         mu_cmd,
@@ -248,7 +248,8 @@ pub(crate) fn realise(
         }
         let (thrust, mu_cmd, mu_act) = match h.stuck {
             Some(ms) => {
-                let t = (yh * ms.sin() - yv * ms.cos()).max(0.0);
+                let (s, c) = ms.sin_cos();
+                let t = (yh * s - yv * c).max(0.0);
                 (t, wrap_angle(ms), ms)
             }
             None => {
@@ -264,7 +265,9 @@ pub(crate) fn realise(
             out.clipped = true;
         }
         let actual = (g * (f + h.df)).max(0.0);
-        out.y.push([actual * mu_act.sin(), -actual * mu_act.cos()]);
+        // One libm call for both (glibc's sincos equals its sin and cos to the bit).
+        let (s, c) = mu_act.sin_cos();
+        out.y.push([actual * s, -actual * c]);
         out.f_cmd.push(f);
         out.mu_cmd.push(mu_cmd);
     }

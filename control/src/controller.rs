@@ -950,7 +950,8 @@ fn excite(
         } else {
             est.mu_stuck_hat[i]
         };
-        [a * angle.sin(), -a * angle.cos()]
+        let (s, c) = angle.sin_cos();
+        [a * s, -a * c]
     });
     let probe = state.probe(
         id.settings(),

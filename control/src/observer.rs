@@ -242,13 +242,45 @@ impl Observer {
 /// Truncated eigen-solve of the normal equations, `A'A = V diag(sigma^2) V'`: directions with
 /// `sigma > sigma_0` are measured exactly (eq 18), the others are frozen. Returns the
 /// correction and the smallest singular value.
+///
+/// The two common cases avoid the full eigendecomposition (several times the cost of what
+/// replaces it), with the same result to rounding:
+/// - every singular value clearly above the threshold: every direction is kept and the solve
+///   is the plain `(A'A)^-1 A' residual` (eq 18 itself, `A^-1 residual`), by Cholesky; the
+///   smallest eigenvalue of `A'A` comes from its characteristic polynomial
+///   ([`smallest_eigenvalue`]);
+/// - exactly one clearly below it (the singular geometries of the module documentation, hover
+///   among them): its eigenvector `v` is found by inverse iteration, and with `P = I - v v'`
+///   the kept directions' sum `sum_k v_k v_k' / sigma_k^2` is `P (A'A + c v v')^-1 P` for any
+///   `c > 0` (the deflated matrix has the eigenpairs `(sigma_1^2 + c, v)` and the others);
+///   that the others are all above the threshold is a Cholesky factorisation of the deflated
+///   matrix shifted by the threshold's square.
+///
+/// Within a millionth of the threshold, below a millionth of the matrix's scale (where the
+/// polynomial's roots are rounding) and with two or more directions below the threshold, the
+/// eigendecomposition decides.
 fn truncated_solve(
     a: &Matrix4<f64>,
     residual: &Vector4<f64>,
     threshold: f64,
 ) -> (Vector4<f64>, f64) {
-    let eig = SymmetricEigen::new(a.transpose() * a);
+    let normal = a.transpose() * a;
     let rhs = a.transpose() * residual;
+    let scale = normal.trace();
+    let floor = threshold.max(1e-6 * scale.sqrt()) * (1.0 + 1e-6);
+    if let Some(sigma) = smallest_eigenvalue(&normal).map(|l| l.max(0.0).sqrt()) {
+        let step = if sigma > floor {
+            Cholesky4::new(&normal).map(|c| c.solve(&rhs))
+        } else if sigma < threshold / (1.0 + 1e-6) {
+            deflated_solve(&normal, sigma * sigma, scale, floor * floor, &rhs)
+        } else {
+            None
+        };
+        if let Some(step) = step.filter(|s| s.iter().all(|x| x.is_finite())) {
+            return (step, sigma);
+        }
+    }
+    let eig = SymmetricEigen::new(normal);
     let mut step = Vector4::zeros();
     let mut sigma_min = f64::INFINITY;
     for k in 0..4 {
@@ -260,4 +292,302 @@ fn truncated_solve(
         }
     }
     (step, sigma_min)
+}
+
+/// `P (M + c v v')^-1 P rhs` of [`truncated_solve`]'s second case, for the symmetric positive
+/// semi-definite `m` with smallest eigenvalue `l1` and trace `scale`, if its other eigenvalues
+/// all exceed `floor2`.
+///
+/// The eigenvector `v` of `l1`: inverse iteration with the shift `l1 - 1e-8 scale`, which
+/// leaves `M - shift I` positive definite and shrinks every other component by at least
+/// `1e-8 scale / (l2 - l1)` per solve; it starts from the unit vector `e_k` whose diagonal
+/// entry of `(M - shift I)^-1` (a principal minor over the determinant) is largest, so that its
+/// component along `v` is at least half of `v`'s largest entry, and takes three solves.
+/// `c = scale` puts the deflated eigenvalue above every other one.
+fn deflated_solve(
+    m: &Matrix4<f64>,
+    l1: f64,
+    scale: f64,
+    floor2: f64,
+    rhs: &Vector4<f64>,
+) -> Option<Vector4<f64>> {
+    let shifted = m - Matrix4::identity() * (l1 - 1e-8 * scale);
+    let k = (0..4)
+        .max_by(|&i, &j| principal_minor3(&shifted, i).total_cmp(&principal_minor3(&shifted, j)))?;
+    let factor = Cholesky4::new(&shifted)?;
+    let mut v = Vector4::ith(k, 1.0);
+    for _ in 0..3 {
+        v = factor.solve(&v).normalize();
+    }
+    let deflated = m + v * v.transpose() * scale;
+    // Every eigenvalue of the deflated matrix above floor2: one direction below, no more.
+    Cholesky4::new(&(deflated - Matrix4::identity() * floor2))?;
+    let projected = rhs - v * v.dot(rhs);
+    let y = Cholesky4::new(&deflated)?.solve(&projected);
+    Some(y - v * v.dot(&y))
+}
+
+/// The principal 3x3 minor of `m` without row and column `skip`.
+fn principal_minor3(m: &Matrix4<f64>, skip: usize) -> f64 {
+    let k: [usize; 3] = match skip {
+        0 => [1, 2, 3],
+        1 => [0, 2, 3],
+        2 => [0, 1, 3],
+        _ => [0, 1, 2],
+    };
+    let e = |r: usize, c: usize| m[(k[r], k[c])];
+    e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1))
+        - e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0))
+        + e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0))
+}
+
+/// The Cholesky factor `L` (`M = L L'`) of a symmetric 4x4 matrix, written out: nalgebra's
+/// general decompositions cost several times as much at this size.
+struct Cholesky4 {
+    l: [[f64; 4]; 4],
+}
+
+impl Cholesky4 {
+    /// `None` unless `m` is positive definite (a pivot that is not positive, or not finite).
+    fn new(m: &Matrix4<f64>) -> Option<Self> {
+        let mut l = [[0.0; 4]; 4];
+        for j in 0..4 {
+            let mut d = m[(j, j)];
+            for x in &l[j][..j] {
+                d -= x * x;
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                return None;
+            }
+            let root = d.sqrt();
+            l[j][j] = root;
+            for i in j + 1..4 {
+                let mut x = m[(i, j)];
+                for (a, b) in l[i][..j].iter().zip(&l[j][..j]) {
+                    x -= a * b;
+                }
+                l[i][j] = x / root;
+            }
+        }
+        Some(Self { l })
+    }
+
+    /// `M^-1 b` by forward and back substitution.
+    fn solve(&self, b: &Vector4<f64>) -> Vector4<f64> {
+        let l = &self.l;
+        let mut y = [0.0; 4];
+        for i in 0..4 {
+            let mut x = b[i];
+            for k in 0..i {
+                x -= l[i][k] * y[k];
+            }
+            y[i] = x / l[i][i];
+        }
+        for i in (0..4).rev() {
+            let mut x = y[i];
+            for k in i + 1..4 {
+                x -= l[k][i] * y[k];
+            }
+            y[i] = x / l[i][i];
+        }
+        Vector4::from(y)
+    }
+}
+
+/// The smallest eigenvalue of a symmetric positive semi-definite 4x4 matrix: Newton's method
+/// on its characteristic polynomial `det(M - l I) = l^4 - c1 l^3 + c2 l^2 - c3 l + c4` (`c_k`
+/// the sums of the principal minors of order k) from `l = 0`. The polynomial's roots are all
+/// real and non-negative, so from the left of the smallest one Newton's iterates increase
+/// monotonically to it; they stop where rounding makes them stall. `None` where the
+/// polynomial does not decrease at 0 (`c3 <= 0`: two or more eigenvalues at 0) or an iterate
+/// is not finite.
+fn smallest_eigenvalue(m: &Matrix4<f64>) -> Option<f64> {
+    let e = |r: usize, c: usize| m[(r, c)];
+    // The 2x2 minors of rows (0, 1) and of rows (2, 3), by column pair: Laplace's expansion
+    // of the determinant along the first two rows.
+    let minor =
+        |r0: usize, r1: usize, c0: usize, c1: usize| e(r0, c0) * e(r1, c1) - e(r0, c1) * e(r1, c0);
+    let c4 = minor(0, 1, 0, 1) * minor(2, 3, 2, 3) - minor(0, 1, 0, 2) * minor(2, 3, 1, 3)
+        + minor(0, 1, 0, 3) * minor(2, 3, 1, 2)
+        + minor(0, 1, 1, 2) * minor(2, 3, 0, 3)
+        - minor(0, 1, 1, 3) * minor(2, 3, 0, 2)
+        + minor(0, 1, 2, 3) * minor(2, 3, 0, 1);
+    let c3: f64 = (0..4).map(|skip| principal_minor3(m, skip)).sum();
+    let mut c2 = 0.0;
+    for i in 0..4 {
+        for j in i + 1..4 {
+            c2 += minor(i, j, i, j);
+        }
+    }
+    let c1 = m.trace();
+    let p = |l: f64| (((l - c1) * l + c2) * l - c3) * l + c4;
+    let dp = |l: f64| ((4.0 * l - 3.0 * c1) * l + 2.0 * c2) * l - c3;
+    // Also a NaN: `c3 > 0` fails.
+    if c3.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    // The eigenvalues' rounding floor, `eps` times the largest: steps below it are noise.
+    let tol = f64::EPSILON * c1;
+    let mut l = 0.0_f64;
+    // Linear convergence at worst (ratio (k - 1) / k for k equal smallest eigenvalues, so at
+    // most 3/4): 64 iterations leave a relative error below 1e-8 even then; a simple root
+    // converges quadratically within a few.
+    for _ in 0..64 {
+        let slope = dp(l);
+        if slope.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
+            break;
+        }
+        let next = l - p(l) / slope;
+        if !next.is_finite() {
+            return None;
+        }
+        if next - l <= tol {
+            l = l.max(next);
+            break;
+        }
+        l = next;
+    }
+    Some(l)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic generator of matrices for the tests (xorshift).
+    fn matrices(count: usize) -> Vec<Matrix4<f64>> {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        (0..count)
+            .map(|_| Matrix4::from_fn(|_, _| 3.0 * uniform()))
+            .collect()
+    }
+
+    /// The characteristic polynomial's smallest root is the smallest eigenvalue the
+    /// eigendecomposition finds, to rounding relative to the largest (the accuracy of either
+    /// method on a symmetric matrix), for random matrices `A'A` and for ones with a repeated
+    /// smallest eigenvalue.
+    #[test]
+    fn smallest_eigenvalue_matches_the_eigendecomposition() {
+        for a in matrices(2000) {
+            let m = a.transpose() * a;
+            let eig = SymmetricEigen::new(m).eigenvalues;
+            let (min, max) = (eig.min(), eig.max());
+            let got = smallest_eigenvalue(&m).expect("a simple smallest eigenvalue");
+            assert!(
+                (got - min).abs() <= 1e-12 * max,
+                "{got} against {min} (largest {max})"
+            );
+        }
+        // V diag(l, l, 2, 5) V' with V a rotation: a double smallest eigenvalue. There the
+        // polynomial is quadratic in the distance to the root, so rounding `eps` in its value
+        // leaves about `sqrt(eps)` (1.5e-8) of the largest eigenvalue in the root.
+        let q = matrices(1)[0].qr().q();
+        for l in [1e-3, 0.1, 1.0] {
+            let m = q * Matrix4::from_diagonal(&Vector4::new(l, l, 2.0, 5.0)) * q.transpose();
+            let got = smallest_eigenvalue(&m).unwrap();
+            assert!((got - l).abs() <= 1.5e-8 * 5.0, "{got} against {l}");
+        }
+    }
+
+    /// The fast path and the eigendecomposition give the same correction and smallest singular
+    /// value wherever every singular value exceeds the threshold (there both are `A^-1 r`), and
+    /// where one does not the eigendecomposition's frozen direction is kept.
+    #[test]
+    fn truncated_solve_is_the_plain_solve_above_the_threshold() {
+        let r = Vector4::new(1.0, -2.0, 0.5, 3.0);
+        let mut fast = 0;
+        for a in matrices(2000) {
+            let (step, sigma) = truncated_solve(&a, &r, DEFAULT_THRESHOLD);
+            let svd = a.svd(false, false).singular_values;
+            assert!(
+                (sigma - svd.min()).abs() <= 1e-9 * svd.max(),
+                "{sigma} {svd}"
+            );
+            if svd.min() > 2.0 * DEFAULT_THRESHOLD {
+                fast += 1;
+                let exact = a.lu().solve(&r).unwrap();
+                let scale = exact.norm() * svd.max() / svd.min();
+                assert!((step - exact).norm() <= 1e-12 * scale, "{step} {exact}");
+            }
+        }
+        assert!(fast > 1000, "{fast} well-conditioned matrices");
+        // Rank 3: the fourth column is the sum of the first two; the null direction
+        // (1, 1, 0, -1) / sqrt 3 is frozen, so the correction has no component along it.
+        let mut a = matrices(1)[0];
+        let sum = a.column(0) + a.column(1);
+        a.set_column(3, &sum);
+        let (step, sigma) = truncated_solve(&a, &r, DEFAULT_THRESHOLD);
+        assert!(sigma < 1e-6, "{sigma}");
+        assert!((step[0] + step[1] - step[3]).abs() < 1e-9, "{step}");
+    }
+
+    /// The truncated solve by its definition: the eigendecomposition's sum over the kept
+    /// directions.
+    fn by_definition(a: &Matrix4<f64>, r: &Vector4<f64>, threshold: f64) -> Vector4<f64> {
+        let eig = SymmetricEigen::new(a.transpose() * a);
+        let rhs = a.transpose() * r;
+        (0..4)
+            .filter(|&k| eig.eigenvalues[k].max(0.0).sqrt() > threshold)
+            .map(|k| {
+                let v = eig.eigenvectors.column(k);
+                v * (v.dot(&rhs) / eig.eigenvalues[k])
+            })
+            .sum()
+    }
+
+    /// With one singular value below the threshold (a column made a combination of the
+    /// others, then perturbed by 0 to 0.9 of the threshold along the null direction), the
+    /// deflated solve equals the definition, and so it does with two below (which the
+    /// eigendecomposition handles).
+    #[test]
+    fn truncated_solve_freezes_the_directions_below_the_threshold() {
+        let r = Vector4::new(0.3, 1.0, -2.0, 0.7);
+        for (n, a0) in matrices(600).into_iter().enumerate() {
+            let mut a = a0;
+            let combination = a.column(0) * 0.7 - a.column(2) * 1.3;
+            a.set_column(1, &combination);
+            let svd = a.svd(true, true);
+            let (u, v_t) = (svd.u.unwrap(), svd.v_t.unwrap());
+            let mut sv = svd.singular_values;
+            let k = sv.imin();
+            sv[k] = DEFAULT_THRESHOLD * 0.9 * (n % 10) as f64 / 10.0;
+            if n % 3 == 0 {
+                // A second small singular value: two directions below the threshold.
+                let j = (0..4)
+                    .filter(|&j| j != k)
+                    .min_by(|&i, &j| sv[i].total_cmp(&sv[j]));
+                sv[j.unwrap()] = DEFAULT_THRESHOLD * 0.5;
+            }
+            let a = u * Matrix4::from_diagonal(&sv) * v_t;
+            let kept: Vec<f64> = sv
+                .iter()
+                .copied()
+                .filter(|&s| s > DEFAULT_THRESHOLD)
+                .collect();
+            let smallest_kept = kept.iter().copied().fold(f64::INFINITY, f64::min);
+            if smallest_kept < 2.0 * DEFAULT_THRESHOLD {
+                continue;
+            }
+            let (step, sigma) = truncated_solve(&a, &r, DEFAULT_THRESHOLD);
+            let exact = by_definition(&a, &r, DEFAULT_THRESHOLD);
+            // One direction below: the deflated solve, not the eigendecomposition, answers.
+            let normal = a.transpose() * a;
+            let floor2 = (DEFAULT_THRESHOLD * (1.0 + 1e-6)).powi(2);
+            let l1 = smallest_eigenvalue(&normal).unwrap_or(0.0).max(0.0);
+            let deflated = deflated_solve(&normal, l1, normal.trace(), floor2, &r).is_some();
+            assert_eq!(deflated, n % 3 != 0, "{n}: {sv}");
+            let bound = 1e-9 * r.norm() / (smallest_kept * smallest_kept) * sv.max();
+            assert!((step - exact).norm() <= bound, "{n}: {step} {exact}");
+            assert!(
+                (sigma - sv.min()).abs() <= 1e-7 * sv.max(),
+                "{n}: {sigma} {sv}"
+            );
+        }
+    }
 }
