@@ -930,8 +930,20 @@ fn assert_within_the_bounds(f: &Figures, scale: f64) {
 const VISIBLE: f64 = 0.1;
 
 fn run_case(case: Case, wind: [f64; 3], noise: f64, knowledge: Knowledge, excite: bool) -> Figures {
+    run_case_seeded(case, wind, noise, knowledge, excite, 7)
+}
+
+/// [`run_case`] with the accelerometer noise's seed given.
+fn run_case_seeded(
+    case: Case,
+    wind: [f64; 3],
+    noise: f64,
+    knowledge: Knowledge,
+    excite: bool,
+    seed: u64,
+) -> Figures {
     let settings = IdentificationSettings::default();
-    let mut lp = Loop::new(knowledge, noise, 7);
+    let mut lp = Loop::new(knowledge, noise, seed);
     if excite {
         lp = lp.with_excitation(1.0);
     }
@@ -1033,6 +1045,35 @@ fn paper_schedule_in_wind_meets_the_bounds() {
 fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds() {
     let f = run_case(Case::Schedule, WIND_2_1, 0.02, Knowledge::Told, false);
     assert_within_the_bounds(&f, 2.0);
+}
+
+/// The same over ten noise seeds: the bounds must not depend on the draw. They do today (see
+/// `control/README.md`, Limitations): three or four of the ten seeds fail, and which ones
+/// moves with rounding-level changes of the closed loop's arithmetic (seeds 2, 3 and 10 now;
+/// 1, 2, 4 and 9 with the observer's eigendecomposition before 2026-12-21; seed 7, the test
+/// above, passed under both by chance). Traced in one (seed 4 under a third rounding): a
+/// propeller below its kink (`f + df < 0`, no thrust) whose offset was re-opened at a change
+/// sinks deep into the kink, where the thrust no longer depends on it; when its command
+/// rises past the true kink the new thrust is first taken up by a neighbour's offset, the
+/// change detector fires, and the second hypothesis (losses re-opened) is adopted with a
+/// confounded pair on a propeller at 8.6 N (offset 8.4 N, loss 0.47: the same thrust).
+#[test]
+#[ignore = "3 or 4 of the 10 noise seeds fail (2, 3, 10 today): a kink exit ends in a confounded second hypothesis; issue 11"]
+fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds_for_every_seed() {
+    let mut failed = Vec::new();
+    for seed in 1..=10 {
+        let f = run_case_seeded(Case::Schedule, WIND_2_1, 0.02, Knowledge::Told, false, seed);
+        let within = (0..3).all(|p| {
+            f.visible_df[p] < 2.0 * 0.3 && f.thrust[p] < 2.0 * 0.25 && f.wind[p] < 2.0 * 0.2
+        });
+        if !within {
+            failed.push((seed, f));
+        }
+    }
+    assert!(
+        failed.is_empty(),
+        "seeds outside twice the bounds: {failed:?}"
+    );
 }
 
 /// Between 30 s and 50 s the approach is nearly steady and the loss that starts at 30 s is
