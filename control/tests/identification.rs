@@ -1048,8 +1048,9 @@ fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds() {
 }
 
 /// The same over ten noise seeds: the bounds must not depend on the draw. They do today (see
-/// `control/README.md`, Limitations): three or four of the ten seeds fail, and which ones
-/// moves with rounding-level changes of the closed loop's arithmetic (seeds 2, 3 and 10 now;
+/// `control/README.md`, Limitations): three or four of the ten seeds fail (9 of seeds 1-60),
+/// and which ones moves with rounding-level changes of the closed loop's arithmetic (seeds 2,
+/// 3 and 10 now;
 /// 1, 2, 4 and 9 with the observer's eigendecomposition before 2026-12-21; seed 7, the test
 /// above, passed under both by chance). Traced in one (seed 4 under a third rounding): a
 /// propeller below its kink (`f + df < 0`, no thrust) whose offset was re-opened at a change
