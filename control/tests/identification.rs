@@ -1058,16 +1058,27 @@ fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds() {
 /// rises past the true kink the new thrust is first taken up by a neighbour's offset, the
 /// change detector fires, and the second hypothesis (losses re-opened) is adopted with a
 /// confounded pair on a propeller at 8.6 N (offset 8.4 N, loss 0.47: the same thrust).
+///
+/// `NSEEDS=60 cargo test --release -p control --test identification every_seed -- --ignored
+/// --nocapture` runs seeds 1 to 60 (about 12 s) and prints the figures of each failure.
 #[test]
 #[ignore = "3 or 4 of the 10 noise seeds fail (2, 3, 10 today): a kink exit ends in a confounded second hypothesis; issue 11"]
 fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds_for_every_seed() {
     let mut failed = Vec::new();
-    for seed in 1..=10 {
+    let n: u64 = std::env::var("NSEEDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10);
+    for seed in 1..=n {
         let f = run_case_seeded(Case::Schedule, WIND_2_1, 0.02, Knowledge::Told, false, seed);
         let within = (0..3).all(|p| {
             f.visible_df[p] < 2.0 * 0.3 && f.thrust[p] < 2.0 * 0.25 && f.wind[p] < 2.0 * 0.2
         });
         if !within {
+            eprintln!(
+                "FAIL {seed}: df {:.2?} thrust {:.2?} wind {:.2?} healthy_e {:.2}",
+                f.visible_df, f.thrust, f.wind, f.healthy_e
+            );
             failed.push((seed, f));
         }
     }
