@@ -8,7 +8,9 @@ Shared outputs: an FMI 2.0 output `name[i]` is element i of the FMI 3.0 array `n
 other output (the per-axis vectors `D[1]`...`D[4]` of mixed units among them) has one name in
 both."""
 
+import ctypes
 import re
+import zipfile
 from math import pi
 
 import numpy as np
@@ -86,6 +88,34 @@ def assert_same_outputs(r2, r3, md2):
 @pytest.mark.parametrize("model", ["Aerostat", "AerostatController", "AerostatFTC"])
 def test_validate_fmu_reports_no_problems(model):
     assert validate_fmu(fmu3(model)) == []
+
+
+# A few functions of each standard's C API (the FMI 2.0 and 3.0 headers).
+FMI2_FUNCTIONS = ["fmi2GetVersion", "fmi2Instantiate", "fmi2DoStep", "fmi2GetReal",
+                  "fmi2FreeInstance"]
+FMI3_FUNCTIONS = ["fmi3GetVersion", "fmi3InstantiateCoSimulation", "fmi3DoStep",
+                  "fmi3GetFloat64", "fmi3FreeInstance"]
+
+
+def exported(fmu, platform, model, tmp_path):
+    """The names of FMI2_FUNCTIONS + FMI3_FUNCTIONS that the FMU's Linux library exports
+    (looked up with dlsym on that library alone)."""
+    name = f"binaries/{platform}/{model}.so"
+    with zipfile.ZipFile(fmu) as z:
+        target = tmp_path / fmu.rsplit("/", 2)[-2] / f"{model}.so"
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(z.read(name))
+    lib = ctypes.CDLL(str(target))
+    return {f for f in FMI2_FUNCTIONS + FMI3_FUNCTIONS if hasattr(lib, f)}
+
+
+@pytest.mark.parametrize("model", ["Aerostat", "AerostatController", "AerostatFTC"])
+def test_each_library_exports_its_own_standard_only(model, tmp_path):
+    """The FMI 3.0 library embeds the same models as the FMI 2.0 one but exports the FMI 3.0
+    functions only (an importer that probes for fmi2 symbols must not find any), and the
+    FMI 2.0 library exports no fmi3 function."""
+    assert exported(fmu3(model), "x86_64-linux", model, tmp_path) == set(FMI3_FUNCTIONS)
+    assert exported(fmu2(model), "linux64", model, tmp_path) == set(FMI2_FUNCTIONS)
 
 
 def test_families_are_arrays_of_four_with_the_fmi2_declarations():

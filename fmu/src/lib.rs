@@ -46,4 +46,7 @@ pub fn model(identifier: &str) -> Option<ModelEntry> {
     fmi2_export::model::find(MODELS, identifier)
 }
 
+// The FMI 2.0 C API of `MODELS` (this package's own cdylib; not in the FMI 3.0 libraries,
+// which depend on the models without the `fmi2-api` feature).
+#[cfg(feature = "fmi2-api")]
 fmi2_export::export_fmi2!(crate::MODELS);
