@@ -312,8 +312,8 @@ fn deflated_solve(
     rhs: &Vector4<f64>,
 ) -> Option<Vector4<f64>> {
     let shifted = m - Matrix4::identity() * (l1 - 1e-8 * scale);
-    let k = (0..4)
-        .max_by(|&i, &j| principal_minor3(&shifted, i).total_cmp(&principal_minor3(&shifted, j)))?;
+    let minors: [f64; 4] = std::array::from_fn(|i| principal_minor3(&shifted, i));
+    let k = (0..4).max_by(|&i, &j| minors[i].total_cmp(&minors[j]))?;
     let factor = Cholesky4::new(&shifted)?;
     let mut v = Vector4::ith(k, 1.0);
     for _ in 0..3 {

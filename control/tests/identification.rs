@@ -917,11 +917,15 @@ const WIND_2_1: [f64; 3] = [2.0, -1.0, 0.0];
 /// The bounds 45 s after each step, times `scale` (2 with noise): every visible offset
 /// within 0.3 N, the predicted actual thrusts within 0.25 N, the wind within 0.2 m/s.
 fn assert_within_the_bounds(f: &Figures, scale: f64) {
-    for p in 0..3 {
-        assert!(f.visible_df[p] < scale * 0.3, "phase {p}: {f:?}");
-        assert!(f.thrust[p] < scale * 0.25, "phase {p}: {f:?}");
-        assert!(f.wind[p] < scale * 0.2, "phase {p}: {f:?}");
-    }
+    assert!(within_the_bounds(f, scale), "{f:?}");
+}
+
+/// Whether every phase of `f` is within the bounds times `scale` (see
+/// [`assert_within_the_bounds`]).
+fn within_the_bounds(f: &Figures, scale: f64) -> bool {
+    (0..3).all(|p| {
+        f.visible_df[p] < scale * 0.3 && f.thrust[p] < scale * 0.25 && f.wind[p] < scale * 0.2
+    })
 }
 
 /// An offset counts as one "the physics lets you see" when its Fisher bound over the 45 s
@@ -1071,10 +1075,7 @@ fn paper_schedule_in_wind_with_noise_meets_twice_the_bounds_for_every_seed() {
         .unwrap_or(10);
     for seed in 1..=n {
         let f = run_case_seeded(Case::Schedule, WIND_2_1, 0.02, Knowledge::Told, false, seed);
-        let within = (0..3).all(|p| {
-            f.visible_df[p] < 2.0 * 0.3 && f.thrust[p] < 2.0 * 0.25 && f.wind[p] < 2.0 * 0.2
-        });
-        if !within {
+        if !within_the_bounds(&f, 2.0) {
             eprintln!(
                 "FAIL {seed}: df {:.2?} thrust {:.2?} wind {:.2?} healthy_e {:.2}",
                 f.visible_df, f.thrust, f.wind, f.healthy_e
