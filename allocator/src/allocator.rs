@@ -17,7 +17,7 @@ use crate::qp::{
     OBJECTIVE_SCALE,
 };
 use crate::settings::check_weights;
-use crate::{wrap_angle, AllocError, Health, Mode, Settings};
+use crate::{wrap_angle, AllocError, Health, Mode, PerPropeller, Settings};
 
 /// How an allocation was obtained.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,13 +45,13 @@ pub struct Allocation {
     pub status: AllocStatus,
     /// Actual force `(f_iH, f_iV)` of each propeller, N, after clipping, through the health
     /// model (eq 3 with the faults of eq 10 and 12).
-    pub y: Vec<[f64; 2]>,
+    pub y: PerPropeller<[f64; 2]>,
     /// Thrust commands, N, in [0, f_max].
-    pub f_cmd: Vec<f64>,
+    pub f_cmd: PerPropeller<f64>,
     /// Angle commands, rad, in (-pi, pi].
-    pub mu_cmd: Vec<f64>,
+    pub mu_cmd: PerPropeller<f64>,
     /// Force actually achieved, `T y`, per axis (eq 4).
-    pub achieved: Vec<f64>,
+    pub achieved: PerPropeller<f64>,
     /// Weighted error `sqrt((T y - F)' W (T y - F))`.
     pub error: f64,
     /// A thrust limit binds: a command was clipped, or (`Qp`) a thrust cone is active.
@@ -61,7 +61,7 @@ pub struct Allocation {
     /// Per propeller (`Qp` with a rate limit): its angle command moved by the full
     /// [`crate::Settings::max_turn`] (within 1e-9 rad), or was held at the previous angle
     /// because the rate is degenerate (below [`crate::DEGENERATE_TURN`]). All false in `Pinv`.
-    pub turn_limited: Vec<bool>,
+    pub turn_limited: PerPropeller<bool>,
 }
 
 /// Everything an [`Allocator`] remembers between calls, to save and restore it (FMU states).
@@ -846,7 +846,7 @@ impl Allocator {
             ..
         } = out;
         let n = self.settings.n_propellers;
-        let achieved: Vec<f64> = (0..self.settings.n_axes)
+        let achieved: PerPropeller<f64> = (0..self.settings.n_axes)
             .map(|a| {
                 (0..n)
                     .map(|i| self.t[(a, i)] * r.y[i][0] + self.t[(a, n + i)] * r.y[i][1])

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::AllocError;
+use crate::{AllocError, PerPropeller};
 
 /// Known health of one propeller (from the fault observer or a fault schedule).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -83,14 +83,14 @@ pub fn wrap_angle(a: f64) -> f64 {
 
 /// Commands and the actual forces they produce.
 pub(crate) struct Realised {
-    pub y: Vec<[f64; 2]>,
-    pub f_cmd: Vec<f64>,
-    pub mu_cmd: Vec<f64>,
+    pub y: PerPropeller<[f64; 2]>,
+    pub f_cmd: PerPropeller<f64>,
+    pub mu_cmd: PerPropeller<f64>,
     /// Some thrust command was clipped to 0 or f_max.
     pub clipped: bool,
     /// Per propeller: its angle command moved by the full `max_turn` or was held (degenerate
     /// rate).
-    pub turn_limited: Vec<bool>,
+    pub turn_limited: PerPropeller<bool>,
 }
 
 /// A rate limit below this, rad, leaves the sector no usable interior: the propeller is held
@@ -230,11 +230,11 @@ pub(crate) fn realise(
 ) -> Realised {
     let n = health.len();
     let mut out = Realised {
-        y: Vec::with_capacity(n),
-        f_cmd: Vec::with_capacity(n),
-        mu_cmd: Vec::with_capacity(n),
+        y: PerPropeller::with_capacity(n),
+        f_cmd: PerPropeller::with_capacity(n),
+        mu_cmd: PerPropeller::with_capacity(n),
         clipped: false,
-        turn_limited: vec![false; n],
+        turn_limited: smallvec::smallvec![false; n],
     };
     for i in 0..n {
         let h = &health[i];

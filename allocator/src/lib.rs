@@ -50,6 +50,11 @@ mod settings;
 
 use serde::{Deserialize, Serialize};
 
+/// One value per propeller (or per axis) of an [`Allocation`]: stored inline up to four, the
+/// aerostat's count, so that an allocation allocates nothing on the heap; more spill to the
+/// heap. Derefs to a slice.
+pub type PerPropeller<T> = smallvec::SmallVec<[T; 4]>;
+
 pub use allocator::{AllocStatus, Allocation, Allocator, AllocatorMemory, CUT_MIN_FLOOR};
 pub use attainable::{
     Attainable, HeadingChoice, HeadingChooser, HeadingOptions, Margin, MarginStatus,

@@ -31,7 +31,7 @@ fn zero_force_keeps_the_previous_angle() {
         assert_eq!(idle.mu_cmd, first.mu_cmd);
         a.reset();
         let idle = a.allocate(mode, &[0.0; 4], &healthy()).unwrap();
-        assert_eq!(idle.mu_cmd, vec![0.0; 4]);
+        assert_eq!(idle.mu_cmd[..], [0.0; 4]);
     }
 }
 

@@ -106,7 +106,7 @@ fn the_sector_holds_over_random_demands_health_and_previous_angles() {
                         assert_eq!(r.turn_limited[i], da.abs() >= max_turn - 1e-9);
                     }
                 }
-                mu_prev = r.mu_cmd.clone();
+                mu_prev = r.mu_cmd.to_vec();
             }
         }
     }
@@ -290,7 +290,7 @@ fn a_degenerate_rate_holds_every_free_angle_and_stays_finite() {
                 let r = a.allocate(Mode::Qp, &demand, &h).unwrap();
                 assert!(r.y.iter().flatten().all(|v| v.is_finite()));
                 assert!(r.f_cmd.iter().all(|f| (0.0..=F_MAX).contains(f)));
-                assert_eq!(r.mu_cmd, mu_prev, "{demand:?}");
+                assert_eq!(r.mu_cmd[..], mu_prev, "{demand:?}");
                 assert!(r.turn_limited.iter().all(|&l| l));
                 // The same problem as four propellers stuck at their previous actual angles.
                 let stuck_h: Vec<Health> = h
