@@ -818,6 +818,55 @@ fn a_change_takes_the_second_hypothesis_only_when_a_loss_explains_the_data() {
     }
 }
 
+/// Exact data at a fixed state: the commands of propellers 1 and 3 swung by 3 N for 20 s (so
+/// the gains are learnt near 1), then every command jumps to `f_max` = 20 N and stays there,
+/// and in the same sample propeller 4's offset steps from 2.2 N to -1.3 N (a soak fault-set
+/// change together with a new setpoint). The estimate 10 s after the jump and the changes
+/// detected.
+fn after_a_jump(settings: IdentificationSettings) -> (control::Estimate, u64) {
+    let mut id = Identifier::new(settings).unwrap();
+    let state = State {
+        eta: [0.0, 0.0, 0.0, 0.2],
+        nu: [0.5, -0.2, 0.1, 0.05],
+    };
+    let mut last = None;
+    for k in 0..3000 {
+        let t = k as f64 * TS;
+        let (df, f) = if t < 20.0 {
+            let f = 8.0 + 3.0 * (PI * t).sin();
+            ([1.0, -1.0, 2.0, 2.2], [f, 16.0 - f, f, 10.0])
+        } else {
+            ([1.0, -1.0, 2.0, -1.3], [20.0; 4])
+        };
+        let command = Command { f, mu: TILTED };
+        let m = measure(&state, &command, &faults_of(df, [0.0; 4]), &[1.0, 0.5, 0.0]);
+        last = Some(id.update(&m, &command).unwrap());
+    }
+    (last.unwrap(), id.memory().changes)
+}
+
+/// At a constant command an offset and a loss are told apart only by their covariance, and at
+/// `f_max`, far from the commands the gains were learnt at, the prior correlation of a gain
+/// with its offset (the thrust at the earlier commands is well known) turns a thrust step into
+/// a slope. What is known is that the command jumped: the jump test compares the samples
+/// after it with the gains held at their values before, and a step that they show is an
+/// offset step. Truth: no loss. (With `jump_threshold` = 0 the same data end with `e_hat[4]` =
+/// 0.30.) The offsets themselves are not asserted: at one constant command and a fixed state
+/// the four thrusts and the wind are not told apart.
+#[test]
+fn an_offset_step_at_a_command_jump_stays_an_offset_step() {
+    let (estimate, changes) = after_a_jump(IdentificationSettings::default());
+    assert!(changes >= 1, "the step is detected");
+    for i in 0..4 {
+        assert!(
+            estimate.e_hat[i] < 0.02,
+            "no loss: e_hat[{}] = {}",
+            i + 1,
+            estimate.e_hat[i]
+        );
+    }
+}
+
 /// Settings and inputs that are not finite (or out of range) are refused, naming the field.
 #[test]
 fn bad_settings_and_inputs_are_refused_naming_the_field() {

@@ -29,6 +29,17 @@ pub struct LossTest {
 }
 
 impl LossTest {
+    /// A test started at the clipped command `f`: its mean is the command, so the samples
+    /// that follow regress on the command's deviation from where it was at the start, not on
+    /// the command itself (which, from a mean of 0, would test the thrust for an offset).
+    pub fn restart(f: f64) -> Self {
+        Self {
+            mean_f: f,
+            score: 0.0,
+            variance: 0.0,
+        }
+    }
+
     /// One sample: the clipped command `f`, the whitened thrust column `u = L^-1 Phi b_i`
     /// (`None` while the gain does not learn), the whitened innovation `w`, the window's
     /// weight `beta`; true when the test fires (`s^2 / v > threshold`).
@@ -59,5 +70,30 @@ impl LossTest {
             self.mean_f = f;
         }
         fired
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A restarted test regresses on the command's deviation from where it restarted: at a
+    /// constant command an innovation of any size (an offset error, which the change detector
+    /// and the filter handle) gives no regressor and never fires, while the same innovation
+    /// growing with the command's swing (a slope, i.e. a loss) fires.
+    #[test]
+    fn a_restarted_test_fires_on_a_slope_not_on_an_offset() {
+        let u = Vector4::new(0.6, -0.3, 0.5, 0.2);
+        let beta = 0.01 / 10.0;
+        let mut t = LossTest::restart(20.0);
+        for _ in 0..2000 {
+            assert!(!t.update(beta, 25.0, 20.0, Some(&u), &(u * 5.0)));
+        }
+        let mut t = LossTest::restart(10.0);
+        let fired = (0..2000).any(|k| {
+            let f = 10.0 + (k as f64 * 0.01 * std::f64::consts::PI).sin();
+            t.update(beta, 25.0, f, Some(&u), &(u * (2.0 * (f - 10.0))))
+        });
+        assert!(fired, "a slope is found");
     }
 }

@@ -182,6 +182,20 @@ pub struct IdentificationSettings {
     /// any large innovation better, whether or not a loss explains what follows.
     #[serde(default = "default_decision_delay")]
     pub decision_delay: f64,
+    /// A thrust command that changes by more than this in one sample, N, arms the jump test
+    /// for `jump_window`: the innovation the samples would have had with the gains held where
+    /// they were before the jump, averaged over `change_window` and tested like the change
+    /// detector's. 0 turns it off.
+    #[serde(default = "default_jump_threshold")]
+    pub jump_threshold: f64,
+    /// How long the jump test stays armed after the last jump, s.
+    #[serde(default = "default_jump_window")]
+    pub jump_window: f64,
+    /// The loss tests wait this long after a detected change before they test again, s: while
+    /// the re-opened offsets converge the commands move with them, and the innovation follows
+    /// the loop's reaction, which a slope test takes for a loss.
+    #[serde(default = "default_loss_delay")]
+    pub loss_delay: f64,
     /// The stuck detector's settings.
     pub stuck: StuckSettings,
 }
@@ -279,6 +293,27 @@ pub const DEFAULT_DECISION_THRESHOLD: f64 = 20.0;
 /// offsets are re-opened to) favoured the second hypothesis by 20 within a second and put
 /// losses of 0.2-0.4 on healthy propellers.
 pub const DEFAULT_DECISION_DELAY: f64 = 1.0;
+/// Default `jump_threshold`, N per sample: 0.5 N. The null-space excitation and the probes
+/// move a command by at most about 0.03 N per 10 ms sample and tracking by hundredths to
+/// tenths of a newton (the paper scenario's 99.9th percentile is 0.2-0.4 N); a new setpoint
+/// or a re-identified offset moves it by newtons at once. Why the test: at a constant command
+/// an offset and a loss are told apart only by the covariance, and at a command far from the
+/// ones the gains were learnt at (a jump to `f_max`) the gain's correlation with the offset
+/// turns a thrust step into a slope; a soak fault-set change in the sample of a new setpoint
+/// was missed by the change detector at chi-square 37.7 (threshold 40) and ended as a false
+/// loss of 0.23 (control/README.md, the estimator).
+pub const DEFAULT_JUMP_THRESHOLD: f64 = 0.5;
+/// Default `jump_window`, s: 2 s, four of the change detector's windows: a gain that absorbs
+/// a step does so within about a second.
+pub const DEFAULT_JUMP_WINDOW: f64 = 2.0;
+/// At an adoption, a loss of the second hypothesis closer than this many of its standard
+/// deviations to the reported filter's counts as not measured by it.
+const UNMEASURED_LOSS: f64 = 2.0;
+/// Default `loss_delay`, s: 1 s, like `decision_delay`: the re-opened offsets converge
+/// within it (their standard deviations fall from 3 N to tenths of a newton). Without it, 24
+/// simulated hours without losses ended with false losses of 0.14-0.15 on three schedule
+/// seeds out of three, each a loss test firing in the second after a fault-set change.
+pub const DEFAULT_LOSS_DELAY: f64 = 1.0;
 /// Default `loss_window`, s: 10 s, five periods of the default excitation. A loss `dg` of a
 /// propeller whose command swings by `A` N (rms `A / sqrt 2`) along a direction measured with
 /// the noise `sigma` N gives the statistic `dg^2 A^2 n / (2 sigma^2)` after `n` samples of the
@@ -310,6 +345,18 @@ fn default_decision_threshold() -> f64 {
 
 fn default_decision_delay() -> f64 {
     DEFAULT_DECISION_DELAY
+}
+
+fn default_jump_threshold() -> f64 {
+    DEFAULT_JUMP_THRESHOLD
+}
+
+fn default_jump_window() -> f64 {
+    DEFAULT_JUMP_WINDOW
+}
+
+fn default_loss_delay() -> f64 {
+    DEFAULT_LOSS_DELAY
 }
 
 fn default_loss_window() -> f64 {
@@ -373,6 +420,9 @@ impl Default for IdentificationSettings {
             decision_window: DEFAULT_DECISION_WINDOW,
             decision_threshold: DEFAULT_DECISION_THRESHOLD,
             decision_delay: DEFAULT_DECISION_DELAY,
+            jump_threshold: DEFAULT_JUMP_THRESHOLD,
+            jump_window: DEFAULT_JUMP_WINDOW,
+            loss_delay: DEFAULT_LOSS_DELAY,
             stuck: StuckSettings::default(),
         }
     }
@@ -407,6 +457,9 @@ impl IdentificationSettings {
             ("decision_window", self.decision_window, NON_NEGATIVE),
             ("decision_threshold", self.decision_threshold, NON_NEGATIVE),
             ("decision_delay", self.decision_delay, NON_NEGATIVE),
+            ("jump_threshold", self.jump_threshold, NON_NEGATIVE),
+            ("jump_window", self.jump_window, NON_NEGATIVE),
+            ("loss_delay", self.loss_delay, NON_NEGATIVE),
         ])?;
         if self.change_window < self.ts {
             return Err(IdentificationError::Setting {
@@ -564,6 +617,26 @@ pub struct IdentificationMemory {
     /// [`IdentificationSettings::decision_window`]).
     #[serde(default)]
     pub alternative: Option<Box<Alternative>>,
+    /// The jump test while armed ([`IdentificationSettings::jump_threshold`]).
+    #[serde(default)]
+    pub jump: Option<JumpTest>,
+    /// `samples` at the last detected change (0 before the first).
+    #[serde(default)]
+    pub change_sample: u64,
+}
+
+/// The jump test: after a thrust command jumped, the whitened innovation with the gains held
+/// at their values before the jump, averaged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JumpTest {
+    /// The gains before the jump.
+    pub gains: [f64; 4],
+    /// The moving average (memory `change_window`) of the held-gain whitened innovation.
+    pub average: [f64; 4],
+    /// Its moving average over `change_window_fast`.
+    pub average_fast: [f64; 4],
+    /// Samples left before the test disarms.
+    pub samples_left: u64,
 }
 
 /// The second hypothesis after a detected change: the filter with the losses re-opened too,
@@ -619,6 +692,8 @@ impl IdentificationMemory {
             samples: 0,
             adoptions: 0,
             alternative: None,
+            jump: None,
+            change_sample: 0,
         }
     }
 
@@ -695,6 +770,24 @@ impl IdentificationMemory {
             }
         }
         refuse_non_finite("escape_average", &self.escape_average)?;
+        refuse_if(
+            self.change_sample > self.samples,
+            || "change_sample".to_string(),
+            self.change_sample as f64,
+            "a change cannot come after the samples taken",
+        )?;
+        if let Some(jump) = &self.jump {
+            refuse_non_finite("jump.average", &jump.average)?;
+            refuse_non_finite("jump.average_fast", &jump.average_fast)?;
+            for (i, &g) in jump.gains.iter().enumerate() {
+                refuse_if(
+                    !g.is_finite() || !(GAIN_RANGE.0..=GAIN_RANGE.1).contains(&g),
+                    || format!("jump.gains[{}]", i + 1),
+                    g,
+                    "must be a gain in [-0.5, 1.5]",
+                )?;
+            }
+        }
         for (i, t) in self.loss.iter().enumerate() {
             refuse_broken(
                 NON_NEGATIVE,
@@ -1093,13 +1186,13 @@ impl Identifier {
         // outputs (NIS, change flag, predicted thrusts) are the ones kept.
         let alternative = self.memory.alternative.take().map(|mut alt| {
             std::mem::swap(&mut self.memory, &mut alt.memory);
-            let (nll, _) = self.filter_one(m, command, false);
+            let (nll, _) = self.filter_one(m, command, false, false);
             std::mem::swap(&mut self.memory, &mut alt.memory);
             (alt, nll)
         });
         self.last_change = false;
         self.last_nis = 0.0;
-        let (nll, fork) = self.filter_one(m, command, true);
+        let (nll, fork) = self.filter_one(m, command, true, alternative.is_none());
         let new_alternative = |memory| {
             Box::new(Alternative {
                 memory,
@@ -1147,6 +1240,7 @@ impl Identifier {
         m: &Measurement,
         command: &Command,
         main: bool,
+        settled: bool,
     ) -> (Option<f64>, Option<IdentificationMemory>) {
         let prior = self.settings.cap_std();
         let mut prediction = self.predict(m, command, &prior);
@@ -1155,10 +1249,30 @@ impl Identifier {
         };
         let nll = posterior.nll;
         self.last_nis = posterior.whitened.norm_squared();
-        let (averages, window, fired) = self.detect_change(&posterior.whitened);
+        let (mut averages, window, mut fired) =
+            self.detect_change(&posterior.whitened, &posterior.f);
+        let jumped = if main && settled {
+            self.test_jump(&prediction, &posterior, fired)
+        } else {
+            self.memory.jump = None;
+            None
+        };
+        if let Some(gains) = jumped {
+            if !fired {
+                averages = ([0.0; 4], [0.0; 4]);
+                self.memory.loss = posterior.f.map(LossTest::restart);
+                self.memory.changes += 1;
+                self.memory.change_sample = self.memory.samples;
+                self.last_change = true;
+            }
+            fired = true;
+            for (i, g) in gains.iter().enumerate() {
+                prediction.x[G + i] = *g;
+            }
+        }
         let mut fork = None;
         if fired {
-            if let Some(w) = window {
+            if let (Some(w), None) = (window, jumped) {
                 for i in 0..N_PROPELLERS {
                     prediction.x[G + i] = self.memory.gain_reference[w][i];
                 }
@@ -1170,7 +1284,7 @@ impl Identifier {
                 if let Some(b) = self.iterated_update(&both, &prior) {
                     let mut memory = self.memory.clone();
                     std::mem::swap(&mut self.memory, &mut memory);
-                    self.finish(&b, averages, &prior);
+                    self.finish(&b, averages, &prior, false);
                     std::mem::swap(&mut self.memory, &mut memory);
                     fork = Some(memory);
                 }
@@ -1180,19 +1294,94 @@ impl Identifier {
                 posterior = again;
             }
         }
-        self.finish(&posterior, averages, &prior);
+        self.finish(&posterior, averages, &prior, main);
         (Some(nll), fork)
     }
 
-    /// The loss tests and the commit of a posterior.
+    /// The jump test of the reported filter: armed (or re-armed) when a clipped thrust
+    /// command moved by more than `jump_threshold` since the last sample, with the gains of
+    /// the prediction; while armed, the sample's whitened innovation with the gains held
+    /// there, `w - sum_i f_i (g_jump_i - g_i) L^-1 Phi_i b_i`, is averaged over
+    /// `change_window` and tested like the change detector's slow window. Returns the held
+    /// gains when it fires (and disarms); disarms when the change detector fired.
+    fn test_jump(
+        &mut self,
+        prediction: &Prediction,
+        posterior: &Posterior,
+        fired: bool,
+    ) -> Option<[f64; 4]> {
+        let s = &self.settings;
+        if s.jump_threshold <= 0.0 || fired {
+            self.memory.jump = None;
+            return None;
+        }
+        let f_max = s.nominal.f_max;
+        let jumped = self.memory.samples > 0
+            && (0..N_PROPELLERS).any(|i| {
+                (prediction.command.f[i].clamp(0.0, f_max) - self.memory.last_f[i]).abs()
+                    > s.jump_threshold
+            });
+        let window = (s.jump_window / s.ts).round() as u64;
+        let pred_g: [f64; 4] = std::array::from_fn(|i| prediction.x[G + i]);
+        let mut jump = match (self.memory.jump.take(), jumped) {
+            (Some(mut j), true) => {
+                j.samples_left = window;
+                j
+            }
+            (Some(j), false) => j,
+            (None, true) => JumpTest {
+                gains: pred_g,
+                average: [0.0; 4],
+                average_fast: [0.0; 4],
+                samples_left: window,
+            },
+            (None, false) => return None,
+        };
+        let mut w = posterior.whitened;
+        for (i, (u, _)) in posterior.thrust_columns.iter().enumerate() {
+            w -= u * (posterior.f[i] * (jump.gains[i] - pred_g[i]));
+        }
+        if jumped {
+            // A loss test whose window holds the jump takes its step for a slope.
+            self.memory.loss = posterior.f.map(LossTest::restart);
+        }
+        for (avg, beta) in [
+            (&mut jump.average, s.detector_weight()),
+            (&mut jump.average_fast, s.fast_detector_weight()),
+        ] {
+            for j in 0..4 {
+                avg[j] += beta * (w[j] - avg[j]);
+            }
+            let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
+            if chi2.is_finite() && chi2 > s.change_threshold {
+                return Some(jump.gains);
+            }
+            if !avg.iter().all(|a| a.is_finite()) {
+                return None;
+            }
+        }
+        jump.samples_left = jump.samples_left.saturating_sub(1);
+        if jump.samples_left > 0 {
+            self.memory.jump = Some(jump);
+        }
+        None
+    }
+
+    /// The loss tests (of the reported filter only) and the commit of a posterior.
     fn finish(
         &mut self,
         posterior: &Posterior,
         averages: ([f64; 4], [f64; 4]),
         prior: &[f64; N_THETA],
+        reported: bool,
     ) {
         let mut p = posterior.p;
-        self.test_losses(posterior, &mut p, prior);
+        if reported {
+            self.test_losses(posterior, &mut p, prior);
+        } else {
+            // The second hypothesis has its losses re-opened already: it runs no loss tests.
+            self.memory.loss = posterior.f.map(LossTest::restart);
+        }
         self.commit(
             &posterior.x,
             &p,
@@ -1238,7 +1427,31 @@ impl Identifier {
         b.last_mu_command = self.memory.last_mu_command;
         b.samples = self.memory.samples;
         b.changes = self.memory.changes;
+        b.change_sample = self.memory.change_sample;
         b.alternative = None;
+        // A loss the second hypothesis re-opened but that its data do not set apart from the
+        // reported one (within `UNMEASURED_LOSS` of its standard deviation: a propeller at a
+        // low command, whose thrust hardly depends on its gain), or of a propeller now below
+        // the kink margin (where a gain learns nothing, so what moved it was the kink's
+        // curvature through its correlation with the offset), is the reported filter's
+        // again: its gain and variance, uncorrelated, the offset moved to keep the thrust at
+        // the command. Else it would wander within the re-opened width.
+        for i in 0..N_PROPELLERS {
+            let g = G + i;
+            let (g_rep, var_rep) = (self.memory.gains.g[i], self.memory.covariance[g][g]);
+            let apart = (b.gains.g[i] - g_rep).abs() >= UNMEASURED_LOSS * b.covariance[g][g].sqrt();
+            let learns = b.gains.g[i] * b.last_f[i] + b.gains.c[i] > self.settings.kink_margin;
+            if apart && learns {
+                continue;
+            }
+            b.gains.c[i] += (b.gains.g[i] - g_rep) * b.last_f[i];
+            b.gains.g[i] = g_rep;
+            for k in 0..N_THETA {
+                b.covariance[g][k] = 0.0;
+                b.covariance[k][g] = 0.0;
+            }
+            b.covariance[g][g] = var_rep;
+        }
         self.memory = b;
         self.memory.adoptions += 1;
         self.last_thrust = self.predicted_thrust();
@@ -1386,6 +1599,7 @@ impl Identifier {
     fn detect_change(
         &mut self,
         whitened: &nalgebra::Vector4<f64>,
+        f: &[f64; 4],
     ) -> (([f64; 4], [f64; 4]), Option<usize>, bool) {
         let s = &self.settings;
         let mut fired = whitened.norm_squared() > s.change_threshold;
@@ -1407,8 +1621,9 @@ impl Identifier {
         }
         if fired {
             averages = [[0.0; 4]; 2];
-            self.memory.loss = [LossTest::default(); N_PROPELLERS];
+            self.memory.loss = f.map(LossTest::restart);
             self.memory.changes += 1;
+            self.memory.change_sample = self.memory.samples;
             self.last_change = true;
         }
         for avg in averages.iter_mut() {
@@ -1426,6 +1641,14 @@ impl Identifier {
     fn test_losses(&mut self, posterior: &Posterior, p: &mut Cov, cap: &[f64; N_THETA]) {
         let s = &self.settings;
         let beta = (s.ts / s.loss_window).min(1.0);
+        let since = self
+            .memory
+            .samples
+            .saturating_sub(self.memory.change_sample);
+        if self.memory.changes > 0 && (since as f64) * s.ts < s.loss_delay {
+            self.memory.loss = posterior.f.map(LossTest::restart);
+            return;
+        }
         let x = Gains::from_array(&posterior.x.into());
         let mut fired = false;
         for i in 0..N_PROPELLERS {
