@@ -337,7 +337,7 @@ fn soak_run(
 /// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
 /// long_ -- --ignored`.
 #[test]
-#[ignore = "issue 11, not met yet (and long: 1.5-4 min in release): an e_hat reaches 0.158 without any loss (bound 0.1; RMS position error 6.9 m over the 24 h, seed 2022, 2026-12-21) in the seconds after fault-set changes, chiefly an offset step at a command jump to f_max that the change detector misses (control/README.md, Limitations); no stuck flag"]
+#[ignore = "long (1.5-4 min in release, 8.6 million steps): run it by hand, `cargo test --release -p tools --test identification long_run -- --ignored`. Passes for this seed (max e_hat 0.060, 2026-12-25); schedule seed 2026 still reaches 0.245 (control/README.md, Limitations)"]
 fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
     let knobs = control::scenario::SoakKnobs {
         stuck: 0.0,
