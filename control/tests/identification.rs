@@ -753,14 +753,7 @@ fn second_hypothesis(m: &IdentificationMemory) -> Alternative {
 /// the offsets `(1, -1, 2, 0)` N stepping to `(-2, 1, 3, 1)` N at 30 s, with or without a loss
 /// of 0.3 on propeller 1 from the same step: the estimate 20 s after the step.
 fn after_a_step(loss: bool) -> (control::Estimate, u64) {
-    let mut id = Identifier::new(IdentificationSettings::default()).unwrap();
-    let state = State {
-        eta: [0.0, 0.0, 0.0, 0.2],
-        nu: [0.5, -0.2, 0.1, 0.05],
-    };
-    let mut last = None;
-    for k in 0..5000 {
-        let t = k as f64 * TS;
+    let (estimate, memory) = fed_at_rest(IdentificationSettings::default(), 5000, |t| {
         let (df, e) = if t < 30.0 {
             ([1.0, -1.0, 2.0, 0.0], [0.0; 4])
         } else {
@@ -769,20 +762,33 @@ fn after_a_step(loss: bool) -> (control::Estimate, u64) {
                 [if loss { 0.3 } else { 0.0 }, 0.0, 0.0, 0.0],
             )
         };
-        let faults: Faults = std::array::from_fn(|i| PropellerFault {
-            df: df[i],
-            e: e[i],
-            ..PropellerFault::default()
-        });
         let f = 8.0 + 3.0 * (PI * t).sin();
-        let command = Command {
-            f: [f, 16.0 - f, f, 10.0],
-            mu: TILTED,
-        };
+        (faults_of(df, e), [f, 16.0 - f, f, 10.0])
+    });
+    (estimate, memory.adoptions)
+}
+
+/// `samples` updates of a fresh identifier with exact data at a fixed state (moving, turning,
+/// in a (1, 0.5, 0) m/s wind), the tilted angles, and the faults and thrust commands that
+/// `at(t)` gives: the last estimate and the memory.
+fn fed_at_rest(
+    settings: IdentificationSettings,
+    samples: usize,
+    at: impl Fn(f64) -> (Faults, [f64; 4]),
+) -> (control::Estimate, IdentificationMemory) {
+    let mut id = Identifier::new(settings).unwrap();
+    let state = State {
+        eta: [0.0, 0.0, 0.0, 0.2],
+        nu: [0.5, -0.2, 0.1, 0.05],
+    };
+    let mut last = None;
+    for k in 0..samples {
+        let (faults, f) = at(k as f64 * TS);
+        let command = Command { f, mu: TILTED };
         let m = measure(&state, &command, &faults, &[1.0, 0.5, 0.0]);
         last = Some(id.update(&m, &command).unwrap());
     }
-    (last.unwrap(), id.memory().adoptions)
+    (last.unwrap(), id.memory())
 }
 
 /// At a detected change the filter follows a second hypothesis (the losses re-opened too) and
@@ -824,25 +830,16 @@ fn a_change_takes_the_second_hypothesis_only_when_a_loss_explains_the_data() {
 /// change together with a new setpoint). The estimate 10 s after the jump and the changes
 /// detected.
 fn after_a_jump(settings: IdentificationSettings) -> (control::Estimate, u64) {
-    let mut id = Identifier::new(settings).unwrap();
-    let state = State {
-        eta: [0.0, 0.0, 0.0, 0.2],
-        nu: [0.5, -0.2, 0.1, 0.05],
-    };
-    let mut last = None;
-    for k in 0..3000 {
-        let t = k as f64 * TS;
+    let (estimate, memory) = fed_at_rest(settings, 3000, |t| {
         let (df, f) = if t < 20.0 {
             let f = 8.0 + 3.0 * (PI * t).sin();
             ([1.0, -1.0, 2.0, 2.2], [f, 16.0 - f, f, 10.0])
         } else {
             ([1.0, -1.0, 2.0, -1.3], [20.0; 4])
         };
-        let command = Command { f, mu: TILTED };
-        let m = measure(&state, &command, &faults_of(df, [0.0; 4]), &[1.0, 0.5, 0.0]);
-        last = Some(id.update(&m, &command).unwrap());
-    }
-    (last.unwrap(), id.memory().changes)
+        (faults_of(df, [0.0; 4]), f)
+    });
+    (estimate, memory.changes)
 }
 
 /// At a constant command an offset and a loss are told apart only by their covariance, and at
