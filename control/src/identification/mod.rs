@@ -184,8 +184,8 @@ pub struct IdentificationSettings {
     pub decision_delay: f64,
     /// A thrust command that changes by more than this in one sample, N, arms the jump test
     /// for `jump_window`: the innovation the samples would have had with the gains held where
-    /// they were before the jump, averaged over `change_window` and tested like the change
-    /// detector's. 0 turns it off.
+    /// they were before the jump, averaged over the change detector's two windows and tested
+    /// like them. 0 turns it off.
     #[serde(default = "default_jump_threshold")]
     pub jump_threshold: f64,
     /// How long the jump test stays armed after the last jump, s.
@@ -1258,13 +1258,9 @@ impl Identifier {
             None
         };
         if let Some(gains) = jumped {
-            if !fired {
-                averages = ([0.0; 4], [0.0; 4]);
-                self.memory.loss = posterior.f.map(LossTest::restart);
-                self.memory.changes += 1;
-                self.memory.change_sample = self.memory.samples;
-                self.last_change = true;
-            }
+            // `test_jump` never fires in a sample where the change detector did.
+            averages = ([0.0; 4], [0.0; 4]);
+            self.declare_change(&posterior.f);
             fired = true;
             for (i, g) in gains.iter().enumerate() {
                 prediction.x[G + i] = *g;
@@ -1301,9 +1297,9 @@ impl Identifier {
     /// The jump test of the reported filter: armed (or re-armed) when a clipped thrust
     /// command moved by more than `jump_threshold` since the last sample, with the gains of
     /// the prediction; while armed, the sample's whitened innovation with the gains held
-    /// there, `w - sum_i f_i (g_jump_i - g_i) L^-1 Phi_i b_i`, is averaged over
-    /// `change_window` and tested like the change detector's slow window. Returns the held
-    /// gains when it fires (and disarms); disarms when the change detector fired.
+    /// there, `w - sum_i f_i (g_jump_i - g_i) L^-1 Phi_i b_i`, is averaged over the change
+    /// detector's two windows and tested like them. Returns the held gains when it fires (and
+    /// disarms); disarms, returning `None`, when the change detector fired.
     fn test_jump(
         &mut self,
         prediction: &Prediction,
@@ -1349,10 +1345,7 @@ impl Identifier {
             (&mut jump.average, s.detector_weight()),
             (&mut jump.average_fast, s.fast_detector_weight()),
         ] {
-            for j in 0..4 {
-                avg[j] += beta * (w[j] - avg[j]);
-            }
-            let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
+            let chi2 = average_chi2(avg, &w, beta);
             if chi2.is_finite() && chi2 > s.change_threshold {
                 return Some(jump.gains);
             }
@@ -1610,10 +1603,7 @@ impl Identifier {
             .zip([s.detector_weight(), s.fast_detector_weight()])
             .enumerate()
         {
-            for j in 0..4 {
-                avg[j] += beta * (whitened[j] - avg[j]);
-            }
-            let chi2 = avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta;
+            let chi2 = average_chi2(avg, whitened, beta);
             if chi2.is_finite() && chi2 > s.change_threshold {
                 fired = true;
                 window.get_or_insert(w);
@@ -1621,10 +1611,7 @@ impl Identifier {
         }
         if fired {
             averages = [[0.0; 4]; 2];
-            self.memory.loss = f.map(LossTest::restart);
-            self.memory.changes += 1;
-            self.memory.change_sample = self.memory.samples;
-            self.last_change = true;
+            self.declare_change(f);
         }
         for avg in averages.iter_mut() {
             if !avg.iter().all(|a| a.is_finite()) {
@@ -1632,6 +1619,16 @@ impl Identifier {
             }
         }
         ((averages[0], averages[1]), window, fired)
+    }
+
+    /// The bookkeeping of a detected change (by the change detector or the jump test): the
+    /// loss tests start again at the sample's clipped commands `f`, the change is counted and
+    /// its sample kept (for `loss_delay`), and `last_change` is set.
+    fn declare_change(&mut self, f: &[f64; 4]) {
+        self.memory.loss = f.map(LossTest::restart);
+        self.memory.changes += 1;
+        self.memory.change_sample = self.memory.samples;
+        self.last_change = true;
     }
 
     /// Each propeller's loss test ([`loss`]) on the first pass's whitened innovation; where one
@@ -2031,6 +2028,16 @@ fn drag_curvature(
 
 /// Clamps the estimate to its safety bounds ([`IdentificationSettings`] `bounds`), which a run
 /// does not reach (see [`GAIN_RANGE`]).
+/// One sample `w` (whitened, 4 components) into the moving average `avg` of weight `beta`;
+/// returns the average's chi-square statistic `|avg|^2 (2 - beta) / beta` (4 degrees of
+/// freedom under white unit innovations).
+fn average_chi2(avg: &mut [f64; 4], w: &nalgebra::Vector4<f64>, beta: f64) -> f64 {
+    for j in 0..4 {
+        avg[j] += beta * (w[j] - avg[j]);
+    }
+    avg.iter().map(|a| a * a).sum::<f64>() * (2.0 - beta) / beta
+}
+
 fn clamp_to_bounds(x: &mut Vec11, bounds: &[(f64, f64); N_THETA]) {
     for k in 0..N_THETA {
         x[k] = x[k].clamp(bounds[k].0, bounds[k].1);
