@@ -193,9 +193,20 @@ impl ControllerSettings {
         }
     }
 
+    /// The allocation weights in force: [`ControllerSettings::weights`], with the yaw
+    /// moment's multiplied by the reconfiguration's `yaw_priority` under
+    /// [`YawMode::Reconfigure`].
+    pub fn allocation_weights(&self) -> [f64; 4] {
+        let mut w = self.weights;
+        if self.yaw == YawMode::Reconfigure {
+            w[3] *= self.reconfigure.yaw_priority;
+        }
+        w
+    }
+
     fn allocator_settings(&self) -> Result<Settings, ControlError> {
         Ok(Settings::builder(4, N_PROPELLERS)
-            .weights(&self.weights)
+            .weights(&self.allocation_weights())
             .f_max(&[self.nominal.f_max; N_PROPELLERS])
             .max_turn(self.nominal.mu_rate_max * self.ts)
             .turn_weight(self.turn_weight)
@@ -365,8 +376,14 @@ impl Controller {
     /// Change the allocation weights between steps (refused, changing nothing, if they are
     /// not valid allocation weights).
     pub fn set_weights(&mut self, weights: [f64; 4]) -> Result<(), ControlError> {
-        self.allocator.set_weights(&weights)?;
-        self.settings.weights = weights;
+        let old = std::mem::replace(&mut self.settings.weights, weights);
+        if let Err(e) = self
+            .allocator
+            .set_weights(&self.settings.allocation_weights())
+        {
+            self.settings.weights = old;
+            return Err(e.into());
+        }
         Ok(())
     }
 

@@ -44,6 +44,19 @@
 //! demand attainable at no heading keeps the best heading found (the chooser's tie rule keeps
 //! the current one when nothing is better), so the heading neither flips nor becomes NaN.
 //!
+//! # Yaw priority
+//!
+//! The heading is what the rule turns, so the allocation must keep delivering the yaw moment
+//! when the demand is unattainable: in transit the PID asks for several times the force the
+//! propellers have, and the weighted least-squares compromise of `qp` serves each axis in
+//! proportion to its weighted error, so with equal weights the yaw moment is given up for an
+//! unattainable force. Traced in the 24 h soak (25 020 s, two stuck propellers): the rule
+//! commanded a heading 1 rad away, the allocation delivered no yaw moment, the hull drifted to
+//! 39 m off and stayed there. With `yaw_mode = reconfigure` the yaw moment's allocation weight
+//! is therefore multiplied by [`ReconfigureSettings::yaw_priority`] (default
+//! [`DEFAULT_YAW_PRIORITY`]); an attainable demand is met exactly whatever the weights, so this
+//! changes only the saturated compromise.
+//!
 //! # Anti-windup
 //!
 //! The controller's conditional integration freezes an axis whose demand the allocation missed
@@ -91,7 +104,21 @@ pub struct ReconfigureSettings {
     pub closing_speed: f64,
     /// Within this distance of the target there is no stalemate, m, > 0 (default 2 m).
     pub arrival_radius: f64,
+    /// The allocation weight of the yaw moment is multiplied by this, >= 1 (default
+    /// [`DEFAULT_YAW_PRIORITY`]): when the demand is unattainable the least-squares
+    /// allocation then serves the yaw moment before the forces, so the hull can still turn
+    /// to the heading the rule chooses (module docs, "Yaw priority").
+    pub yaw_priority: f64,
 }
+
+/// Default [`ReconfigureSettings::yaw_priority`]: 100. In transit the PID asks for several
+/// hundred newtons (0.25 x 83 kg x 40 m = 830 N at 40 m with the station-keeping gains) of
+/// the 80 N the propellers have, and for a yaw moment of up to about 100 N m; the weighted
+/// least-squares compromise serves an axis in proportion to its weighted error, so the yaw
+/// moment comes first when `w_yaw M^2` exceeds `F^2`, i.e. when the weight exceeds
+/// `(830 / 100)^2 = 69`. Measured on the 24 h soak (docs/results.md): 1 leaves the hull
+/// unable to turn in the soak's stalemates.
+pub const DEFAULT_YAW_PRIORITY: f64 = 100.0;
 
 impl Default for ReconfigureSettings {
     fn default() -> Self {
@@ -103,6 +130,7 @@ impl Default for ReconfigureSettings {
             stalemate_time: 20.0,
             closing_speed: 0.05,
             arrival_radius: 2.0,
+            yaw_priority: DEFAULT_YAW_PRIORITY,
         }
     }
 }
@@ -134,6 +162,13 @@ impl ReconfigureSettings {
                 "reconfigure_exit_margin",
                 self.exit_margin,
                 "must be finite and at least reconfigure_enter_margin (the hysteresis)",
+            );
+        }
+        if !(self.yaw_priority.is_finite() && self.yaw_priority >= 1.0) {
+            return bad(
+                "reconfigure_yaw_priority",
+                self.yaw_priority,
+                "must be finite and at least 1 (it multiplies the yaw moment's allocation weight)",
             );
         }
         let positive = [

@@ -216,13 +216,14 @@ fn a_demand_attainable_at_no_heading_holds_a_heading_and_reports_it() {
 #[test]
 fn reconfiguration_settings_are_range_checked() {
     type Spoil = fn(&mut ReconfigureSettings);
-    let cases: [(Spoil, &str); 6] = [
+    let cases: [(Spoil, &str); 7] = [
         (|s| s.enter_margin = 0.9, "reconfigure_enter_margin"),
         (|s| s.exit_margin = 1.1, "reconfigure_exit_margin"),
         (|s| s.heading_rate = 0.0, "heading_rate_max"),
         (|s| s.demand_tau = f64::NAN, "reconfigure_demand_tau"),
         (|s| s.stalemate_time = -1.0, "stalemate_time"),
         (|s| s.arrival_radius = f64::INFINITY, "arrival_radius"),
+        (|s| s.yaw_priority = 0.5, "reconfigure_yaw_priority"),
     ];
     for (spoil, name) in cases {
         let mut s = settings(YawMode::Reconfigure, Gains::station_keeping());
@@ -337,4 +338,39 @@ fn a_told_soak_episode_of_two_stuck_propellers_reaches_its_setpoint_with_reconfi
         &settings(YawMode::Fixed, Gains::default()),
     );
     assert!(fixed > 5.0, "the paper's loop held it ({fixed} m)");
+}
+
+/// The yaw priority (module docs of `control::reconfigure`): the soak's episode at 25 020 s
+/// (seed 2022), propellers 2 and 3 stuck (at -1.14 and 2.94 rad) in a wind of about 2.4 m/s,
+/// from rest on the setpoint of 24 900 s. The rule turns the heading by about 1.6 rad; with
+/// equal allocation weights the least-squares compromise gives the yaw moment up for the
+/// unattainable force the PID asks as the hull drifts, the heading never turns and the hull
+/// stalls tens of metres off (39 m in the soak). With the yaw moment's weight multiplied by
+/// the default priority the hull turns and holds: within the 5 m of drift over the
+/// 180 s the fault set lasts, and within 1 m at its end.
+#[test]
+#[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
+fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
+    let estimated = |yaw_priority| {
+        let mut s = ControllerSettings {
+            fault_knowledge: FaultKnowledge::Estimated,
+            ..settings(YawMode::Reconfigure, Gains::station_keeping())
+        };
+        s.reconfigure.yaw_priority = yaw_priority;
+        s
+    };
+    let (e, faults) = soak_episode(
+        24_900.0,
+        25_020.0,
+        180.0,
+        &estimated(control::reconfigure::DEFAULT_YAW_PRIORITY),
+    );
+    let stuck: Vec<usize> = (0..4).filter(|&i| faults[i].stuck).collect();
+    assert_eq!(stuck, [1, 2], "the episode's fault set: {faults:?}");
+    assert!(e < 1.0, "with the yaw priority: {e} m off after 180 s");
+    let (equal, _) = soak_episode(24_900.0, 25_020.0, 180.0, &estimated(1.0));
+    assert!(
+        equal > 10.0,
+        "equal weights held it ({equal} m): not the stalemate"
+    );
 }

@@ -52,7 +52,7 @@ static AEROSTAT_CONTROLLER: LazyLock<Interface> =
 
 impl Spec for AerostatController {
     const NAME: &'static str = "AerostatController";
-    const TOKEN: &'static str = "{43e3f5dd-c763-0d59-9da7-4db18a8448f2}";
+    const TOKEN: &'static str = "{393c9281-a064-3641-2290-9644ea41dde9}";
     const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_CONTROLLER
@@ -66,7 +66,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{45d06ae6-6e5b-6171-4493-577faeedc060}";
+    const TOKEN: &'static str = "{3381aad2-2032-a91b-59b2-d122757e6302}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC

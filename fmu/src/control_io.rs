@@ -249,6 +249,15 @@ impl RateLimits {
     }
 }
 
+block! {
+    /// The reconfiguration's yaw priority, declared after every older variable so that no
+    /// value reference moved.
+    pub struct YawPriority {
+        yaw_priority: Real = parameter("reconfigure_yaw_priority", reconfigure_defaults().yaw_priority).min(1.0)
+            => "yaw_mode = reconfigure multiplies the allocation weight of Mpsi (w_alloc[4]) by this, so that an unattainable demand still gets the yaw moment that turns the hull to the chosen heading",
+    }
+}
+
 fn reconfigure_defaults() -> ReconfigureSettings {
     ReconfigureSettings::default()
 }
@@ -264,6 +273,8 @@ impl Reconfig {
             stalemate_time: values.get(&self.stalemate_time)?,
             closing_speed: values.get(&self.closing_speed)?,
             arrival_radius: values.get(&self.arrival_radius)?,
+            // The block `YawPriority` holds the last field.
+            ..reconfigure_defaults()
         })
     }
 
@@ -398,7 +409,7 @@ impl ControlParams {
         &self,
         values: &Values,
         nominal: Params,
-        reconfig: &Reconfig,
+        (reconfig, priority): (&Reconfig, &YawPriority),
         rate: &RateLimits,
         command_delay: usize,
     ) -> Result<ControllerSettings, ModelError> {
@@ -421,7 +432,10 @@ impl ControlParams {
                 budget: values.get(&self.excitation_budget)?,
                 ..ExcitationSettings::default()
             },
-            reconfigure: reconfig.settings(values)?,
+            reconfigure: ReconfigureSettings {
+                yaw_priority: values.get(&priority.yaw_priority)?,
+                ..reconfig.settings(values)?
+            },
             command_delay,
             turn_weight: values.get(&rate.turn_weight)?,
         };

@@ -36,7 +36,7 @@ use plant::Params;
 
 use crate::control_io::{
     self, ControlOutputs, ControlParams, Coupling, KnownFaults, Measurements, RateLimits, Reconfig,
-    Setpoint, Tunables,
+    Setpoint, Tunables, YawPriority,
 };
 use crate::plant_io;
 
@@ -64,6 +64,8 @@ blocks! {
             plant_io::servo_parameters().note("the controller's nominal model"),
         /// The rate-limited allocation's weight and outputs.
         pub rate: RateLimits,
+        /// The reconfiguration's yaw priority.
+        pub priority: YawPriority,
     }
 }
 
@@ -260,9 +262,13 @@ pub struct ControllerModel {
 fn build(values: &Values) -> Result<Controller, ModelError> {
     let v = vars();
     let delay = v.coupling.command_delay(values)?;
-    let settings = v
-        .params
-        .settings(values, nominal(values)?, &v.reconfig, &v.rate, delay)?;
+    let settings = v.params.settings(
+        values,
+        nominal(values)?,
+        (&v.reconfig, &v.priority),
+        &v.rate,
+        delay,
+    )?;
     Controller::new(settings).map_err(|e| ModelError::InvalidParameters(e.to_string()))
 }
 
