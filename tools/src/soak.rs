@@ -10,8 +10,10 @@
 //! position-error statistics and the fraction of time the allocator was saturated.
 
 use std::f64::consts::PI;
+use std::path::PathBuf;
 use std::time::Instant;
 
+use allocator::{HeadingChooser, HeadingOptions, Health, Settings};
 use control::scenario::{SoakEvents, SoakKnobs, SoakSchedule};
 use control::{Compensation, FaultKnowledge, Gains, YawMode};
 use fmi2_export::description::{Causality, VarType};
@@ -40,6 +42,8 @@ pub struct SoakOptions {
     pub gains: Option<Gains>,
     /// Where the fault knowledge comes from (`None`: the FMU's default, `estimated`).
     pub knowledge: Option<FaultKnowledge>,
+    /// Debugging hooks (none by default).
+    pub probe: Probe,
 }
 
 impl Default for SoakOptions {
@@ -50,6 +54,7 @@ impl Default for SoakOptions {
             yaw: YawMode::Fixed,
             gains: None,
             knowledge: None,
+            probe: Probe::default(),
         }
     }
 }
@@ -65,6 +70,11 @@ pub struct Window {
     pub margin: f64,
     /// Smallest `attainable_margin` in the window (transients after a fault change included).
     pub min_margin: f64,
+    /// Smallest true margin ([`TrueMargin`]) from the start of the window's setpoint to its
+    /// end: the margin of the steady demand of the faults and wind actually in force, at the
+    /// best heading. The window is judged for drift when it is at least
+    /// [`ATTAINABLE_MARGIN`].
+    pub true_margin: f64,
     /// Largest position error in the window, m.
     pub max_error: f64,
     /// RMS position error in the window, m.
@@ -77,9 +87,66 @@ pub struct Window {
     pub target: [f64; 4],
 }
 
+/// The true margin of a fault set: the margin of the steady demand (weight minus buoyancy and
+/// the drag of the actual wind at rest) at the best heading, for the actual faults, by the
+/// allocator's attainable set (`allocator::HeadingChooser`, its table completed in one call).
+/// It is what the controller's `attainable_margin` estimates at the heading it commands; the
+/// soak uses it to say which windows the remaining propellers could have held, independently
+/// of what the controller believed.
+pub struct TrueMargin {
+    params: plant::Params,
+    chooser: HeadingChooser,
+}
+
+impl TrueMargin {
+    /// For the default plant.
+    pub fn new() -> Result<Self, String> {
+        let params = plant::Params::default();
+        let rows: Vec<Vec<f64>> = params
+            .allocation_matrix()
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
+        let settings = Settings::builder(4, plant::N_PROPELLERS)
+            .f_max(&[params.f_max; plant::N_PROPELLERS])
+            .build()
+            .map_err(|e| e.to_string())?;
+        let options = HeadingOptions {
+            evaluations_per_call: 10_000,
+            ..HeadingOptions::default()
+        };
+        let chooser = HeadingChooser::new(&rows, &settings, options).map_err(|e| e.to_string())?;
+        Ok(Self { params, chooser })
+    }
+
+    /// The true margin of `faults` in `wind` (inertial, m/s).
+    pub fn of(&mut self, faults: &plant::Faults, wind: &[f64; 3]) -> Result<f64, String> {
+        let health: [Health; 4] = std::array::from_fn(|i| {
+            let p = &faults[i];
+            Health {
+                e: p.e,
+                df: p.df,
+                dmu: if p.stuck { 0.0 } else { p.dmu },
+                stuck: p.stuck.then_some(p.mu_stuck),
+            }
+        });
+        let demand = control::reconfigure::steady_demand(&self.params, wind, &[0.0; 4]);
+        self.chooser.reset();
+        let choice = self
+            .chooser
+            .choose(&demand, 0.0, &health)
+            .map_err(|e| e.to_string())?;
+        Ok(choice.margin_best.max(choice.current.margin))
+    }
+}
+
 /// Windows whose smallest margin is at least this count as attainable (issue 12: "attainable
 /// with margin").
 pub const ATTAINABLE_MARGIN: f64 = 1.2;
+
+/// The true margin is recomputed at every fault or setpoint change and this often, s (the wind
+/// changes over minutes).
+pub const TRUE_MARGIN_EVERY: f64 = 10.0;
 
 /// A settled window whose largest position error exceeds this drifts, m (issue 12's bound on
 /// the settled error).
@@ -272,6 +339,175 @@ fn collect<const N: usize>(a: [Result<usize, String>; N]) -> Result<[usize; N], 
     v.try_into().map_err(|_| "length".to_owned())
 }
 
+/// Debugging hooks of a soak run, to look into one episode of a long schedule without
+/// running it from the start each time (the soak binary reads them from the environment,
+/// [`Probe::from_env`]):
+/// - `SOAK_TRACE=t0:t1:every`: from `t0` to `t1` (simulated s) print, on stderr, the
+///   schedule's fault sets and setpoints as they come and every `every` s one line: time,
+///   position error, wind, then [`TRACE_OUTPUTS`] (those the FMU has);
+/// - `SOAK_SAVE=path:t`: write the FMU state at `t` (the bytes of `fmi2SerializeFMUstate`)
+///   to `path`;
+/// - `SOAK_RESUME=path:t`: restore a state saved at `t` (same seed, knobs and options) and
+///   run on from `t`: the schedule is replayed to `t` without stepping the FMU, so a resumed
+///   run steps bit for bit as the run that saved it (the windows and figures cover only the
+///   resumed part).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Probe {
+    /// `(t0, t1, every)`, s.
+    pub trace: Option<(f64, f64, f64)>,
+    /// Where and when to save the state.
+    pub save: Option<(PathBuf, f64)>,
+    /// Which saved state to resume from, and its time.
+    pub resume: Option<(PathBuf, f64)>,
+}
+
+/// The outputs a trace line shows, in this order.
+pub const TRACE_OUTPUTS: [&str; 22] = [
+    "x",
+    "y",
+    "psi",
+    "psi_cmd",
+    "u",
+    "v",
+    "attainable_margin",
+    "F_des[1]",
+    "F_des[2]",
+    "F_des[4]",
+    "Fx",
+    "Fy",
+    "Mpsi",
+    "f_cmd[1]",
+    "f_cmd[2]",
+    "f_cmd[3]",
+    "f_cmd[4]",
+    "mu_cmd[1]",
+    "mu_cmd[2]",
+    "mu_cmd[3]",
+    "mu_cmd[4]",
+    "alloc_error",
+];
+
+impl Probe {
+    /// The hooks set in the environment (`SOAK_TRACE`, `SOAK_SAVE`, `SOAK_RESUME`); a value
+    /// that does not parse is an error naming the variable.
+    pub fn from_env() -> Result<Self, String> {
+        let var = |name: &str| std::env::var(name).ok();
+        Ok(Self {
+            trace: var("SOAK_TRACE").map(|v| parse_trace(&v)).transpose()?,
+            save: var("SOAK_SAVE")
+                .map(|v| parse_at("SOAK_SAVE", &v))
+                .transpose()?,
+            resume: var("SOAK_RESUME")
+                .map(|v| parse_at("SOAK_RESUME", &v))
+                .transpose()?,
+        })
+    }
+
+    fn tracing(&self, t: f64) -> Option<f64> {
+        self.trace
+            .and_then(|(t0, t1, every)| (t0..=t1).contains(&t).then_some(every))
+    }
+
+    /// Positions of the [`TRACE_OUTPUTS`] among the FMU's outputs.
+    fn columns(&self, names: &[String]) -> Vec<usize> {
+        TRACE_OUTPUTS
+            .iter()
+            .filter_map(|n| names.iter().position(|m| m == n))
+            .collect()
+    }
+
+    fn trace_events(&self, t: f64, events: &SoakEvents) {
+        if self.tracing(t).is_none() {
+            return;
+        }
+        if let Some(f) = &events.faults {
+            eprintln!("{t:9.2} faults {}", describe(f));
+        }
+        if let Some(target) = &events.target {
+            eprintln!("{t:9.2} setpoint {target:.2?}");
+        }
+    }
+
+    fn trace_line(&self, t: f64, err: f64, wind: &[f64; 3], shown: &[usize], values: &[f64]) {
+        let Some(every) = self.tracing(t) else {
+            return;
+        };
+        let per = (every / SoakSchedule::STEP).round().max(1.0) as u64;
+        if ((t / SoakSchedule::STEP).round() as u64) % per != 0 {
+            return;
+        }
+        let vals: Vec<String> = shown.iter().map(|&j| format!("{:.2}", values[j])).collect();
+        eprintln!(
+            "{t:9.2} error {err:7.2} wind {:.2} {:.2} {:.2} | {}",
+            wind[0],
+            wind[1],
+            wind[2],
+            vals.join(" ")
+        );
+    }
+
+    fn save_if_due(&self, inst: &Instance, t: f64) -> Result<(), String> {
+        match &self.save {
+            Some((path, at)) if (t - at).abs() < 0.5 * SoakSchedule::STEP => {
+                let bytes = inst.save_state().map_err(fail("save the state"))?;
+                std::fs::write(path, bytes)
+                    .map_err(|e| format!("SOAK_SAVE {}: {e}", path.display()))?;
+                eprintln!("soak: state at {t} s saved to {}", path.display());
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Restores the saved state and replays the schedule to its time; returns the first step
+    /// to run (0 without `resume`).
+    fn resume(
+        &self,
+        inst: &mut Instance,
+        schedule: &mut SoakSchedule,
+        target: &mut [f64; 4],
+        faults: &mut plant::Faults,
+    ) -> Result<u64, String> {
+        let Some((path, at)) = &self.resume else {
+            return Ok(0);
+        };
+        let first = (at / SoakSchedule::STEP).round() as u64;
+        for k in 0..first {
+            let events = schedule.events(k);
+            *target = events.target.unwrap_or(*target);
+            *faults = events.faults.unwrap_or(*faults);
+        }
+        let bytes =
+            std::fs::read(path).map_err(|e| format!("SOAK_RESUME {}: {e}", path.display()))?;
+        inst.restore_state(&bytes)
+            .map_err(fail("restore the saved state"))?;
+        Ok(first)
+    }
+}
+
+fn parse_trace(v: &str) -> Result<(f64, f64, f64), String> {
+    let bad = || format!("SOAK_TRACE={v}: expected t0:t1:every, simulated seconds, every > 0");
+    let p: Vec<f64> = v
+        .split(':')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    match p[..] {
+        [t0, t1, every] if t0 <= t1 && every > 0.0 => Ok((t0, t1, every)),
+        _ => Err(bad()),
+    }
+}
+
+fn parse_at(name: &str, v: &str) -> Result<(PathBuf, f64), String> {
+    let bad = || format!("{name}={v}: expected path:t, t in simulated seconds, >= 0");
+    let (path, t) = v.rsplit_once(':').ok_or_else(bad)?;
+    let t: f64 = t.trim().parse().map_err(|_| bad())?;
+    if path.is_empty() || !t.is_finite() || t < 0.0 {
+        return Err(bad());
+    }
+    Ok((PathBuf::from(path), t))
+}
+
 /// Runs the soak for `seconds` simulated seconds with the default schedule of `seed`,
 /// sampling memory every `sample_every` simulated seconds. Returns the figures, or the first
 /// violated check.
@@ -296,21 +532,26 @@ pub fn soak_with(
         .iter()
         .position(|n| n == "attainable_margin")
         .ok_or("AerostatFTC has no output `attainable_margin`")?;
-    let mut window = Window::default();
-    let mut window_sq = 0.0;
     let mut schedule = SoakSchedule::new(seed, options.knobs.clone());
     let steps = (seconds / STEP).round() as u64;
-    let per_setpoint = (SoakSchedule::SETPOINT_PERIOD / STEP).round() as u64;
     let per_sample = ((sample_every / STEP).round() as u64).max(1);
-    let settled_from = ((SoakSchedule::SETPOINT_PERIOD - SETTLED_WINDOW) / STEP).round() as u64;
     let mut target = control::PAPER_TARGET;
     let mut faults = plant::Faults::default();
     let mut report = SoakReport::default();
-    let (mut sum_sq, mut settled_n, mut saturated_n) = (0.0, 0u64, 0u64);
+    let mut settled = Settled::default();
+    let mut saturated_n = 0u64;
+    let mut truth = TrueMarginTracker::new()?;
     let start = Instant::now();
-    for k in 0..steps {
+    let first = options
+        .probe
+        .resume(&mut inst, &mut schedule, &mut target, &mut faults)?;
+    let shown = options.probe.columns(&outputs.names);
+    for k in first..steps {
         let t = k as f64 * STEP;
+        options.probe.save_if_due(&inst, t)?;
         let events = schedule.events(k);
+        let true_margin = truth.update(k, &events, &faults, &schedule.wind(t))?;
+        options.probe.trace_events(t, &events);
         target = events.target.unwrap_or(target);
         report.setpoint_changes += usize::from(events.target.is_some());
         report.fault_changes += usize::from(events.faults.is_some());
@@ -324,42 +565,123 @@ pub fn soak_with(
             .map_err(fail("saturated"))?;
         saturated_n += u64::from(flags[0]);
         let err = outputs.position_error(&target);
+        options
+            .probe
+            .trace_line(t, err, &schedule.wind(t), &shown, &outputs.values);
         report.max_error = report.max_error.max(err);
-        let in_window = k % per_setpoint;
-        if in_window >= settled_from {
-            report.max_settled_error = report.max_settled_error.max(err);
-            sum_sq += err * err;
-            settled_n += 1;
-            let margin = outputs.values[margin_at];
-            if in_window == settled_from {
-                window = Window {
-                    start: t,
-                    min_margin: margin,
-                    ..Window::default()
-                };
-                window_sq = 0.0;
-            }
-            window.min_margin = window.min_margin.min(margin);
-            window.margin = margin;
-            window.max_error = window.max_error.max(err);
-            window.reconfigured |= flags[1];
-            window_sq += err * err;
-            if in_window + 1 == per_setpoint {
-                window.rms_error = (window_sq / (per_setpoint - settled_from) as f64).sqrt();
-                window.faults = faults;
-                window.target = target;
-                report.windows.push(std::mem::take(&mut window));
-            }
-        }
+        let sample = SettledSample {
+            k,
+            err,
+            margin: outputs.values[margin_at],
+            reconfigured: flags[1],
+            true_margin,
+        };
+        settled.record(&mut report, &sample, &faults, &target);
         if (k + 1) % per_sample == 0 {
             sample_memory(&mut report.rss, t)?;
         }
     }
     report.wall = start.elapsed().as_secs_f64();
     report.simulated = steps as f64 * STEP;
-    report.rms_settled_error = (sum_sq / settled_n.max(1) as f64).sqrt();
+    report.rms_settled_error = (settled.sum_sq / settled.n.max(1) as f64).sqrt();
     report.saturated_fraction = saturated_n as f64 / steps.max(1) as f64;
     Ok(report)
+}
+
+/// The true margin of the fault sets in force since the current setpoint ([`Window::true_margin`]).
+struct TrueMarginTracker {
+    truth: TrueMargin,
+    since_setpoint: f64,
+}
+
+impl TrueMarginTracker {
+    fn new() -> Result<Self, String> {
+        Ok(Self {
+            truth: TrueMargin::new()?,
+            since_setpoint: f64::INFINITY,
+        })
+    }
+
+    /// At step `k` with the schedule's `events` (`faults`: the set in force before them):
+    /// recomputed at every change and every [`TRUE_MARGIN_EVERY`]; returns the smallest since
+    /// the setpoint.
+    fn update(
+        &mut self,
+        k: u64,
+        events: &SoakEvents,
+        faults: &plant::Faults,
+        wind: &[f64; 3],
+    ) -> Result<f64, String> {
+        let every = (TRUE_MARGIN_EVERY / SoakSchedule::STEP).round() as u64;
+        if events.target.is_some() {
+            self.since_setpoint = f64::INFINITY;
+        }
+        if events.target.is_some() || events.faults.is_some() || k % every == 0 {
+            let f = events.faults.unwrap_or(*faults);
+            self.since_setpoint = self.since_setpoint.min(self.truth.of(&f, wind)?);
+        }
+        Ok(self.since_setpoint)
+    }
+}
+
+/// What a step contributes to the settled windows.
+struct SettledSample {
+    k: u64,
+    err: f64,
+    margin: f64,
+    reconfigured: bool,
+    true_margin: f64,
+}
+
+/// The settled windows being accumulated (the last [`SETTLED_WINDOW`] s of each setpoint).
+#[derive(Default)]
+struct Settled {
+    window: Window,
+    window_sq: f64,
+    sum_sq: f64,
+    n: u64,
+}
+
+impl Settled {
+    fn record(
+        &mut self,
+        report: &mut SoakReport,
+        s: &SettledSample,
+        faults: &plant::Faults,
+        target: &[f64; 4],
+    ) {
+        let step = SoakSchedule::STEP;
+        let per_setpoint = (SoakSchedule::SETPOINT_PERIOD / step).round() as u64;
+        let from = ((SoakSchedule::SETPOINT_PERIOD - SETTLED_WINDOW) / step).round() as u64;
+        let in_window = s.k % per_setpoint;
+        if in_window < from {
+            return;
+        }
+        report.max_settled_error = report.max_settled_error.max(s.err);
+        self.sum_sq += s.err * s.err;
+        self.n += 1;
+        let w = &mut self.window;
+        if in_window == from {
+            *w = Window {
+                start: s.k as f64 * step,
+                min_margin: s.margin,
+                ..Window::default()
+            };
+            self.window_sq = 0.0;
+        }
+        w.min_margin = w.min_margin.min(s.margin);
+        w.true_margin = s.true_margin;
+        w.margin = s.margin;
+        w.max_error = w.max_error.max(s.err);
+        w.reconfigured |= s.reconfigured;
+        self.window_sq += s.err * s.err;
+        if in_window + 1 == per_setpoint {
+            w.rms_error = (self.window_sq / (per_setpoint - from) as f64).sqrt();
+            w.faults = *faults;
+            w.target = *target;
+            report.windows.push(std::mem::take(w));
+        }
+    }
 }
 
 /// Samples the resident set; refuses a growth beyond [`RSS_GROWTH_BOUND`] since the first.
@@ -434,16 +756,7 @@ fn print_windows(r: &SoakReport) {
         println!(
             "  attainable windows (attainable_margin >= {ATTAINABLE_MARGIN} at the setpoint): {n}: max {max:.3} m, RMS {rms:.3} m"
         );
-        let drifting: Vec<&Window> = r
-            .windows
-            .iter()
-            .filter(|w| w.margin >= ATTAINABLE_MARGIN && w.max_error > DRIFT_BOUND)
-            .collect();
-        println!(
-            "  attainable but drifting (max error above {DRIFT_BOUND} m): {}",
-            drifting.len()
-        );
-        for w in drifting {
+        for w in drifting_windows(r, "  ", |w| w.margin >= ATTAINABLE_MARGIN) {
             println!(
                 "    t = {:>6.0} s: margin {:.3} (min {:.3}), max {:.2} m, RMS {:.2} m; faults {}",
                 w.start,
@@ -468,6 +781,59 @@ fn print_windows(r: &SoakReport) {
             );
             println!("      faults {}", describe(&w.faults));
         }
+    }
+    print_true_windows(r);
+}
+
+/// The windows `held` counts as attainable whose error exceeds [`DRIFT_BOUND`], after a line
+/// with their count (indented by `indent`).
+fn drifting_windows<'a>(
+    r: &'a SoakReport,
+    indent: &str,
+    held: impl Fn(&Window) -> bool,
+) -> Vec<&'a Window> {
+    let drifting: Vec<&Window> = r
+        .windows
+        .iter()
+        .filter(|w| held(w) && w.max_error > DRIFT_BOUND)
+        .collect();
+    println!(
+        "{indent}attainable but drifting (max error above {DRIFT_BOUND} m): {}",
+        drifting.len()
+    );
+    drifting
+}
+
+/// The settled windows judged by their true margin ([`Window::true_margin`]).
+fn print_true_windows(r: &SoakReport) {
+    let held = |w: &Window| w.true_margin >= ATTAINABLE_MARGIN;
+    let (max, rms, n) = r.error_over(held);
+    println!(
+        "  by the true margin (faults and wind in force since the setpoint, best heading, >= {ATTAINABLE_MARGIN}): {n} attainable windows: max {max:.3} m, RMS {rms:.3} m"
+    );
+    for w in drifting_windows(r, "    ", held) {
+        println!(
+            "      t = {:>6.0} s: true margin {:.3}, attainable_margin {:.3} (min {:.3}), max {:.2} m, RMS {:.2} m; faults {}",
+            w.start,
+            w.true_margin,
+            w.margin,
+            w.min_margin,
+            w.max_error,
+            w.rms_error,
+            describe(&w.faults)
+        );
+    }
+    let (max, rms, n) = r.error_over(|w| !held(w));
+    println!("    not attainable: {n} windows: max {max:.3} m, RMS {rms:.3} m");
+    for w in r.windows.iter().filter(|w| !held(w)) {
+        println!(
+            "      t = {:>6.0} s: true margin {:.3}, max {:.2} m, RMS {:.2} m; faults {}",
+            w.start,
+            w.true_margin,
+            w.max_error,
+            w.rms_error,
+            describe(&w.faults)
+        );
     }
 }
 
@@ -553,6 +919,7 @@ pub fn parse_args(args: &[String]) -> Result<(f64, u64, SoakOptions), String> {
             yaw,
             gains,
             knowledge,
+            probe: Probe::default(),
         },
     ))
 }

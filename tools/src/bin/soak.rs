@@ -6,7 +6,11 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let (seconds, seed, options) = match tools::soak::parse_args(&args) {
+    let parsed = tools::soak::parse_args(&args).and_then(|(seconds, seed, mut options)| {
+        options.probe = tools::soak::Probe::from_env()?;
+        Ok((seconds, seed, options))
+    });
+    let (seconds, seed, options) = match parsed {
         Ok(parsed) => parsed,
         Err(e) => {
             eprintln!("soak: {e}");
