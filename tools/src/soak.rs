@@ -362,7 +362,7 @@ pub struct Probe {
 }
 
 /// The outputs a trace line shows, in this order.
-pub const TRACE_OUTPUTS: [&str; 22] = [
+pub const TRACE_OUTPUTS: [&str; 30] = [
     "x",
     "y",
     "psi",
@@ -385,6 +385,14 @@ pub const TRACE_OUTPUTS: [&str; 22] = [
     "mu_cmd[3]",
     "mu_cmd[4]",
     "alloc_error",
+    "d_hat[1]",
+    "d_hat[2]",
+    "d_hat[3]",
+    "d_hat[4]",
+    "e_hat[1]",
+    "e_hat[2]",
+    "e_hat[3]",
+    "e_hat[4]",
 ];
 
 impl Probe {
