@@ -400,14 +400,23 @@ impl Probe {
     /// that does not parse is an error naming the variable.
     pub fn from_env() -> Result<Self, String> {
         let var = |name: &str| std::env::var(name).ok();
+        Self::parse(
+            var("SOAK_TRACE").as_deref(),
+            var("SOAK_SAVE").as_deref(),
+            var("SOAK_RESUME").as_deref(),
+        )
+    }
+
+    /// The hooks of these values (`SOAK_TRACE`, `SOAK_SAVE`, `SOAK_RESUME`, each optional).
+    pub fn parse(
+        trace: Option<&str>,
+        save: Option<&str>,
+        resume: Option<&str>,
+    ) -> Result<Self, String> {
         Ok(Self {
-            trace: var("SOAK_TRACE").map(|v| parse_trace(&v)).transpose()?,
-            save: var("SOAK_SAVE")
-                .map(|v| parse_at("SOAK_SAVE", &v))
-                .transpose()?,
-            resume: var("SOAK_RESUME")
-                .map(|v| parse_at("SOAK_RESUME", &v))
-                .transpose()?,
+            trace: trace.map(parse_trace).transpose()?,
+            save: save.map(|v| parse_at("SOAK_SAVE", v)).transpose()?,
+            resume: resume.map(|v| parse_at("SOAK_RESUME", v)).transpose()?,
         })
     }
 

@@ -27,3 +27,57 @@ fn a_misspelt_argument_is_refused_not_ignored() {
     assert_eq!((s, seed, o.knobs.wind), (60.0, 3, 0.5));
     assert_eq!(o.compensation, control::Compensation::Actuator);
 }
+
+/// The true margin that judges the soak's windows, on the hand-derived case of the
+/// reconfiguration tests: propeller 1 dead, a wind whose drag on the resting hull is 35 N.
+/// With one propeller dead the zero-moment horizontal forces form a hexagon whose widest
+/// directions reach 40 N (allocator tests, `one_dead_propeller`), and the best heading turns
+/// one of them against the drag: margin 40 / 35. With no propeller dead the same wind is
+/// attainable with more margin, and a wind of twice that drag (140 N) with none.
+#[test]
+fn the_true_margin_of_a_dead_propeller_in_a_35_n_drag_is_40_over_35() {
+    let p = plant::Params::default();
+    let wind_for = |drag: f64| [(drag / (0.5 * p.rho * p.cd_h * p.area_h)).sqrt(), 0.0, 0.0];
+    let mut truth = tools::soak::TrueMargin::new().unwrap();
+    let mut faults = plant::Faults::default();
+    faults[0].e = 1.0;
+    let m = truth.of(&faults, &wind_for(35.0)).unwrap();
+    assert!(
+        (m - 40.0 / 35.0).abs() < 1e-3,
+        "margin {m}, expected {}",
+        40.0 / 35.0
+    );
+    let healthy = truth
+        .of(&plant::Faults::default(), &wind_for(35.0))
+        .unwrap();
+    assert!(healthy > m + 0.1, "healthy margin {healthy}");
+    let strong = truth.of(&faults, &wind_for(140.0)).unwrap();
+    assert!(
+        strong < 1.0,
+        "a 140 N drag with a dead propeller: margin {strong}"
+    );
+}
+
+/// The replay hooks parse or say what they expected; a path may contain colons (the time is
+/// after the last one).
+#[test]
+fn the_replay_hooks_parse_or_name_the_bad_value() {
+    use tools::soak::Probe;
+    let p = Probe::parse(Some("10:20:0.5"), Some("/tmp/a:b.bin:12.5"), None).unwrap();
+    assert_eq!(p.trace, Some((10.0, 20.0, 0.5)));
+    assert_eq!(
+        p.save,
+        Some((std::path::PathBuf::from("/tmp/a:b.bin"), 12.5))
+    );
+    for (trace, save) in [
+        (Some("10:20"), None),
+        (Some("20:10:1"), None),
+        (Some("1:2:0"), None),
+        (None, Some("/tmp/x.bin")),
+        (None, Some("/tmp/x.bin:-1")),
+        (None, Some(":5")),
+    ] {
+        let e = Probe::parse(trace, save, None).unwrap_err();
+        assert!(e.starts_with("SOAK_"), "{e}");
+    }
+}
