@@ -54,8 +54,8 @@
 //! commanded a heading 1 rad away, the allocation delivered no yaw moment, the hull drifted to
 //! 39 m off and stayed there. With `yaw_mode = reconfigure` the yaw moment's allocation weight
 //! is therefore multiplied by [`ReconfigureSettings::yaw_priority`] (default
-//! [`DEFAULT_YAW_PRIORITY`]); an attainable demand is met whatever the weights (up to the allocator's regularisation eps), so this
-//! changes only the saturated compromise.
+//! [`DEFAULT_YAW_PRIORITY`]); an attainable demand is met whatever the weights (up to the
+//! allocator's regularisation eps), so this changes only the saturated compromise.
 //!
 //! # Anti-windup
 //!
