@@ -567,13 +567,14 @@ pub fn soak_with(
         let t = k as f64 * STEP;
         options.probe.save_if_due(&inst, t)?;
         let events = schedule.events(k);
-        let true_margin = truth.update(k, &events, &faults, &schedule.wind(t))?;
+        let wind = schedule.wind(t);
+        let true_margin = truth.update(k, &events, &faults, &wind)?;
         options.probe.trace_events(t, &events);
         target = events.target.unwrap_or(target);
         report.setpoint_changes += usize::from(events.target.is_some());
         report.fault_changes += usize::from(events.faults.is_some());
         faults = events.faults.unwrap_or(faults);
-        apply(&mut inst, &events, schedule.wind(t))?;
+        apply(&mut inst, &events, wind)?;
         inst.do_step(inst.time(), STEP)
             .map_err(|e| format!("step at t = {t}: {}", e.message))?;
         outputs.read(&mut inst, t)?;
@@ -584,7 +585,7 @@ pub fn soak_with(
         let err = outputs.position_error(&target);
         options
             .probe
-            .trace_line(t, err, &schedule.wind(t), &shown, &outputs.values);
+            .trace_line(t, err, &wind, &shown, &outputs.values);
         report.max_error = report.max_error.max(err);
         let sample = SettledSample {
             k,
