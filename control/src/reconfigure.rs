@@ -35,6 +35,11 @@
 //!   [`ReconfigureSettings::arrival_radius`] away, for [`ReconfigureSettings::stalemate_time`];
 //! - engaged, the heading command moves toward the chooser's best heading at
 //!   [`ReconfigureSettings::heading_rate`] at most; otherwise toward `psi_c`, at the same rate;
+//! - engaged but **arrived** (within the arrival radius, no stalemate), the heading command
+//!   stays where it is while the steady demand's margin there is at least `enter_margin`:
+//!   near the target the heading demand still carries the PID's transients, and chasing
+//!   their best heading turned the hull under a demand it already met (the 24 h soak,
+//!   docs/results.md, "The heading held on arrival");
 //! - it **disengages** (hysteresis) when the steady demand's margin at `psi_c` is at least
 //!   [`ReconfigureSettings::exit_margin`] and no stalemate is latched; a stalemate is latched
 //!   until the aerostat is within the arrival radius of its target or the setpoint moves.
@@ -402,14 +407,33 @@ impl Reconfiguration {
         } else if margin_c >= settings.exit_margin {
             state.engaged = false;
         }
-        let goal = if state.engaged { psi_best } else { psi_c };
+        // Arrived with a heading that holds the steady demand with margin: keep it (the
+        // heading demand still carries the PID's transients there, and chasing its best
+        // heading turns the hull under a demand it already meets).
+        let near = distance <= settings.arrival_radius;
+        let mut margin_held = None;
+        if state.engaged && !state.stalemate && near && !first {
+            let m = value(
+                &self
+                    .commanded
+                    .margin(&to_body(&x.steady, psi_cmd), health)?,
+            );
+            if m >= settings.enter_margin {
+                margin_held = Some(m);
+            }
+        }
+        let goal = match (margin_held, state.engaged) {
+            (Some(_), _) => psi_cmd,
+            (None, true) => psi_best,
+            (None, false) => psi_c,
+        };
         let step = settings.heading_rate * x.ts;
         let next = wrap_angle(psi_cmd + wrap_angle(goal - psi_cmd).clamp(-step, step));
         state.psi_cmd = Some(next);
-        let margin = if next == psi_c {
-            margin_c
-        } else {
-            value(&self.commanded.margin(&to_body(&x.steady, next), health)?)
+        let margin = match margin_held {
+            Some(m) if next == psi_cmd => m,
+            _ if next == psi_c => margin_c,
+            _ => value(&self.commanded.margin(&to_body(&x.steady, next), health)?),
         };
         Ok(Reconfigured {
             psi_cmd: next,
@@ -417,7 +441,7 @@ impl Reconfiguration {
             hold_integrators: margin < 1.0,
             engaged: state.engaged,
             stalemate: state.stalemate,
-            near: distance <= settings.arrival_radius,
+            near,
         })
     }
 

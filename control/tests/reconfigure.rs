@@ -374,3 +374,67 @@ fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
         "equal weights held it ({equal} m): not the stalemate"
     );
 }
+
+/// The heading rule once arrived (module docs of `control::reconfigure`), on the hexagon of
+/// propeller 1 dead (this file's header): a steady demand of 30 N along inertial -x has margin
+/// 40 / 30 = 1.33 at heading -45 degrees (body azimuth 225) and 20 sqrt(2) / 30 = 0.94 at the
+/// setpoint's heading 0, so the rule is engaged. A heading demand of 30 N toward inertial 60
+/// degrees (a transient of the PID) is best served at the headings 60 - 45 = 15 or 60 - 225 =
+/// -165 degrees; the nearer from -45 and from 0 degrees is 15. Within the arrival radius at
+/// -45 degrees (margin 1.33 >= enter_margin 1.2) the command stays at -45; at heading 0
+/// (margin 0.94), or at -45 but 10 m from the target, it turns toward 15 degrees at
+/// `heading_rate` (0.1 rad/s: the 60 or 45 degrees take 10.5 or 7.9 s; 30 s leaves time for the
+/// chooser's table).
+#[test]
+fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
+    use allocator::Health;
+    use control::reconfigure::{Inputs, Reconfiguration};
+    let nominal = Params::default();
+    let settings = ReconfigureSettings::default();
+    let mut health = [Health::default(); 4];
+    health[0].e = 1.0;
+    let a = 60f64.to_radians();
+    let run = |psi0: f64, eta: [f64; 4]| {
+        let mut r = Reconfiguration::new(&nominal).unwrap();
+        let mut state = control::ReconfigureState {
+            psi_cmd: Some(psi0),
+            demand: [30.0 * a.cos(), 30.0 * a.sin(), 0.0],
+            engaged: true,
+            fed: true,
+            target: [0.0; 3],
+            ..Default::default()
+        };
+        let setpoint = [0.0; 4];
+        let mut last = None;
+        for _ in 0..(30.0 / DT) as usize {
+            let x = Inputs {
+                setpoint: &setpoint,
+                eta: &eta,
+                steady: [-30.0, 0.0, 0.0, 0.0],
+                health: &health,
+                ts: DT,
+            };
+            last = Some(r.update(&settings, &mut state, &x).unwrap());
+        }
+        last.unwrap()
+    };
+    let (m_best, m_zero) = (40.0 / 30.0, 20.0 * 2f64.sqrt() / 30.0);
+    let at = [0.5, -0.5, 0.0, 0.0];
+    let held = run(-PI / 4.0, at);
+    assert_eq!(held.psi_cmd, -PI / 4.0, "arrived, margin {m_best}: held");
+    assert!((held.margin - m_best).abs() < 1e-3, "{}", held.margin);
+    assert!(held.engaged && !held.stalemate && held.near);
+    let turned = run(0.0, at);
+    assert!(
+        angle_error(turned.psi_cmd, 15f64.to_radians()) < 0.01,
+        "arrived at margin {m_zero}: {} deg, want 15",
+        turned.psi_cmd.to_degrees()
+    );
+    let far = run(-PI / 4.0, [10.0, 0.0, 0.0, 0.0]);
+    assert!(
+        angle_error(far.psi_cmd, 15f64.to_radians()) < 0.01,
+        "10 m away: {} deg, want 15",
+        far.psi_cmd.to_degrees()
+    );
+    assert!(!far.near);
+}

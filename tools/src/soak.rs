@@ -362,7 +362,7 @@ pub struct Probe {
 }
 
 /// The outputs a trace line shows, in this order.
-pub const TRACE_OUTPUTS: [&str; 30] = [
+pub const TRACE_OUTPUTS: [&str; 34] = [
     "x",
     "y",
     "psi",
@@ -393,6 +393,10 @@ pub const TRACE_OUTPUTS: [&str; 30] = [
     "e_hat[2]",
     "e_hat[3]",
     "e_hat[4]",
+    "mu_stuck_hat[1]",
+    "mu_stuck_hat[2]",
+    "mu_stuck_hat[3]",
+    "mu_stuck_hat[4]",
 ];
 
 impl Probe {

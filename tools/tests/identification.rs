@@ -291,6 +291,16 @@ fn confidence_outputs_are_finite_and_within_their_priors() {
     }
 }
 
+/// The soak schedule's seed of the long runs: 2022, or `SCHEDULE_SEED` from the environment
+/// (to check other schedules by hand, `SCHEDULE_SEED=2026 cargo test --release -p tools --test
+/// identification long_run -- --ignored`).
+fn schedule_seed() -> u64 {
+    std::env::var("SCHEDULE_SEED").ok().map_or(2022, |s| {
+        s.parse()
+            .expect("SCHEDULE_SEED must be an unsigned integer")
+    })
+}
+
 /// A soak run through `AerostatFTC` with `knowledge` (`told` or `estimated`), qp and actuator
 /// compensation, on the soak's seeded schedule with `knobs`, for `seconds`: (RMS position
 /// error over the run, largest `e_hat`, whether any `stuck_hat` was set).
@@ -305,7 +315,7 @@ fn soak_run(
         ("fault_knowledge", Setting::Item(knowledge)),
     ];
     let mut f = Ftc::new(&settings, TS).unwrap();
-    let mut schedule = control::scenario::SoakSchedule::new(2022, knobs);
+    let mut schedule = control::scenario::SoakSchedule::new(schedule_seed(), knobs);
     let mut target = TARGET;
     let (mut sum_sq, mut max_e, mut flagged) = (0.0, 0.0_f64, false);
     let steps = (seconds / TS).round() as u64;
@@ -337,7 +347,7 @@ fn soak_run(
 /// 8.6 million steps: run in release, `cargo test --release -p tools --test identification
 /// long_ -- --ignored`.
 #[test]
-#[ignore = "long (1.5-4 min in release, 8.6 million steps): run it by hand, `cargo test --release -p tools --test identification long_run -- --ignored`. Passes for this seed (max e_hat 0.060, 2026-12-25); schedule seed 2026 still reaches 0.245 (control/README.md, Limitations)"]
+#[ignore = "long (1.5-4 min in release, 8.6 million steps): run it by hand, `cargo test --release -p tools --test identification long_run -- --ignored`. Passes for this seed (max e_hat 0.060, 2026-12-25); schedule seeds 2026 and 2027 (SCHEDULE_SEED) still reach 0.245 and 0.647 (control/README.md, Limitations)"]
 fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
     let knobs = control::scenario::SoakKnobs {
         stuck: 0.0,
@@ -345,7 +355,7 @@ fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
         ..control::scenario::SoakKnobs::default()
     };
     let (rms, max_e, flagged) = soak_run("estimated", knobs, 86_400.0);
-    eprintln!("24 h without stuck or loss: RMS error {rms:.3} m, max e_hat {max_e:.4}, stuck flag {flagged}");
+    eprintln!("24 h without stuck or loss, schedule seed {}: RMS error {rms:.3} m, max e_hat {max_e:.4}, stuck flag {flagged}", schedule_seed());
     assert!(!flagged, "a stuck flag without a stuck propeller");
     assert!(max_e <= 0.1, "an e_hat of {max_e} without a loss");
 }
