@@ -96,8 +96,7 @@ pub struct ReconfigureSettings {
     pub enter_margin: f64,
     /// ... and disengages when it is back at or above this, >= `enter_margin` (default 1.5).
     pub exit_margin: f64,
-    /// Largest rate of the commanded heading, rad/s, > 0 (default 0.1: a half turn in 31 s,
-    /// well inside the yaw loop's bandwidth of about 1 rad/s with the paper's gains).
+    /// Largest rate of the commanded heading, rad/s, > 0 (default [`DEFAULT_HEADING_RATE`]).
     pub heading_rate: f64,
     /// Time constant of the heading demand's and the closing speed's filters, s, > 0 (default
     /// 2 s: longer than the PID's derivative transients, shorter than a transit).
@@ -116,6 +115,18 @@ pub struct ReconfigureSettings {
     pub yaw_priority: f64,
 }
 
+/// Default [`ReconfigureSettings::heading_rate`], rad/s: 0.25, a half turn in 12.6 s, a
+/// quarter of the yaw loop's bandwidth (about 1 rad/s), so the hull lags the command by about
+/// a quarter radian. A fault set arrives every 180 s in the soak and the windows that count
+/// are the last 100 s of a setpoint, so a recovery that needs a half turn must finish within
+/// seconds (0.1 rad/s took 31 s, and the chooser's best heading for a moving demand ran ahead
+/// of it). Measured on three 24 h soak schedules, 0.1 / 0.25 / 0.5 (docs/results.md, "The
+/// heading rate"): drifting windows 23 / 16 / 9 over the three; 0.5 is better in the soak but
+/// fails two episode tests (`control/tests/reconfigure.rs`: the told two-stuck episode ends
+/// 9 m off, and the unattainable three-stuck case ends with a believed margin of 2.9), so the
+/// default stays at 0.25 until those are understood.
+pub const DEFAULT_HEADING_RATE: f64 = 0.25;
+
 /// Default [`ReconfigureSettings::yaw_priority`]: 100. In transit the PID asks for several
 /// hundred newtons (0.25 x 83 kg x 40 m = 830 N at 40 m with the station-keeping gains) of
 /// the 80 N the propellers have, and for a yaw moment of up to about 100 N m; the weighted
@@ -130,7 +141,7 @@ impl Default for ReconfigureSettings {
         Self {
             enter_margin: 1.2,
             exit_margin: 1.5,
-            heading_rate: 0.1,
+            heading_rate: DEFAULT_HEADING_RATE,
             demand_tau: 2.0,
             stalemate_time: 20.0,
             closing_speed: 0.05,

@@ -347,7 +347,9 @@ fn a_told_soak_episode_of_two_stuck_propellers_reaches_its_setpoint_with_reconfi
 /// unattainable force the PID asks as the hull drifts, the heading never turns and the hull
 /// stalls tens of metres off (39 m in the soak). With the yaw moment's weight multiplied by
 /// the default priority the hull turns and holds: within the 5 m of drift over the
-/// 180 s the fault set lasts, and within 1 m at its end.
+/// 180 s the fault set lasts, and within 1 m at its end. Both at the heading rate the episode
+/// was traced with, 0.1 rad/s: at the default 0.25 the hull turns before the drift builds and
+/// equal weights hold it too (0.07 mm), so the contrast needs the slower turn.
 #[test]
 #[ignore = "a closed-loop run of minutes in a debug build: `cargo xtask test` runs it in release (cargo test --release -p control --test reconfigure -- --ignored)"]
 fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
@@ -357,6 +359,7 @@ fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
             ..settings(YawMode::Reconfigure, Gains::station_keeping())
         };
         s.reconfigure.yaw_priority = yaw_priority;
+        s.reconfigure.heading_rate = 0.1;
         s
     };
     let (e, faults) = soak_episode(
@@ -383,8 +386,8 @@ fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
 /// -165 degrees; the nearer from -45 and from 0 degrees is 15. Within the arrival radius at
 /// -45 degrees (margin 1.33 >= enter_margin 1.2) the command stays at -45; at heading 0
 /// (margin 0.94), or at -45 but 10 m from the target, it turns toward 15 degrees at
-/// `heading_rate` (0.1 rad/s: the 60 or 45 degrees take 10.5 or 7.9 s; 30 s leaves time for the
-/// chooser's table).
+/// `heading_rate` (at the default 0.25 rad/s the 60 or 45 degrees take 4.2 or 3.1 s; 30 s
+/// leaves time for the chooser's table).
 #[test]
 fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
     use allocator::Health;
