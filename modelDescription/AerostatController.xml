@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{191e6e79-9292-7a2d-40b1-0fb2ceb1a930}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatController" guid="{d7640840-7890-e160-0305-ee1a12e72530}" description="Fault-tolerant tracking controller of the multi-vectored-propeller aerostat (Chen et al. 2022): thrust-offset observer, PID, fault compensation and pinv or Clarabel allocation, sampled every Ts at the communication points" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -525,7 +525,7 @@
       <Real min="1.0" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="heading_rate_max" valueReference="143" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="0.25"/>
+      <Real unit="rad/s" min="0.0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="reconfigure_demand_tau" valueReference="144" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="2.0"/>

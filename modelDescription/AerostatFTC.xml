@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{9b2c58c2-d1c4-d947-e0b5-43e1c96c4c52}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{2b972519-21d3-57d7-fa40-8bf83b6c2fa2}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -675,7 +675,7 @@
       <Real min="1.0" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="heading_rate_max" valueReference="193" description="Largest rate of the yaw command with yaw_mode = reconfigure (setpoint yaw changes are followed at this rate too)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="0.25"/>
+      <Real unit="rad/s" min="0.0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="reconfigure_demand_tau" valueReference="194" description="Time constant of the filters of the heading demand (the PID force) and of the closing speed" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="2.0"/>

@@ -115,17 +115,15 @@ pub struct ReconfigureSettings {
     pub yaw_priority: f64,
 }
 
-/// Default [`ReconfigureSettings::heading_rate`], rad/s: 0.25, a half turn in 12.6 s, a
-/// quarter of the yaw loop's bandwidth (about 1 rad/s), so the hull lags the command by about
-/// a quarter radian. A fault set arrives every 180 s in the soak and the windows that count
-/// are the last 100 s of a setpoint, so a recovery that needs a half turn must finish within
-/// seconds (0.1 rad/s took 31 s, and the chooser's best heading for a moving demand ran ahead
-/// of it). Measured on three 24 h soak schedules, 0.1 / 0.25 / 0.5 (docs/results.md, "The
-/// heading rate"): drifting windows 23 / 16 / 9 over the three; 0.5 is better in the soak but
-/// fails two episode tests (`control/tests/reconfigure.rs`: the told two-stuck episode ends
-/// 9 m off, and the unattainable three-stuck case ends with a believed margin of 2.9), so the
-/// default stays at 0.25 until those are understood.
-pub const DEFAULT_HEADING_RATE: f64 = 0.25;
+/// Default [`ReconfigureSettings::heading_rate`], rad/s: 0.5, a half turn in 6.3 s, half the
+/// yaw loop's bandwidth (about 1 rad/s), so the hull lags the command by at most about half a
+/// radian. A fault set arrives every 180 s in the soak and the windows that count are the
+/// last 100 s of a setpoint, so a recovery that needs a half turn must finish within seconds
+/// (0.1 rad/s took 31 s, and the chooser's best heading for a moving demand ran ahead of it).
+/// Measured on three 24 h soak schedules at 0.1 / 0.25 / 0.5 rad/s (docs/results.md, "The
+/// heading rate"): 23 / 16 / 9 drifting windows over the three, the sum of the squared
+/// settled RMS 27.5 / 4.4 / 3.1 m^2; 1.0 was worse than 0.5 on the seed tried.
+pub const DEFAULT_HEADING_RATE: f64 = 0.5;
 
 /// Default [`ReconfigureSettings::yaw_priority`]: 100. In transit the PID asks for several
 /// hundred newtons (0.25 x 83 kg x 40 m = 830 N at 40 m with the station-keeping gains) of

@@ -52,7 +52,7 @@ static AEROSTAT_CONTROLLER: LazyLock<Interface> =
 
 impl Spec for AerostatController {
     const NAME: &'static str = "AerostatController";
-    const TOKEN: &'static str = "{061c3c9f-bbd5-e2eb-df93-18bdf7aa1135}";
+    const TOKEN: &'static str = "{e8584120-8e0c-e76a-6656-58f5616e5fad}";
     const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_CONTROLLER
@@ -66,7 +66,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{9849c1a8-76b6-72d7-3d76-d86a46f64426}";
+    const TOKEN: &'static str = "{b9396d02-a204-1cd1-b64c-baf9203f2f9e}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC
