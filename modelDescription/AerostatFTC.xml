@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{2b972519-21d3-57d7-fa40-8bf83b6c2fa2}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{de387a72-7e0e-1bca-e18a-3f950f704046}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -686,7 +686,7 @@
     <ScalarVariable name="stalemate_closing_speed" valueReference="196" description="Closing speed on the target below which the aerostat counts as not closing" causality="parameter" variability="fixed">
       <Real unit="m/s" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="arrival_radius" valueReference="197" description="Within this distance of the target there is no stalemate; reaching it clears one" causality="parameter" variability="fixed">
+    <ScalarVariable name="arrival_radius" valueReference="197" description="Within this distance of the target no stalemate is declared (a latched one stays until the setpoint moves) and an engaged rule holds its heading" causality="parameter" variability="fixed">
       <Real unit="m" min="0.0" start="2.0"/>
     </ScalarVariable>
     <ScalarVariable name="attainable_margin" valueReference="198" description="yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample" causality="output" variability="continuous">
@@ -695,7 +695,7 @@
     <ScalarVariable name="reconfigured" valueReference="199" description="yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="stalemate" valueReference="200" description="A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
+    <ScalarVariable name="stalemate" valueReference="200" description="A stalemate is latched (until the setpoint moves): the demand was unattainable and the aerostat did not close on its target for stalemate_time" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="psi_cmd" valueReference="201" description="The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)" causality="output" variability="continuous">

@@ -35,14 +35,17 @@
 //!   [`ReconfigureSettings::arrival_radius`] away, for [`ReconfigureSettings::stalemate_time`];
 //! - engaged, the heading command moves toward the chooser's best heading at
 //!   [`ReconfigureSettings::heading_rate`] at most; otherwise toward `psi_c`, at the same rate;
-//! - engaged but **arrived** (within the arrival radius, no stalemate), the heading command
-//!   stays where it is while the steady demand's margin there is at least `enter_margin`:
+//! - engaged but **arrived** (within the arrival radius), the heading command stays where it
+//!   is while the steady demand's margin there is at least `enter_margin`:
 //!   near the target the heading demand still carries the PID's transients, and chasing
 //!   their best heading turned the hull under a demand it already met (the 24 h soak,
 //!   docs/results.md, "The heading held on arrival");
 //! - it **disengages** (hysteresis) when the steady demand's margin at `psi_c` is at least
-//!   [`ReconfigureSettings::exit_margin`] and no stalemate is latched; a stalemate is latched
-//!   until the aerostat is within the arrival radius of its target or the setpoint moves.
+//!   [`ReconfigureSettings::exit_margin`] and no stalemate is latched; a stalemate stays
+//!   latched until the setpoint moves. Arriving only stops its timer: a fault set that needed
+//!   a stalemate to engage the rule has a margin at `psi_c` that looks sufficient, and
+//!   releasing the heading on arrival sent the hull back to the heading where it had stalled
+//!   (docs/results.md, "The stalemate latched for the setpoint").
 //!
 //! What the user gives up: while engaged the yaw setpoint is not tracked (the output
 //! `reconfigured` says so), and every setpoint yaw change is followed at `heading_rate`. A
@@ -106,7 +109,8 @@ pub struct ReconfigureSettings {
     /// Closing speed below which the aerostat counts as not closing on its target, m/s, > 0
     /// (default 0.05).
     pub closing_speed: f64,
-    /// Within this distance of the target there is no stalemate, m, > 0 (default 2 m).
+    /// Within this distance of the target no stalemate is declared (a latched one stays) and
+    /// an engaged rule holds its heading, m, > 0 (default 2 m).
     pub arrival_radius: f64,
     /// The allocation weight of the yaw moment is multiplied by this, >= 1 (default
     /// [`DEFAULT_YAW_PRIORITY`]): when the demand is unattainable the least-squares
@@ -398,18 +402,7 @@ impl Reconfiguration {
         };
         let unattained = value(&current) < 1.0;
 
-        // Stalemate: unattainable at the commanded heading, far away, not closing.
-        if moved || distance <= settings.arrival_radius {
-            state.stalemate = false;
-            state.stalled_for = 0.0;
-        } else if unattained && state.closing < settings.closing_speed {
-            state.stalled_for += x.ts;
-            if state.stalled_for >= settings.stalemate_time {
-                state.stalemate = true;
-            }
-        } else {
-            state.stalled_for = 0.0;
-        }
+        state.track_stalemate(settings, moved, distance, unattained, x.ts);
 
         if margin_c < settings.enter_margin || state.stalemate {
             state.engaged = true;
@@ -421,7 +414,7 @@ impl Reconfiguration {
         // heading turns the hull under a demand it already meets).
         let near = distance <= settings.arrival_radius;
         let mut margin_held = None;
-        if state.engaged && !state.stalemate && near && !first {
+        if state.engaged && near && !first {
             let m = value(
                 &self
                     .commanded
@@ -470,6 +463,34 @@ impl Reconfiguration {
             for (d, x) in state.demand.iter_mut().zip(demand) {
                 *d += alpha * (x - *d);
             }
+        }
+    }
+}
+
+impl ReconfigureState {
+    /// Stalemate bookkeeping: unattainable at the commanded heading, farther than the arrival
+    /// radius, not closing, for `stalemate_time`. Latched until the setpoint moves; arrival
+    /// stops the timer only.
+    fn track_stalemate(
+        &mut self,
+        settings: &ReconfigureSettings,
+        moved: bool,
+        distance: f64,
+        unattained: bool,
+        ts: f64,
+    ) {
+        if moved {
+            self.stalemate = false;
+            self.stalled_for = 0.0;
+        } else if distance <= settings.arrival_radius {
+            self.stalled_for = 0.0;
+        } else if unattained && self.closing < settings.closing_speed {
+            self.stalled_for += ts;
+            if self.stalled_for >= settings.stalemate_time {
+                self.stalemate = true;
+            }
+        } else {
+            self.stalled_for = 0.0;
         }
     }
 }

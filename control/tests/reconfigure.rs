@@ -459,3 +459,78 @@ fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
     );
     assert!(!far.near);
 }
+
+/// A stalemate stays latched until the setpoint moves: arriving stops its timer but keeps
+/// the rule engaged, so the heading that brought the aerostat back is held instead of
+/// handing the yaw back to `psi_c`. The dead-propeller hexagon of the test above: a 5 N
+/// steady demand along -x has a margin of at least 20 sqrt 2 / 5 = 5.7 at every heading
+/// (above `exit_margin`, so only a stalemate engages the rule), and a 100 N heading demand
+/// toward 60 degrees is attainable at no heading (at most 40 N along any direction: margin
+/// 0.4), best served at 60 - 45 = 15 degrees. 10 m away and not closing, the stalemate is
+/// declared after `stalemate_time` (20 s) and the command turns to 15 degrees; arrived, the
+/// stalemate stays and the command stays exactly where it was (the code before 2026-12-25
+/// cleared the stalemate there, disengaged and turned back to 0); a new setpoint clears it,
+/// the rule disengages and the command returns to the setpoint's yaw.
+#[test]
+fn a_stalemate_stays_latched_on_arrival_until_the_setpoint_moves() {
+    use allocator::Health;
+    use control::reconfigure::{Inputs, Reconfiguration, Reconfigured};
+    let nominal = Params::default();
+    let settings = ReconfigureSettings::default();
+    let mut health = [Health::default(); 4];
+    health[0].e = 1.0;
+    let a = 60f64.to_radians();
+    let mut r = Reconfiguration::new(&nominal).unwrap();
+    let mut state = control::ReconfigureState {
+        psi_cmd: Some(0.0),
+        demand: [100.0 * a.cos(), 100.0 * a.sin(), 0.0],
+        fed: true,
+        target: [0.0; 3],
+        ..Default::default()
+    };
+    let mut run = |seconds: f64, setpoint: [f64; 4], eta: [f64; 4]| -> Vec<Reconfigured> {
+        (0..(seconds / DT) as usize)
+            .map(|_| {
+                let x = Inputs {
+                    setpoint: &setpoint,
+                    eta: &eta,
+                    steady: [-5.0, 0.0, 0.0, 0.0],
+                    health: &health,
+                    ts: DT,
+                };
+                r.update(&settings, &mut state, &x).unwrap()
+            })
+            .collect()
+    };
+    let far = run(40.0, [0.0; 4], [10.0, 0.0, 0.0, 0.0]);
+    let declared = far.iter().position(|o| o.stalemate).expect("a stalemate");
+    let t = declared as f64 * DT;
+    assert!(
+        (t - settings.stalemate_time).abs() < 0.1,
+        "declared at {t} s"
+    );
+    assert!(far[..declared]
+        .iter()
+        .all(|o| !o.engaged && o.psi_cmd == 0.0));
+    let last = far.last().unwrap();
+    assert!(last.engaged && !last.near);
+    assert!(
+        angle_error(last.psi_cmd, 15f64.to_radians()) < 0.01,
+        "after the stalemate: {} deg, want 15",
+        last.psi_cmd.to_degrees()
+    );
+    let psi_held = last.psi_cmd;
+    let arrived = run(30.0, [0.0; 4], [0.5, -0.5, 0.0, 0.0]);
+    for o in &arrived {
+        assert!(o.stalemate && o.engaged && o.near);
+        assert_eq!(o.psi_cmd, psi_held, "arrived: the heading is held");
+        assert!(o.margin >= settings.enter_margin, "{}", o.margin);
+    }
+    let moved = run(30.0, [0.5, -0.5, 0.0, 0.0], [0.5, -0.5, 0.0, 0.0]);
+    assert!(moved.iter().all(|o| !o.stalemate && !o.engaged));
+    assert_eq!(
+        moved.last().unwrap().psi_cmd,
+        0.0,
+        "back to the setpoint's yaw"
+    );
+}

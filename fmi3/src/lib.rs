@@ -52,7 +52,7 @@ static AEROSTAT_CONTROLLER: LazyLock<Interface> =
 
 impl Spec for AerostatController {
     const NAME: &'static str = "AerostatController";
-    const TOKEN: &'static str = "{e8584120-8e0c-e76a-6656-58f5616e5fad}";
+    const TOKEN: &'static str = "{de8d6d18-14ad-db88-0d0b-99cd9d213819}";
     const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_CONTROLLER
@@ -66,7 +66,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{b9396d02-a204-1cd1-b64c-baf9203f2f9e}";
+    const TOKEN: &'static str = "{f390fb05-1b45-b903-5d4b-32d63b593282}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC

@@ -190,13 +190,13 @@ block! {
         closing_speed: Real = parameter("stalemate_closing_speed", reconfigure_defaults().closing_speed).unit("m/s").min(0.0)
             => "Closing speed on the target below which the aerostat counts as not closing",
         arrival_radius: Real = parameter("arrival_radius", reconfigure_defaults().arrival_radius).unit("m").min(0.0)
-            => "Within this distance of the target there is no stalemate; reaching it clears one",
+            => "Within this distance of the target no stalemate is declared (a latched one stays until the setpoint moves) and an engaged rule holds its heading",
         attainable_margin: Real = output("attainable_margin")
             => "yaw_mode = reconfigure: margin of the steady demand (weight minus buoyancy, the believed wind's drag, the PID's integral force) at the commanded heading for the believed faults; above 1 the propellers can hold the aerostat at rest there. -1 in the other yaw modes (not computed); 0 before the first sample",
         reconfigured: Boolean = output("reconfigured")
             => "yaw_mode = reconfigure: the yaw setpoint is given up (unattainable demand at psi_c, or a stalemate)",
         stalemate: Boolean = output("stalemate")
-            => "A stalemate is latched: the demand was unattainable and the aerostat did not close on its target for stalemate_time",
+            => "A stalemate is latched (until the setpoint moves): the demand was unattainable and the aerostat did not close on its target for stalemate_time",
         psi_cmd: Real = output("psi_cmd").unit("rad")
             => "The yaw the PID tracked this sample: psi_c, the bearing (toward_target) or the reconfigured heading (0 before the first sample)",
     }
