@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{de387a72-7e0e-1bca-e18a-3f950f704046}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerostatFTC" guid="{ef24f7ae-429a-ff7c-d32c-0f553c960118}" description="Fault-tolerant tracking control of the multi-vectored-propeller aerostat (Chen et al. 2022), closed loop: plant with faulty propellers, thrust-offset observer, PID, compensation and pinv or Clarabel allocation sampled every Ts; the default experiment is the paper's 200 s tracking run" generationTool="aerostat-ftc fmu crate" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerostatFTC" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -725,16 +725,19 @@
     <ScalarVariable name="reconfigure_yaw_priority" valueReference="209" description="yaw_mode = reconfigure multiplies the allocation weight of Mpsi (w_alloc[4]) by this, so that an unattainable demand still gets the yaw moment that turns the hull to the chosen heading" causality="parameter" variability="fixed">
       <Real min="1.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="allocator_code" valueReference="210" description="`allocator` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `allocator` in force; 1 = pinv, 2 = qp select that item and take precedence over `allocator`" causality="parameter" variability="tunable">
+    <ScalarVariable name="reconfigure_correction_force" valueReference="210" description="yaw_mode = reconfigure counts the steady demand as held at a heading only if the propellers can also add this much force in every horizontal direction (eight probes); 0 turns the reserve off" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="allocator_code" valueReference="211" description="`allocator` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `allocator` in force; 1 = pinv, 2 = qp select that item and take precedence over `allocator`" causality="parameter" variability="tunable">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="compensation_code" valueReference="211" description="`compensation` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `compensation` in force; 1 = none, 2 = force, 3 = actuator select that item and take precedence over `compensation`" causality="parameter" variability="tunable">
+    <ScalarVariable name="compensation_code" valueReference="212" description="`compensation` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `compensation` in force; 1 = none, 2 = force, 3 = actuator select that item and take precedence over `compensation`" causality="parameter" variability="tunable">
       <Integer min="0" max="3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="yaw_mode_code" valueReference="212" description="`yaw_mode` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `yaw_mode` in force; 1 = fixed, 2 = toward_target, 3 = reconfigure select that item and take precedence over `yaw_mode`" causality="parameter" variability="fixed">
+    <ScalarVariable name="yaw_mode_code" valueReference="213" description="`yaw_mode` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `yaw_mode` in force; 1 = fixed, 2 = toward_target, 3 = reconfigure select that item and take precedence over `yaw_mode`" causality="parameter" variability="fixed">
       <Integer min="0" max="3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_knowledge_code" valueReference="213" description="`fault_knowledge` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `fault_knowledge` in force; 1 = told, 2 = estimated select that item and take precedence over `fault_knowledge`" causality="parameter" variability="fixed">
+    <ScalarVariable name="fault_knowledge_code" valueReference="214" description="`fault_knowledge` as an Integer, for masters that do not read Enumeration variables (Ecos, libcosim): 0 (the start) leaves `fault_knowledge` in force; 1 = told, 2 = estimated select that item and take precedence over `fault_knowledge`" causality="parameter" variability="fixed">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -27,8 +27,9 @@
 //!   [`ReconfigureSettings::demand_tau`]: at a setpoint it is the steady demand, in transit the
 //!   force that moves the aerostat toward its target. [`allocator::HeadingChooser`] keeps the
 //!   heading at which it has the largest margin (ties keep the current heading);
-//! - the controller **engages** when the steady demand's margin at the setpoint's yaw `psi_c`
-//!   falls below [`ReconfigureSettings::enter_margin`], or on a **stalemate**: the heading
+//! - the controller **engages** when the steady demand is not held at the setpoint's yaw
+//!   `psi_c`: its margin, or the reserve margin (below), falls below
+//!   [`ReconfigureSettings::enter_margin`]; or on a **stalemate**: the heading
 //!   demand unattainable (margin below 1) at the commanded heading while the aerostat does not
 //!   close on its target (closing speed, low-pass filtered with `demand_tau`, below
 //!   [`ReconfigureSettings::closing_speed`]) farther than
@@ -36,11 +37,12 @@
 //! - engaged, the heading command moves toward the chooser's best heading at
 //!   [`ReconfigureSettings::heading_rate`] at most; otherwise toward `psi_c`, at the same rate;
 //! - engaged but **arrived** (within the arrival radius), the heading command stays where it
-//!   is while the steady demand's margin there is at least `enter_margin`:
+//!   is while the steady demand's margin and the reserve margin there are at least
+//!   `enter_margin`:
 //!   near the target the heading demand still carries the PID's transients, and chasing
 //!   their best heading turned the hull under a demand it already met (the 24 h soak,
 //!   docs/results.md, "The heading held on arrival");
-//! - it **disengages** (hysteresis) when the steady demand's margin at `psi_c` is at least
+//! - it **disengages** (hysteresis) when both margins at `psi_c` are at least
 //!   [`ReconfigureSettings::exit_margin`] and no stalemate is latched; a stalemate stays
 //!   latched until the setpoint moves. Arriving only stops its timer: a fault set that needed
 //!   a stalemate to engage the rule has a margin at `psi_c` that looks sufficient, and
@@ -51,6 +53,28 @@
 //! `reconfigured` says so), and every setpoint yaw change is followed at `heading_rate`. A
 //! demand attainable at no heading keeps the best heading found (the chooser's tie rule keeps
 //! the current one when nothing is better), so the heading neither flips nor becomes NaN.
+//!
+//! # The correction reserve
+//!
+//! A margin above 1 says the propellers can hold `D_s` itself, not that they can correct a
+//! displacement from it. With two stuck propellers and no floors the horizontal attainable
+//! set at zero yaw moment is a wedge with its apex at the origin: traced in the 24 h soak
+//! (seed 2024, 5 580 s, propellers 1 and 2 stuck at 2.92 and 1.60 rad, at heading -0.70
+//! rad), up to 24-32 N between -120 and 45 degrees inertial and nothing in the other 165
+//! degrees. The steady demand lay inside the wedge with margin 6, so the rule stayed
+//! disengaged, while the PID asked for 100-400 N along -x, which the wedge does not hold,
+//! and the aerostat left for 20 m. So the steady demand counts as *held* at a heading only
+//! when, beside its margin, the **reserve margin** is at least the threshold too: the
+//! smallest margin of the eight probes `D_s + F_r u_k`, `u_k` the horizontal unit vectors of
+//! the inertial frame 45 degrees apart and `F_r` = [`ReconfigureSettings::correction_force`].
+//! The attainable set is convex, so all eight probes attainable means the octagon they span
+//! is: a correction of at least `F_r cos(22.5 deg) = 0.92 F_r` in every horizontal direction.
+//! The reserve decides engaging, disengaging and the hold on arrival; the `attainable_margin`
+//! output and the integrators' hold stay on the margin of `D_s` alone. The margins are solved
+//! for `D_s` on a grid of [`RESERVE_FORCE_STEP`] and the heading on a grid of
+//! [`RESERVE_HEADING_STEP`] and cached by that key (the last eight), so a hover costs one
+//! lookup a sample and a cached value is what a fresh solve would give (to the solvers'
+//! tolerance: each probe's solver tracks its last solution).
 //!
 //! # Yaw priority
 //!
@@ -117,6 +141,11 @@ pub struct ReconfigureSettings {
     /// allocation then serves the yaw moment before the forces, so the hull can still turn
     /// to the heading the rule chooses (module docs, "Yaw priority").
     pub yaw_priority: f64,
+    /// The correction reserve, N, >= 0 (default [`DEFAULT_CORRECTION_FORCE`]): the steady
+    /// demand counts as held at a heading only if the propellers can also add this much force
+    /// in every horizontal direction (module docs, "The correction reserve"). 0 turns the
+    /// reserve off (the margin of the steady demand alone decides).
+    pub correction_force: f64,
 }
 
 /// Default [`ReconfigureSettings::heading_rate`], rad/s: 0.5, a half turn in 6.3 s, half the
@@ -138,6 +167,12 @@ pub const DEFAULT_HEADING_RATE: f64 = 0.5;
 /// unable to turn in the soak's stalemates.
 pub const DEFAULT_YAW_PRIORITY: f64 = 100.0;
 
+/// Default [`ReconfigureSettings::correction_force`], N: 10, an eighth of the 80 N the four
+/// propellers have, what the station-keeping PID asks for about 0.5 m off (module docs, "The
+/// correction reserve"). Measured on three 24 h soak schedules (docs/results.md, "The
+/// correction reserve").
+pub const DEFAULT_CORRECTION_FORCE: f64 = 10.0;
+
 impl Default for ReconfigureSettings {
     fn default() -> Self {
         Self {
@@ -149,6 +184,7 @@ impl Default for ReconfigureSettings {
             closing_speed: 0.05,
             arrival_radius: 2.0,
             yaw_priority: DEFAULT_YAW_PRIORITY,
+            correction_force: DEFAULT_CORRECTION_FORCE,
         }
     }
 }
@@ -187,6 +223,13 @@ impl ReconfigureSettings {
                 "reconfigure_yaw_priority",
                 self.yaw_priority,
                 "must be finite and at least 1 (it multiplies the yaw moment's allocation weight)",
+            );
+        }
+        if !(self.correction_force.is_finite() && self.correction_force >= 0.0) {
+            return bad(
+                "reconfigure_correction_force",
+                self.correction_force,
+                "must be finite and at least 0 (0 turns the correction reserve off)",
             );
         }
         let positive = [
@@ -291,7 +334,38 @@ pub struct Reconfiguration {
     /// The margin of the zero steady demand for a health (a zero direction cannot be tracked:
     /// without this every sample of a calm, neutrally buoyant hover would solve).
     zero: Option<([Health; 4], f64)>,
+    /// Margins of the eight correction probes, one solver each so that each tracks its own
+    /// probe as the steady demand moves (module docs, "The correction reserve").
+    reserve: Vec<Attainable>,
+    /// The last few reserve margins by their quantised key: a pure function of the key, so
+    /// the cache never changes a result.
+    reserve_cache: Vec<(ReserveKey, f64)>,
 }
+
+/// What a reserve margin is a function of: the held health, the heading and the steady
+/// demand on the grids [`RESERVE_HEADING_STEP`] and [`RESERVE_FORCE_STEP`], and the reserve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ReserveKey {
+    health: [Health; 4],
+    psi: i64,
+    steady: [i64; 3],
+    force: f64,
+}
+
+/// Heading grid of the reserve margin, rad: 0.02 (the reserve is a coarse test; without a
+/// grid the probes would be solved every sample the heading or the demand moves).
+pub const RESERVE_HEADING_STEP: f64 = 0.02;
+
+/// Steady-demand grid of the reserve margin, N: 0.5, a fortieth of a propeller's range (it
+/// moves a 10 N probe's margin by a few percent).
+pub const RESERVE_FORCE_STEP: f64 = 0.5;
+
+/// Reserve margins kept: the rule asks for two headings a sample (`psi_c` and the command),
+/// and a demand on a grid line flickers between neighbouring keys.
+const RESERVE_CACHE: usize = 8;
+
+/// Probes of the reserve margin: horizontal directions 45 degrees apart.
+const RESERVE_PROBES: usize = 8;
 
 /// What one reconfiguration update reads.
 pub struct Inputs<'a> {
@@ -328,6 +402,10 @@ impl Reconfiguration {
             chooser: HeadingChooser::new(&rows, &settings, options)?,
             f_max: nominal.f_max,
             zero: None,
+            reserve: (0..RESERVE_PROBES)
+                .map(|_| Attainable::new(&rows, &settings))
+                .collect::<Result<_, _>>()?,
+            reserve_cache: Vec::with_capacity(RESERVE_CACHE),
         })
     }
 
@@ -357,6 +435,45 @@ impl Reconfiguration {
             self.zero = Some((std::array::from_fn(|i| health[i]), m));
         }
         Ok(m)
+    }
+
+    /// The reserve margin at heading `psi` (module docs, "The correction reserve"): the
+    /// smallest margin of the eight probes `D_s + force u_k` (`u_k` horizontal, inertial, 45
+    /// degrees apart), with `D_s` and `psi` on their grids; infinite when `force` is 0. Never
+    /// NaN: an unreachable or failed probe counts as margin 0.
+    pub fn reserve_margin(
+        &mut self,
+        steady: &[f64; 4],
+        psi: f64,
+        health: &[Health; 4],
+        force: f64,
+    ) -> Result<f64, ControlError> {
+        if force == 0.0 {
+            return Ok(f64::INFINITY);
+        }
+        let grid = |v: f64, step: f64| (v / step).round() as i64;
+        let key = ReserveKey {
+            health: *health,
+            psi: grid(wrap_angle(psi), RESERVE_HEADING_STEP),
+            steady: std::array::from_fn(|j| grid(steady[j], RESERVE_FORCE_STEP)),
+            force,
+        };
+        if let Some((_, m)) = self.reserve_cache.iter().find(|(k, _)| *k == key) {
+            return Ok(*m);
+        }
+        let d = key.steady.map(|q| q as f64 * RESERVE_FORCE_STEP);
+        let psi_q = key.psi as f64 * RESERVE_HEADING_STEP;
+        let mut worst = f64::INFINITY;
+        for (k, solver) in self.reserve.iter_mut().enumerate() {
+            let (s, c) = (k as f64 * std::f64::consts::FRAC_PI_4).sin_cos();
+            let probe = [d[0] + force * c, d[1] + force * s, d[2], 0.0];
+            worst = worst.min(value(&solver.margin(&to_body(&probe, psi_q), health)?));
+        }
+        if self.reserve_cache.len() == RESERVE_CACHE {
+            self.reserve_cache.remove(0);
+        }
+        self.reserve_cache.push((key, worst));
+        Ok(worst)
     }
 
     /// One sample of the heading rule (module docs), before the PID runs: updates `state`,
@@ -389,10 +506,13 @@ impl Reconfiguration {
         state.health = Some(held);
         let health = &held[..];
         let margin_c = self.steady_margin(&x.steady, psi_c, health)?;
+        // Held at psi_c: the steady demand with margin and the correction reserve.
+        let force = settings.correction_force;
+        let held_c = margin_c.min(self.reserve_margin(&x.steady, psi_c, &held, force)?);
         let demand = [state.demand[0], state.demand[1], state.demand[2], 0.0];
         // The heading table is needed only while the rule is (or may become) engaged; otherwise
         // the margin of the heading demand at the commanded heading is enough.
-        let watching = state.engaged || state.stalled_for > 0.0 || margin_c < settings.enter_margin;
+        let watching = state.engaged || state.stalled_for > 0.0 || held_c < settings.enter_margin;
         let (current, psi_best) = if watching {
             let choice: HeadingChoice = self.chooser.choose(&demand, psi_cmd, health)?;
             (choice.current, choice.psi_best)
@@ -404,9 +524,9 @@ impl Reconfiguration {
 
         state.track_stalemate(settings, moved, distance, unattained, x.ts);
 
-        if margin_c < settings.enter_margin || state.stalemate {
+        if held_c < settings.enter_margin || state.stalemate {
             state.engaged = true;
-        } else if margin_c >= settings.exit_margin {
+        } else if held_c >= settings.exit_margin {
             state.engaged = false;
         }
         // Arrived with a heading that holds the steady demand with margin: keep it (the
@@ -420,7 +540,8 @@ impl Reconfiguration {
                     .commanded
                     .margin(&to_body(&x.steady, psi_cmd), health)?,
             );
-            if m >= settings.enter_margin {
+            let reserve = self.reserve_margin(&x.steady, psi_cmd, &held, force)?;
+            if m.min(reserve) >= settings.enter_margin {
                 margin_held = Some(m);
             }
         }

@@ -228,7 +228,7 @@ fn a_demand_attainable_at_no_heading_holds_a_heading_and_reports_it() {
 #[test]
 fn reconfiguration_settings_are_range_checked() {
     type Spoil = fn(&mut ReconfigureSettings);
-    let cases: [(Spoil, &str); 7] = [
+    let cases: [(Spoil, &str); 9] = [
         (|s| s.enter_margin = 0.9, "reconfigure_enter_margin"),
         (|s| s.exit_margin = 1.1, "reconfigure_exit_margin"),
         (|s| s.heading_rate = 0.0, "heading_rate_max"),
@@ -236,6 +236,14 @@ fn reconfiguration_settings_are_range_checked() {
         (|s| s.stalemate_time = -1.0, "stalemate_time"),
         (|s| s.arrival_radius = f64::INFINITY, "arrival_radius"),
         (|s| s.yaw_priority = 0.5, "reconfigure_yaw_priority"),
+        (
+            |s| s.correction_force = -1.0,
+            "reconfigure_correction_force",
+        ),
+        (
+            |s| s.correction_force = f64::NAN,
+            "reconfigure_correction_force",
+        ),
     ];
     for (spoil, name) in cases {
         let mut s = settings(YawMode::Reconfigure, Gains::station_keeping());
@@ -411,7 +419,12 @@ fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
     use allocator::Health;
     use control::reconfigure::{Inputs, Reconfiguration};
     let nominal = Params::default();
-    let settings = ReconfigureSettings::default();
+    // The margins below are derived for the steady demand alone: no correction reserve (its
+    // own tests are `the_reserve_margin_is_...` and `a_steady_demand_without_...`).
+    let settings = ReconfigureSettings {
+        correction_force: 0.0,
+        ..ReconfigureSettings::default()
+    };
     let mut health = [Health::default(); 4];
     health[0].e = 1.0;
     let a = 60f64.to_radians();
@@ -476,7 +489,12 @@ fn a_stalemate_stays_latched_on_arrival_until_the_setpoint_moves() {
     use allocator::Health;
     use control::reconfigure::{Inputs, Reconfiguration, Reconfigured};
     let nominal = Params::default();
-    let settings = ReconfigureSettings::default();
+    // The margins below are derived for the steady demand alone: no correction reserve (its
+    // own tests are `the_reserve_margin_is_...` and `a_steady_demand_without_...`).
+    let settings = ReconfigureSettings {
+        correction_force: 0.0,
+        ..ReconfigureSettings::default()
+    };
     let mut health = [Health::default(); 4];
     health[0].e = 1.0;
     let a = 60f64.to_radians();
@@ -533,4 +551,81 @@ fn a_stalemate_stays_latched_on_arrival_until_the_setpoint_moves() {
         0.0,
         "back to the setpoint's yaw"
     );
+}
+
+/// Propellers 1 and 2 stuck horizontal (`mu = pi/2`: all their thrust in `f_iH >= 0`), 3
+/// and 4 healthy, no offsets. At zero yaw moment (`sum f_iH = 0`, eq 4's last row) with
+/// `S = f_1H + f_2H` in [0, 40] N: `Fx = sqrt 2 S >= 0` and `|Fy| <= min(28.28,
+/// 56.57 - Fx)`: the pentagon (0, +-28.28), (28.28, +-28.28), (56.57, 0), a wedge at the
+/// origin with nothing along -x. For `D_s = (20, 0)` at heading 0: margin 56.57 / 20 =
+/// 2.83; the worst of the eight 10 N probes is at +-45 degrees, `(20 + 7.07, +-7.07)` on the
+/// edge `|Fy| = 56.57 - Fx`: `40 sqrt 2 / (20 + 10 sqrt 2)` = 1.657. For `D_s = (5, 0)`
+/// the probe `(-5, 0)` is outside (margin 0), and at heading pi every probe of `(20, 0)` is
+/// (body `-x`).
+fn the_horizontal_stuck_pair() -> [allocator::Health; 4] {
+    let mut health = [allocator::Health::default(); 4];
+    health[0].stuck = Some(PI / 2.0);
+    health[1].stuck = Some(PI / 2.0);
+    health
+}
+
+#[test]
+fn the_reserve_margin_is_the_worst_probe_of_a_wedge() {
+    use control::reconfigure::Reconfiguration;
+    let mut r = Reconfiguration::new(&Params::default()).unwrap();
+    let health = the_horizontal_stuck_pair();
+    let steady = [20.0, 0.0, 0.0, 0.0];
+    let margin = r.steady_margin(&steady, 0.0, &health).unwrap();
+    assert!((margin - 2.0 * 2f64.sqrt()).abs() < 1e-3, "{margin}");
+    let reserve = r.reserve_margin(&steady, 0.0, &health, 10.0).unwrap();
+    let want = 40.0 * 2f64.sqrt() / (20.0 + 10.0 * 2f64.sqrt());
+    assert!((reserve - want).abs() < 1e-3, "{reserve}, want {want}");
+    let weak = [5.0, 0.0, 0.0, 0.0];
+    let none = r.reserve_margin(&weak, 0.0, &health, 10.0).unwrap();
+    assert!(none.abs() < 1e-6, "{none}");
+    let none = r.reserve_margin(&steady, PI, &health, 10.0).unwrap();
+    assert!(none.abs() < 1e-6, "{none}");
+    assert_eq!(
+        r.reserve_margin(&weak, 0.0, &health, 0.0).unwrap(),
+        f64::INFINITY
+    );
+    // A recomputed value is the cached one (the cache keeps eight keys; nine more evict it).
+    for k in 1..=9 {
+        r.reserve_margin(&steady, 0.1 * k as f64, &health, 10.0)
+            .unwrap();
+    }
+    let again = r.reserve_margin(&steady, 0.0, &health, 10.0).unwrap();
+    assert!((again - reserve).abs() < 1e-6, "{again} vs {reserve}");
+}
+
+/// The wedge above with `D_s = (5, 0)`: its margin at `psi_c = 0` is 56.57 / 5 = 11.3, above
+/// `exit_margin`, so without the reserve the rule stays disengaged; the reserve margin is 0
+/// (no force along -x), so with it the rule engages on the first sample. The reported
+/// `attainable_margin` is the margin of `D_s` either way.
+#[test]
+fn a_steady_demand_without_a_correction_reserve_engages_the_rule() {
+    use control::reconfigure::{Inputs, Reconfiguration};
+    let health = the_horizontal_stuck_pair();
+    let run = |settings: &ReconfigureSettings| {
+        let mut r = Reconfiguration::new(&Params::default()).unwrap();
+        let mut state = control::ReconfigureState::default();
+        let x = Inputs {
+            setpoint: &[0.0; 4],
+            eta: &[0.0; 4],
+            steady: [5.0, 0.0, 0.0, 0.0],
+            health: &health,
+            ts: DT,
+        };
+        r.update(settings, &mut state, &x).unwrap()
+    };
+    let with = run(&ReconfigureSettings::default());
+    let without = run(&ReconfigureSettings {
+        correction_force: 0.0,
+        ..ReconfigureSettings::default()
+    });
+    assert!(with.engaged, "no correction along -x: engaged");
+    assert!(!without.engaged, "margin 11.3 alone: disengaged");
+    for o in [with, without] {
+        assert!((o.margin - 8.0 * 2f64.sqrt()).abs() < 1e-3, "{}", o.margin);
+    }
 }

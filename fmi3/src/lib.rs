@@ -52,7 +52,7 @@ static AEROSTAT_CONTROLLER: LazyLock<Interface> =
 
 impl Spec for AerostatController {
     const NAME: &'static str = "AerostatController";
-    const TOKEN: &'static str = "{de8d6d18-14ad-db88-0d0b-99cd9d213819}";
+    const TOKEN: &'static str = "{73590b8b-6412-fe1b-f0c8-2d442901cb6e}";
     const ENTRY: fmi2_export::ModelEntry = fmu::controller::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_CONTROLLER
@@ -66,7 +66,7 @@ static AEROSTAT_FTC: LazyLock<Interface> = LazyLock::new(|| interface_of("Aerost
 
 impl Spec for AerostatFtc {
     const NAME: &'static str = "AerostatFTC";
-    const TOKEN: &'static str = "{f390fb05-1b45-b903-5d4b-32d63b593282}";
+    const TOKEN: &'static str = "{233e2d84-0813-b8ae-c7f6-5856869649ea}";
     const ENTRY: fmi2_export::ModelEntry = fmu::ftc::ENTRY;
     fn interface() -> &'static Interface {
         &AEROSTAT_FTC

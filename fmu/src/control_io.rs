@@ -250,11 +250,14 @@ impl RateLimits {
 }
 
 block! {
-    /// The reconfiguration's yaw priority, declared after every older variable so that no
-    /// value reference moved.
-    pub struct YawPriority {
+    /// The reconfiguration's parameters added after its first release (the yaw priority, the
+    /// correction reserve), declared after every older variable so that no value reference
+    /// moved.
+    pub struct ReconfigExtras {
         yaw_priority: Real = parameter("reconfigure_yaw_priority", reconfigure_defaults().yaw_priority).min(1.0)
             => "yaw_mode = reconfigure multiplies the allocation weight of Mpsi (w_alloc[4]) by this, so that an unattainable demand still gets the yaw moment that turns the hull to the chosen heading",
+        correction_force: Real = parameter("reconfigure_correction_force", reconfigure_defaults().correction_force).unit("N").min(0.0)
+            => "yaw_mode = reconfigure counts the steady demand as held at a heading only if the propellers can also add this much force in every horizontal direction (eight probes); 0 turns the reserve off",
     }
 }
 
@@ -273,7 +276,7 @@ impl Reconfig {
             stalemate_time: values.get(&self.stalemate_time)?,
             closing_speed: values.get(&self.closing_speed)?,
             arrival_radius: values.get(&self.arrival_radius)?,
-            // The block `YawPriority` holds the last field.
+            // The block `ReconfigExtras` holds the last fields.
             ..reconfigure_defaults()
         })
     }
@@ -409,7 +412,7 @@ impl ControlParams {
         &self,
         values: &Values,
         nominal: Params,
-        (reconfig, priority): (&Reconfig, &YawPriority),
+        (reconfig, extras): (&Reconfig, &ReconfigExtras),
         rate: &RateLimits,
         command_delay: usize,
     ) -> Result<ControllerSettings, ModelError> {
@@ -433,7 +436,8 @@ impl ControlParams {
                 ..ExcitationSettings::default()
             },
             reconfigure: ReconfigureSettings {
-                yaw_priority: values.get(&priority.yaw_priority)?,
+                yaw_priority: values.get(&extras.yaw_priority)?,
+                correction_force: values.get(&extras.correction_force)?,
                 ..reconfig.settings(values)?
             },
             command_delay,

@@ -36,7 +36,7 @@ use plant::Params;
 
 use crate::control_io::{
     self, ControlOutputs, ControlParams, Coupling, KnownFaults, Measurements, RateLimits, Reconfig,
-    Setpoint, Tunables, YawPriority,
+    ReconfigExtras, Setpoint, Tunables,
 };
 use crate::plant_io;
 
@@ -64,8 +64,8 @@ blocks! {
             plant_io::servo_parameters().note("the controller's nominal model"),
         /// The rate-limited allocation's weight and outputs.
         pub rate: RateLimits,
-        /// The reconfiguration's yaw priority.
-        pub priority: YawPriority,
+        /// The reconfiguration's yaw priority and correction reserve.
+        pub extras: ReconfigExtras,
     }
 }
 
@@ -265,7 +265,7 @@ fn build(values: &Values) -> Result<Controller, ModelError> {
     let settings = v.params.settings(
         values,
         nominal(values)?,
-        (&v.reconfig, &v.priority),
+        (&v.reconfig, &v.extras),
         &v.rate,
         delay,
     )?;

@@ -22,7 +22,7 @@ use fmi2_export::prelude::*;
 use plant::Params;
 
 use crate::control_io::{
-    self, ControlOutputs, ControlParams, RateLimits, Reconfig, Setpoint, Tunables, YawPriority,
+    self, ControlOutputs, ControlParams, RateLimits, Reconfig, ReconfigExtras, Setpoint, Tunables,
 };
 use crate::plant_io::{self, FaultInputs, InitialState, PlantOutputs, Sensors, Wind};
 
@@ -55,8 +55,8 @@ blocks! {
             plant_io::servo_parameters().note("plant and the controller's nominal model"),
         /// The rate-limited allocation's weight and outputs.
         pub rate: RateLimits,
-        /// The reconfiguration's yaw priority.
-        pub priority: YawPriority,
+        /// The reconfiguration's yaw priority and correction reserve.
+        pub extras: ReconfigExtras,
     }
 }
 
@@ -97,13 +97,9 @@ fn write_outputs(cl: &ClosedLoop, values: &mut Values) -> Result<(), ModelError>
 fn build(values: &Values) -> Result<ClosedLoop, ModelError> {
     let v = vars();
     let params = plant_io::with_servo(values.get(&v.params)?, &values.get(&v.servo)?);
-    let mut settings = v.control.settings(
-        values,
-        params.clone(),
-        (&v.reconfig, &v.priority),
-        &v.rate,
-        0,
-    )?;
+    let mut settings =
+        v.control
+            .settings(values, params.clone(), (&v.reconfig, &v.extras), &v.rate, 0)?;
     let initial = plant_io::state_of(values.get(&v.initial.state0)?);
     let noise = v.sensors.read(values)?;
     // The identifier assumes at least the noise the plant makes: the two stay in step.
