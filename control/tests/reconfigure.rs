@@ -404,6 +404,19 @@ fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
     );
 }
 
+/// The hexagon of the two tests below: propeller 1 dead, and settings without the correction
+/// reserve, because their margins are derived for the steady demand alone (the reserve's own
+/// tests are `the_reserve_margin_is_...` and `a_steady_demand_without_...`).
+fn dead_propeller_hexagon() -> (Params, ReconfigureSettings, [allocator::Health; 4]) {
+    let settings = ReconfigureSettings {
+        correction_force: 0.0,
+        ..ReconfigureSettings::default()
+    };
+    let mut health = [allocator::Health::default(); 4];
+    health[0].e = 1.0;
+    (Params::default(), settings, health)
+}
+
 /// The heading rule once arrived (module docs of `control::reconfigure`), on the hexagon of
 /// propeller 1 dead (this file's header): a steady demand of 30 N along inertial -x has margin
 /// 40 / 30 = 1.33 at heading -45 degrees (body azimuth 225) and 20 sqrt(2) / 30 = 0.94 at the
@@ -416,17 +429,8 @@ fn with_yaw_priority_two_stuck_propellers_in_wind_turn_the_hull_and_hold() {
 /// leaves time for the chooser's table).
 #[test]
 fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
-    use allocator::Health;
     use control::reconfigure::{Inputs, Reconfiguration};
-    let nominal = Params::default();
-    // The margins below are derived for the steady demand alone: no correction reserve (its
-    // own tests are `the_reserve_margin_is_...` and `a_steady_demand_without_...`).
-    let settings = ReconfigureSettings {
-        correction_force: 0.0,
-        ..ReconfigureSettings::default()
-    };
-    let mut health = [Health::default(); 4];
-    health[0].e = 1.0;
+    let (nominal, settings, health) = dead_propeller_hexagon();
     let a = 60f64.to_radians();
     let run = |psi0: f64, eta: [f64; 4]| {
         let mut r = Reconfiguration::new(&nominal).unwrap();
@@ -486,17 +490,8 @@ fn arrived_at_a_heading_that_holds_the_steady_demand_the_rule_keeps_it() {
 /// the rule disengages and the command returns to the setpoint's yaw.
 #[test]
 fn a_stalemate_stays_latched_on_arrival_until_the_setpoint_moves() {
-    use allocator::Health;
     use control::reconfigure::{Inputs, Reconfiguration, Reconfigured};
-    let nominal = Params::default();
-    // The margins below are derived for the steady demand alone: no correction reserve (its
-    // own tests are `the_reserve_margin_is_...` and `a_steady_demand_without_...`).
-    let settings = ReconfigureSettings {
-        correction_force: 0.0,
-        ..ReconfigureSettings::default()
-    };
-    let mut health = [Health::default(); 4];
-    health[0].e = 1.0;
+    let (nominal, settings, health) = dead_propeller_hexagon();
     let a = 60f64.to_radians();
     let mut r = Reconfiguration::new(&nominal).unwrap();
     let mut state = control::ReconfigureState {
