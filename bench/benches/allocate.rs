@@ -411,6 +411,7 @@ fn main() {
     if std::env::args().any(|a| a == "--bench") {
         summary();
         attainable_summary();
+        rule_summary();
     }
 }
 
@@ -495,55 +496,128 @@ fn attainable_cases() -> Vec<Case> {
 /// at 0.05 rad/s, and the fault set changing every 60 s (6000 samples) through five sets.
 struct Sequence {
     chooser: HeadingChooser,
-    k: u64,
-    psi: f64,
-    rng: Uniform,
-    sets: Vec<Vec<Health>>,
+    walk: Walk,
 }
 
 impl Sequence {
     fn new() -> Self {
         let s = Settings::builder(4, 4).build().unwrap();
         let chooser = HeadingChooser::new(&paper_t(), &s, HeadingOptions::default()).unwrap();
-        let mut dead = vec![Health::default(); 4];
-        dead[0].e = 1.0;
-        let mut floor = vec![Health::default(); 4];
-        floor[1].df = 3.0;
-        floor[3].df = 5.0;
-        let mut stuck2 = vec![Health::default(); 4];
-        stuck2[0].stuck = Some(2.0);
-        stuck2[2].stuck = Some(-1.0);
-        stuck2[1].df = 4.0;
         Self {
             chooser,
-            k: 0,
-            psi: 0.0,
-            rng: Uniform::new(),
-            sets: vec![
-                vec![Health::default(); 4],
-                dead,
-                mixed_faults(),
-                floor,
-                stuck2,
-            ],
+            walk: Walk::new(),
         }
     }
 
-    fn noise(&mut self) -> f64 {
-        self.rng.sample() - 0.5
+    fn step(&mut self) -> f64 {
+        let (d, set) = self.walk.next();
+        let r = self
+            .chooser
+            .choose(&d, self.walk.psi, &self.walk.sets[set])
+            .unwrap();
+        self.walk.turn_toward(r.psi_best);
+        r.current.margin
+    }
+}
+
+/// The sample counter, noise, fault sets and heading of the realistic sequence.
+struct Walk {
+    k: u64,
+    psi: f64,
+    rng: Uniform,
+    sets: Vec<Vec<Health>>,
+}
+
+impl Walk {
+    fn new() -> Self {
+        Self {
+            k: 0,
+            psi: 0.0,
+            rng: Uniform::new(),
+            sets: fault_sets(),
+        }
     }
 
-    fn step(&mut self) -> f64 {
+    /// The next sample: the demand (drag of 20 to 40 N turning at 0.05 rad/s, 1 % noise, 3 N
+    /// of weight minus buoyancy) and the index of the fault set in force.
+    fn next(&mut self) -> ([f64; 4], usize) {
         self.k += 1;
         let t = self.k as f64 * 0.01;
         let dir = 0.05 * t;
         let mag = 30.0 + 10.0 * (0.01 * t).sin();
-        let n = 1.0 + 0.02 * self.noise();
+        let n = 1.0 + 0.02 * (self.rng.sample() - 0.5);
         let d = [mag * n * dir.cos(), mag * n * dir.sin(), 3.0, 0.0];
-        let set = (self.k / 6000) as usize % self.sets.len();
-        let r = self.chooser.choose(&d, self.psi, &self.sets[set]).unwrap();
-        self.psi += (r.psi_best - self.psi).clamp(-5e-4, 5e-4);
-        r.current.margin
+        (d, (self.k / 6000) as usize % self.sets.len())
+    }
+
+    /// The hull turns toward `psi` at 0.05 rad/s.
+    fn turn_toward(&mut self, psi: f64) {
+        self.psi += plant::wrap_angle(psi - self.psi).clamp(-5e-4, 5e-4);
+    }
+}
+
+/// The five fault sets of the realistic sequence: healthy, one dead propeller, the mixed set,
+/// two floors, two stuck with a floor.
+fn fault_sets() -> Vec<Vec<Health>> {
+    let mut dead = vec![Health::default(); 4];
+    dead[0].e = 1.0;
+    let mut floor = vec![Health::default(); 4];
+    floor[1].df = 3.0;
+    floor[3].df = 5.0;
+    let mut stuck2 = vec![Health::default(); 4];
+    stuck2[0].stuck = Some(2.0);
+    stuck2[2].stuck = Some(-1.0);
+    stuck2[1].df = 4.0;
+    vec![
+        vec![Health::default(); 4],
+        dead,
+        mixed_faults(),
+        floor,
+        stuck2,
+    ]
+}
+
+/// The same sequence through the whole heading rule of `control` (`Reconfiguration::update`
+/// and `feed`: the margin at `psi_c`, the correction reserve's probes, the heading table while
+/// watching), hovering at the target with the setpoint's yaw 0, the hull following the
+/// command at 0.05 rad/s.
+struct RuleSequence {
+    rule: control::reconfigure::Reconfiguration,
+    settings: control::ReconfigureSettings,
+    state: control::ReconfigureState,
+    walk: Walk,
+}
+
+impl RuleSequence {
+    fn new(correction_force: f64) -> Self {
+        Self {
+            rule: control::reconfigure::Reconfiguration::new(&plant::Params::default()).unwrap(),
+            settings: control::ReconfigureSettings {
+                correction_force,
+                ..control::ReconfigureSettings::default()
+            },
+            state: control::ReconfigureState::default(),
+            walk: Walk::new(),
+        }
+    }
+
+    fn step(&mut self) -> f64 {
+        let (d, set) = self.walk.next();
+        let x = control::reconfigure::Inputs {
+            setpoint: &[0.0; 4],
+            eta: &[0.0, 0.0, 0.0, self.walk.psi],
+            steady: d,
+            health: &self.walk.sets[set],
+            ts: 0.01,
+        };
+        let out = self
+            .rule
+            .update(&self.settings, &mut self.state, &x)
+            .unwrap();
+        let demand = [d[0], d[1], d[2]];
+        control::reconfigure::Reconfiguration::feed(&self.settings, &mut self.state, &demand, 0.01);
+        self.walk.turn_toward(out.psi_cmd);
+        out.margin
     }
 }
 
@@ -557,6 +631,44 @@ criterion_group! {
     name = attainable_benches;
     config = criterion_config();
     targets = attainable_bench
+}
+
+/// Times `n` calls of `f`, us each.
+fn per_sample_us(n: usize, mut f: impl FnMut()) -> Vec<f64> {
+    (0..n)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64() * 1e6
+        })
+        .collect()
+}
+
+/// The whole heading rule per sample over the realistic sequence, with the default 10 N
+/// correction reserve and without it: mean (and without samples over 1 ms, preempted on a
+/// shared machine), median and p99.
+fn rule_summary() {
+    for force in [control::reconfigure::DEFAULT_CORRECTION_FORCE, 0.0] {
+        let mut seq = RuleSequence::new(force);
+        let mut times = per_sample_us(60_000, || {
+            black_box(seq.step());
+        });
+        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        let kept: Vec<f64> = times.iter().cloned().filter(|&t| t <= 1000.0).collect();
+        let mean_kept = kept.iter().sum::<f64>() / kept.len() as f64;
+        times.sort_by(f64::total_cmp);
+        let q = |p: f64| times[((times.len() - 1) as f64 * p) as usize];
+        println!(
+            "heading rule (Reconfiguration::update + feed), correction reserve {force} N, {} \
+             samples: mean {mean:.2} us ({:.2} us without the {} over 1 ms), median {:.2} us, \
+             p99 {:.1} us",
+            times.len(),
+            mean_kept,
+            times.len() - kept.len(),
+            q(0.5),
+            q(0.99),
+        );
+    }
 }
 
 /// Medians per call of the attainable cases, then the realistic sequence sample by sample

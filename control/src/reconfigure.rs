@@ -70,11 +70,13 @@
 //! The attainable set is convex, so all eight probes attainable means the octagon they span
 //! is: a correction of at least `F_r cos(22.5 deg) = 0.92 F_r` in every horizontal direction.
 //! The reserve decides engaging, disengaging and the hold on arrival; the `attainable_margin`
-//! output and the integrators' hold stay on the margin of `D_s` alone. The margins are solved
-//! for `D_s` on a grid of [`RESERVE_FORCE_STEP`] and the heading on a grid of
-//! [`RESERVE_HEADING_STEP`] and cached by that key (the last eight), so a hover costs one
-//! lookup a sample and a cached value is what a fresh solve would give (to the solvers'
-//! tolerance: each probe's solver tracks its last solution).
+//! output and the integrators' hold stay on the margin of `D_s` alone. A reserve margin solved
+//! for a steady demand and a heading serves those within [`RESERVE_FORCE_TOLERANCE`] and
+//! [`RESERVE_HEADING_TOLERANCE`] (the last four solved are kept), so a hover costs one lookup
+//! a sample; each probe has its own solver, in two banks (`psi_c` and the commanded heading),
+//! so that every solver tracks its own probe (with floors an untracked probe is a branch and
+//! bound of up to milliseconds). The cache is part of what a restored memory does not carry,
+//! like the heading tables (section "State").
 //!
 //! # Yaw priority
 //!
@@ -335,34 +337,46 @@ pub struct Reconfiguration {
     /// without this every sample of a calm, neutrally buoyant hover would solve).
     zero: Option<([Health; 4], f64)>,
     /// Margins of the eight correction probes, one solver each so that each tracks its own
-    /// probe as the steady demand moves (module docs, "The correction reserve").
-    reserve: Vec<Attainable>,
+    /// probe as the steady demand moves (module docs, "The correction reserve"); one bank for
+    /// `psi_c` and one for the commanded heading, because a solver tracks only its last call.
+    reserve: [Vec<Attainable>; 2],
     /// The last few reserve margins by their quantised key: a pure function of the key, so
     /// the cache never changes a result.
     reserve_cache: Vec<(ReserveKey, f64)>,
 }
 
-/// What a reserve margin is a function of: the held health, the heading and the steady
-/// demand on the grids [`RESERVE_HEADING_STEP`] and [`RESERVE_FORCE_STEP`], and the reserve.
+/// What a reserve margin was solved for: the held health, the heading, the steady demand and
+/// the reserve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct ReserveKey {
     health: [Health; 4],
-    psi: i64,
-    steady: [i64; 3],
+    psi: f64,
+    steady: [f64; 3],
     force: f64,
 }
 
-/// Heading grid of the reserve margin, rad: 0.02 (the reserve is a coarse test; without a
-/// grid the probes would be solved every sample the heading or the demand moves).
-pub const RESERVE_HEADING_STEP: f64 = 0.02;
+impl ReserveKey {
+    /// Within the tolerances of `solved` ([`RESERVE_HEADING_TOLERANCE`],
+    /// [`RESERVE_FORCE_TOLERANCE`]; the same health and reserve).
+    fn near(&self, solved: &ReserveKey) -> bool {
+        self.health == solved.health
+            && self.force == solved.force
+            && wrap_angle(self.psi - solved.psi).abs() <= RESERVE_HEADING_TOLERANCE
+            && (0..3).all(|j| (self.steady[j] - solved.steady[j]).abs() <= RESERVE_FORCE_TOLERANCE)
+    }
+}
 
-/// Steady-demand grid of the reserve margin, N: 0.5, a fortieth of a propeller's range (it
-/// moves a 10 N probe's margin by a few percent).
-pub const RESERVE_FORCE_STEP: f64 = 0.5;
+/// A reserve margin solved at a heading serves headings within this, rad: 0.02 (the reserve
+/// is a coarse test; without a tolerance the probes would be solved every sample the heading
+/// or the demand moves).
+pub const RESERVE_HEADING_TOLERANCE: f64 = 0.02;
 
-/// Reserve margins kept: the rule asks for two headings a sample (`psi_c` and the command),
-/// and a demand on a grid line flickers between neighbouring keys.
-const RESERVE_CACHE: usize = 8;
+/// ... and steady demands within this in each component, N: 0.5, a fortieth of a propeller's
+/// range (it moves a 10 N probe's margin by a few percent).
+pub const RESERVE_FORCE_TOLERANCE: f64 = 0.5;
+
+/// Reserve margins kept (the rule asks for two headings a sample: `psi_c` and the command).
+const RESERVE_CACHE: usize = 4;
 
 /// Probes of the reserve margin: horizontal directions 45 degrees apart.
 const RESERVE_PROBES: usize = 8;
@@ -402,9 +416,7 @@ impl Reconfiguration {
             chooser: HeadingChooser::new(&rows, &settings, options)?,
             f_max: nominal.f_max,
             zero: None,
-            reserve: (0..RESERVE_PROBES)
-                .map(|_| Attainable::new(&rows, &settings))
-                .collect::<Result<_, _>>()?,
+            reserve: [bank(&rows, &settings)?, bank(&rows, &settings)?],
             reserve_cache: Vec::with_capacity(RESERVE_CACHE),
         })
     }
@@ -439,7 +451,7 @@ impl Reconfiguration {
 
     /// The reserve margin at heading `psi` (module docs, "The correction reserve"): the
     /// smallest margin of the eight probes `D_s + force u_k` (`u_k` horizontal, inertial, 45
-    /// degrees apart), with `D_s` and `psi` on their grids; infinite when `force` is 0. Never
+    /// degrees apart), or a cached one within the tolerances; infinite when `force` is 0. Never
     /// NaN: an unreachable or failed probe counts as margin 0.
     pub fn reserve_margin(
         &mut self,
@@ -448,26 +460,37 @@ impl Reconfiguration {
         health: &[Health; 4],
         force: f64,
     ) -> Result<f64, ControlError> {
+        self.reserve_in(0, steady, psi, health, force)
+    }
+
+    /// [`Reconfiguration::reserve_margin`] with the probe solvers of `bank` (0 for `psi_c`, 1
+    /// for the commanded heading).
+    fn reserve_in(
+        &mut self,
+        bank: usize,
+        steady: &[f64; 4],
+        psi: f64,
+        health: &[Health; 4],
+        force: f64,
+    ) -> Result<f64, ControlError> {
         if force == 0.0 {
             return Ok(f64::INFINITY);
         }
-        let grid = |v: f64, step: f64| (v / step).round() as i64;
         let key = ReserveKey {
             health: *health,
-            psi: grid(wrap_angle(psi), RESERVE_HEADING_STEP),
-            steady: std::array::from_fn(|j| grid(steady[j], RESERVE_FORCE_STEP)),
+            psi: wrap_angle(psi),
+            steady: [steady[0], steady[1], steady[2]],
             force,
         };
-        if let Some((_, m)) = self.reserve_cache.iter().find(|(k, _)| *k == key) {
+        if let Some((_, m)) = self.reserve_cache.iter().find(|(k, _)| key.near(k)) {
             return Ok(*m);
         }
-        let d = key.steady.map(|q| q as f64 * RESERVE_FORCE_STEP);
-        let psi_q = key.psi as f64 * RESERVE_HEADING_STEP;
+        let d = key.steady;
         let mut worst = f64::INFINITY;
-        for (k, solver) in self.reserve.iter_mut().enumerate() {
+        for (k, solver) in self.reserve[bank].iter_mut().enumerate() {
             let (s, c) = (k as f64 * std::f64::consts::FRAC_PI_4).sin_cos();
             let probe = [d[0] + force * c, d[1] + force * s, d[2], 0.0];
-            worst = worst.min(value(&solver.margin(&to_body(&probe, psi_q), health)?));
+            worst = worst.min(value(&solver.margin(&to_body(&probe, key.psi), health)?));
         }
         if self.reserve_cache.len() == RESERVE_CACHE {
             self.reserve_cache.remove(0);
@@ -508,7 +531,7 @@ impl Reconfiguration {
         let margin_c = self.steady_margin(&x.steady, psi_c, health)?;
         // Held at psi_c: the steady demand with margin and the correction reserve.
         let force = settings.correction_force;
-        let held_c = margin_c.min(self.reserve_margin(&x.steady, psi_c, &held, force)?);
+        let held_c = margin_c.min(self.reserve_in(0, &x.steady, psi_c, &held, force)?);
         let demand = [state.demand[0], state.demand[1], state.demand[2], 0.0];
         // The heading table is needed only while the rule is (or may become) engaged; otherwise
         // the margin of the heading demand at the commanded heading is enough.
@@ -540,7 +563,7 @@ impl Reconfiguration {
                     .commanded
                     .margin(&to_body(&x.steady, psi_cmd), health)?,
             );
-            let reserve = self.reserve_margin(&x.steady, psi_cmd, &held, force)?;
+            let reserve = self.reserve_in(1, &x.steady, psi_cmd, &held, force)?;
             if m.min(reserve) >= settings.enter_margin {
                 margin_held = Some(m);
             }
@@ -614,6 +637,13 @@ impl ReconfigureState {
             self.stalled_for = 0.0;
         }
     }
+}
+
+/// One bank of probe solvers.
+fn bank(rows: &[Vec<f64>], settings: &Settings) -> Result<Vec<Attainable>, ControlError> {
+    (0..RESERVE_PROBES)
+        .map(|_| Ok(Attainable::new(rows, settings)?))
+        .collect()
 }
 
 /// A margin as a number, never NaN: an unreachable demand or a failed solve counts as 0.

@@ -584,7 +584,7 @@ fn the_reserve_margin_is_the_worst_probe_of_a_wedge() {
         r.reserve_margin(&weak, 0.0, &health, 0.0).unwrap(),
         f64::INFINITY
     );
-    // A recomputed value is the cached one (the cache keeps eight keys; nine more evict it).
+    // A recomputed value is the cached one (the cache keeps four keys; nine more evict it).
     for k in 1..=9 {
         r.reserve_margin(&steady, 0.1 * k as f64, &health, 10.0)
             .unwrap();
