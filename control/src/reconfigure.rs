@@ -171,7 +171,7 @@ pub const DEFAULT_YAW_PRIORITY: f64 = 100.0;
 
 /// Default [`ReconfigureSettings::correction_force`], N: 10, an eighth of the 80 N the four
 /// propellers have, what the station-keeping PID asks for about 0.5 m off (module docs, "The
-/// correction reserve"). Measured on three 24 h soak schedules (docs/results.md, "The
+/// correction reserve"). Measured on five 24 h soak schedules (docs/results.md, "The
 /// correction reserve").
 pub const DEFAULT_CORRECTION_FORCE: f64 = 10.0;
 
@@ -340,14 +340,14 @@ pub struct Reconfiguration {
     /// probe as the steady demand moves (module docs, "The correction reserve"); one bank for
     /// `psi_c` and one for the commanded heading, because a solver tracks only its last call.
     reserve: [Vec<Attainable>; 2],
-    /// The last few reserve margins by their quantised key: a pure function of the key, so
-    /// the cache never changes a result.
+    /// The last [`RESERVE_CACHE`] reserve margins solved, with what they were solved for; a
+    /// key within the tolerances of one of them reuses its margin.
     reserve_cache: Vec<(ReserveKey, f64)>,
 }
 
 /// What a reserve margin was solved for: the held health, the heading, the steady demand and
 /// the reserve.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 struct ReserveKey {
     health: [Health; 4],
     psi: f64,
