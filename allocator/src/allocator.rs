@@ -564,7 +564,11 @@ impl Allocator {
         let kinds: Vec<Kind> = (0..n)
             .map(|i| match (dead[i], health[i].stuck) {
                 (true, _) => Kind::Dead,
-                (false, Some(mu)) => Kind::ray(capacity[i], [mu.sin(), -mu.cos()]),
+                (false, Some(mu)) => Kind::ray(
+                    health[i].floor(self.settings.f_max[i]),
+                    capacity[i],
+                    [mu.sin(), -mu.cos()],
+                ),
                 (false, None) => Kind::Disk { r: capacity[i] },
             })
             .collect();

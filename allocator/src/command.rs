@@ -56,6 +56,12 @@ impl Health {
     pub(crate) fn capacity(&self, f_max: f64) -> f64 {
         ((1.0 - self.e) * (f_max + self.df)).max(0.0)
     }
+
+    /// Smallest actual thrust this propeller can produce, N: its thrust floor `(1 - e) df^+`
+    /// (at zero command a positive offset still pushes). Never above the capacity.
+    pub(crate) fn floor(&self, f_max: f64) -> f64 {
+        ((1.0 - self.e) * self.df.max(0.0)).min(self.capacity(f_max))
+    }
 }
 
 /// Below this fraction of f_max a propeller's capacity counts as zero (dead): its force is set to

@@ -2,7 +2,8 @@
 //! conditions, used before Clarabel (a shortcut) and after it (to polish its solution).
 //!
 //! Problem, per propeller i: a dead one is fixed at y_i = 0; a stuck one is y_i = t_i d_i with
-//! d_i = (sin mu_i, -cos mu_i) and 0 <= t_i <= r_i; any other satisfies |y_i| <= r_i. Objective
+//! d_i = (sin mu_i, -cos mu_i) and l_i <= t_i <= r_i (l_i its thrust floor, 0 without a
+//! positive offset); any other satisfies |y_i| <= r_i. Objective
 //! `1/2 y' P y + q' y` with P positive definite. The problem is convex and, with every r_i > 0,
 //! strictly feasible (Slater), so a point that satisfies the KKT conditions is the optimum:
 //! - stationarity `P y + q + sum_i nu_i y_i (on block i) +- rho_i d_i = 0` on the free
@@ -49,12 +50,13 @@ pub(crate) enum Kind {
 }
 
 impl Kind {
-    /// A stuck propeller: the half-line of direction d, up to radius r.
-    pub(crate) fn ray(r: f64, d: [f64; 2]) -> Self {
+    /// A stuck propeller: the half-line of direction d from its thrust floor `lo` up to radius
+    /// r.
+    pub(crate) fn ray(lo: f64, r: f64, d: [f64; 2]) -> Self {
         Kind::Seg {
             c: [0.0, 0.0],
             d,
-            lo: 0.0,
+            lo,
             hi: r,
         }
     }

@@ -8,8 +8,9 @@
 //! Rows of `A z + s_slack = b` (in Clarabel's cone order):
 //! - zero cone, one row per stuck propeller k at angle mu: `cos(mu) H_k + sin(mu) V_k = 0`
 //!   (the force is parallel to `d = (sin mu, -cos mu)`);
-//! - nonnegative cone, one row per stuck propeller: `d . y_k >= 0` (on the half-line, not the
-//!   opposite one), then one row per floor cut: `d_k . y_k >= floor_k` (see
+//! - nonnegative cone, one row per stuck propeller: `d . y_k >= l_k` (on the half-line, not
+//!   the opposite one, and not below its thrust floor `l_k = (1 - e) df^+`), then one row per
+//!   floor cut: `d_k . y_k >= floor_k` (see
 //!   [`crate::Allocator::allocate`]: a propeller with a positive thrust floor stays on the side
 //!   of the direction it pointed at the previous call);
 //! - one 3-row second-order cone per propeller: `(r_k, H_k, V_k)`, i.e. `|y_k| <= r_k` with
@@ -230,7 +231,8 @@ pub(crate) fn constraint_matrix(
     (a, cones)
 }
 
-/// Right-hand side: zeros for the stuck rows, `-floor_k / s` for the cut rows, `(r_k / s, 0, 0)`
+/// Right-hand side: zeros for the stuck propellers' zero rows and `-floor_k / s` for their
+/// nonnegative rows (the thrust floor), `-floor_k / s` for the cut rows, `(r_k / s, 0, 0)`
 /// per propeller. A dead propeller gets radius `f_max / s` instead of 0 (a zero-radius cone has
 /// no interior, which interior-point methods handle badly); its columns are decoupled from the
 /// objective, so its optimum is 0 anyway and the allocator sets it to exactly 0 afterwards.
@@ -244,7 +246,22 @@ pub(crate) fn constraint_rhs(
 ) {
     let n_s = health.iter().filter(|h| h.stuck.is_some()).count();
     out.clear();
-    out.resize(2 * n_s, 0.0);
+    out.resize(n_s, 0.0);
+    // A stuck propeller's nonnegative row is `d . y >= floor` (its thrust floor; a dead one's
+    // is 0, like its zero force).
+    out.extend(
+        health
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.stuck.is_some())
+            .map(|(i, h)| {
+                if dead[i] {
+                    0.0
+                } else {
+                    -h.floor(f_max[i]) / scale
+                }
+            }),
+    );
     // Stable: a propeller's cuts keep their order, as in `constraint_values`.
     let mut sorted: Vec<&Cut> = cuts.iter().collect();
     sorted.sort_by_key(|c| c.i);

@@ -3,7 +3,9 @@
 //! call, `d . y >= floor` (its floor cut). Checked: the cut holds exactly, so the force never
 //! reverses from one call to the next; the answer is the optimum over disk-and-cut sets
 //! (against the independent projected-gradient solver, with the cut projection written in
-//! tests/common); the reported force is what the commands produce.
+//! tests/common); the reported force is what the commands produce. A stuck propeller with a
+//! positive offset cannot go below its floor either: its force lies on its half-line from
+//! the floor outward.
 
 mod common;
 
@@ -143,6 +145,98 @@ fn a_floored_force_never_turns_by_a_right_angle_or_more() {
                 assert!((r.y[i][0] - thrust * angle.sin()).abs() < 1e-9);
                 assert!((r.y[i][1] + thrust * angle.cos()).abs() < 1e-9);
             }
+        }
+    }
+}
+
+#[test]
+fn a_stuck_propeller_pushes_at_least_its_floor_and_the_others_cancel_it() {
+    // Propeller 3 stuck at mu = pi/2, d = (sin mu, -cos mu) = (1, 0): its force is purely
+    // horizontal, f_3H = t >= its floor df = 2 N, which it delivers at zero command. Demand:
+    // lift only, F = (0, 0, -20, 0). With f_3H = 2 the rows of T (eq 4) ask of the others
+    //   Fx: s (f_1H + f_2H - 2 - f_4H) = 0,  Fy: s (-f_1H + f_2H + 2 - f_4H) = 0,
+    //   Mpsi: -Rp (f_1H + f_2H + 2 + f_4H) = 0,
+    // so f_1H = 2, f_2H = f_4H = -2, and the lift f_1V + f_2V + f_4V = -20, well inside the
+    // cones (|y_i| <= sqrt(4 + 20^2) < 20 N). The demand is attainable: the achieved force
+    // equals it to the eps bias (about 1e-3 N, see qp_saturated.rs). An allocator that let
+    // the stuck propeller's force go to zero would leave its floor uncancelled: achieved
+    // (-1.41, 1.41, -20, -5.62).
+    let mut h = healthy();
+    h[2] = Health {
+        df: 2.0,
+        ..stuck(std::f64::consts::FRAC_PI_2)
+    };
+    let demand = [0.0, 0.0, -20.0, 0.0];
+    for mut a in both_paths() {
+        let r = a.allocate(Mode::Qp, &demand, &h).unwrap();
+        for (j, (&got, want)) in r.achieved.iter().zip(demand).enumerate() {
+            assert!(
+                (got - want).abs() < 1.1e-3,
+                "axis {j}: {got} for {want} ({:?})",
+                r.status
+            );
+        }
+        assert!(
+            (r.y[2][0] - 2.0).abs() < 1e-9 && r.y[2][1].abs() < 1e-9,
+            "{:?}",
+            r.y[2]
+        );
+        assert!(
+            r.f_cmd[2] < 1e-9,
+            "at its floor: zero command, {}",
+            r.f_cmd[2]
+        );
+        for (i, want) in [(0, 2.0), (1, -2.0), (3, -2.0)] {
+            assert!(
+                (r.y[i][0] - want).abs() < 1e-3,
+                "f_{}H = {}",
+                i + 1,
+                r.y[i][0]
+            );
+        }
+    }
+}
+
+#[test]
+fn optimum_with_stuck_floors_matches_projected_gradient() {
+    // Two stuck propellers with floors (3 N; 1.5 N at a loss of 0.2, so 1.2 N), a free one
+    // with a negative offset and a healthy one: FISTA over the segments from the floors and
+    // the disks (tests/common), same gap bound as above (3.8e-4 at 20000 iterations).
+    let t = paper_t();
+    let w = [1.0; 4];
+    let mut h = healthy();
+    h[0] = Health {
+        df: 3.0,
+        ..stuck(0.7)
+    };
+    h[1] = Health {
+        df: 1.5,
+        e: 0.2,
+        ..stuck(-2.3)
+    };
+    h[2].df = -2.0;
+    let sets: Vec<Set> = h
+        .iter()
+        .map(|h| {
+            let r = (1.0 - h.e) * (F_MAX + h.df);
+            let floor = (1.0 - h.e) * h.df.max(0.0);
+            h.stuck
+                .map_or(Set::Disk(r), |mu| Set::Stuck { floor, r, mu })
+        })
+        .collect();
+    for demand in [
+        [0.0, 0.0, -20.0, 0.0],
+        [0.0, 0.0, 0.0, -5.0],
+        [30.0, 10.0, -70.0, 40.0],
+        [-30.0, -10.0, 10.0, -60.0],
+        [0.1, -0.1, 0.05, 0.2],
+    ] {
+        let reference = projected_gradient_on(&t, &w, DEFAULT_EFFORT, &demand, &sets, 20_000);
+        let j_ref = objective(&t, &w, DEFAULT_EFFORT, &demand, &reference);
+        for mut a in both_paths() {
+            let r = a.allocate(Mode::Qp, &demand, &h).unwrap();
+            let j = objective(&t, &w, DEFAULT_EFFORT, &demand, &r.y);
+            assert_matches_reference(&r, j, j_ref, 3.8e-4, demand);
         }
     }
 }

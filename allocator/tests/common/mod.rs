@@ -102,8 +102,9 @@ pub fn weighted_error(t: &[Vec<f64>], w: &[f64], demand: &[f64], y: &[[f64; 2]])
 pub enum Set {
     /// The disk of radius r.
     Disk(f64),
-    /// Stuck at mu: the segment {t d : 0 <= t <= r}, d = (sin mu, -cos mu) (eq 3).
-    Stuck(f64, f64),
+    /// Stuck at mu: the segment {t d : floor <= t <= r}, d = (sin mu, -cos mu) (eq 3; the
+    /// floor `(1 - e) df^+` of a positive thrust offset, 0 without one).
+    Stuck { floor: f64, r: f64, mu: f64 },
     /// The disk of radius r cut by the half-plane d . y >= floor (d a unit vector).
     Cap { r: f64, d: [f64; 2], floor: f64 },
 }
@@ -112,7 +113,7 @@ pub enum Set {
 /// stuck propeller the segment {t d : 0 <= t <= r} with d = (sin mu, -cos mu) (eq 3).
 pub fn project(p: [f64; 2], r: f64, stuck: Option<f64>) -> [f64; 2] {
     match stuck {
-        Some(mu) => project_on(p, Set::Stuck(r, mu)),
+        Some(mu) => project_on(p, Set::Stuck { floor: 0.0, r, mu }),
         None => project_on(p, Set::Disk(r)),
     }
 }
@@ -123,9 +124,9 @@ pub fn project(p: [f64; 2], r: f64, stuck: Option<f64>) -> [f64; 2] {
 /// chord, or at a corner, where these are the nearest points).
 pub fn project_on(p: [f64; 2], set: Set) -> [f64; 2] {
     match set {
-        Set::Stuck(r, mu) => {
+        Set::Stuck { floor, r, mu } => {
             let d = [mu.sin(), -mu.cos()];
-            let t = (p[0] * d[0] + p[1] * d[1]).clamp(0.0, r);
+            let t = (p[0] * d[0] + p[1] * d[1]).clamp(floor, r);
             [t * d[0], t * d[1]]
         }
         Set::Disk(r) => {
@@ -177,7 +178,7 @@ pub fn projected_gradient(
     let sets: Vec<Set> = radius
         .iter()
         .zip(stuck)
-        .map(|(&r, s)| s.map_or(Set::Disk(r), |mu| Set::Stuck(r, mu)))
+        .map(|(&r, s)| s.map_or(Set::Disk(r), |mu| Set::Stuck { floor: 0.0, r, mu }))
         .collect();
     projected_gradient_on(t, w, eps, demand, &sets, iterations)
 }
