@@ -309,10 +309,21 @@ fn soak_run(
     knobs: control::scenario::SoakKnobs,
     seconds: f64,
 ) -> (f64, f64, bool) {
+    soak_run_in(knowledge, "fixed", knobs, seconds)
+}
+
+/// [`soak_run`] with the given `yaw_mode`.
+fn soak_run_in(
+    knowledge: &'static str,
+    yaw_mode: &'static str,
+    knobs: control::scenario::SoakKnobs,
+    seconds: f64,
+) -> (f64, f64, bool) {
     let settings = [
         ("allocator", Setting::Item("qp")),
         ("compensation", Setting::Item("actuator")),
         ("fault_knowledge", Setting::Item(knowledge)),
+        ("yaw_mode", Setting::Item(yaw_mode)),
     ];
     let mut f = Ftc::new(&settings, TS).unwrap();
     let mut schedule = control::scenario::SoakSchedule::new(schedule_seed(), knobs);
@@ -362,13 +373,18 @@ fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
 
 /// Issue 11, against the oracle: one simulated hour of the soak's seeded fault schedule
 /// (offsets, angle offsets, stuck propellers and losses), RMS position error with the faults
-/// estimated within 20 % of the told controller's.
+/// estimated within 20 % of the told controller's. Both with `yaw_mode = reconfigure`, the
+/// configuration that holds position under these faults: with the fixed yaw both drift for
+/// tens of metres in the same stuck-and-wind episode (2 400-3 000 s of this schedule; told 82
+/// and 74 m RMS in its two 300 s windows, estimated 99 and 97 m), and the hour's RMS then
+/// measures how far that drift happens to go, not the identification (docs/results.md,
+/// "Against the oracle").
 #[test]
 #[ignore = "long (two simulated hours, minutes in a debug build): run in release, as `cargo xtask test` does"]
 fn long_soak_with_estimated_faults_tracks_as_well_as_told() {
     let knobs = control::scenario::SoakKnobs::default();
-    let (told, _, _) = soak_run("told", knobs.clone(), 3600.0);
-    let (estimated, _, _) = soak_run("estimated", knobs, 3600.0);
+    let (told, _, _) = soak_run_in("told", "reconfigure", knobs.clone(), 3600.0);
+    let (estimated, _, _) = soak_run_in("estimated", "reconfigure", knobs, 3600.0);
     eprintln!("1 h soak: RMS position error told {told:.3} m, estimated {estimated:.3} m");
     assert!(
         estimated <= 1.2 * told,
