@@ -443,7 +443,7 @@ fn kind_of(h: &Health, f_max: f64) -> Kind {
     if r <= DEAD_CAPACITY * f_max {
         return Kind::Dead;
     }
-    let floor = (1.0 - h.e) * h.df.max(0.0);
+    let floor = h.floor(f_max);
     match h.stuck {
         Some(mu) => Kind::Stuck { mu, lo: floor, r },
         None if floor > MIN_FLOOR * f_max => Kind::Floored { floor, r },

@@ -193,7 +193,7 @@ fn free_angle(
 /// floor (so its angle moves no force of its own), else where it pointed.
 fn idle_angle(i: usize, h: &Health, fmax: f64, prev: f64, preferred: Option<&[f64]>) -> f64 {
     let n = preferred.map_or(0, |p| p.len() / 2);
-    let floor = (1.0 - h.e) * h.df.max(0.0);
+    let floor = h.floor(fmax);
     match preferred {
         Some(p) if floor <= TURN_DEADBAND * fmax && p[i].hypot(p[n + i]) > TURN_DEADBAND * fmax => {
             wrap_angle(p[i].atan2(-p[n + i]) - h.dmu)

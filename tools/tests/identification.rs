@@ -378,7 +378,7 @@ fn long_run_without_stuck_or_loss_raises_no_false_alarm() {
 /// tens of metres in the same stuck-and-wind episode (2 400-3 000 s of this schedule; told 82
 /// and 74 m RMS in its two 300 s windows, estimated 99 and 97 m), and the hour's RMS then
 /// measures how far that drift happens to go, not the identification (docs/results.md,
-/// "Against the oracle").
+/// "Through `AerostatFTC`, with two hypotheses after each change").
 #[test]
 #[ignore = "long (two simulated hours, minutes in a debug build): run in release, as `cargo xtask test` does"]
 fn long_soak_with_estimated_faults_tracks_as_well_as_told() {
